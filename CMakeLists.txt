@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(pistongap VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Piston/bore lubricated gap simulator for swash-plate axial piston pumps")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PISTONGAP_WERROR "Treat compiler warnings as errors" OFF)
+option(PISTONGAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PISTONGAP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(PISTONGAP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+include(cmake/Warnings.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# Version header: project version plus the git commit the build came from.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE PISTONGAP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT PISTONGAP_GIT_COMMIT)
+  set(PISTONGAP_GIT_COMMIT "unknown")
+endif()
+configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/pistongap/version.hpp @ONLY)
+
+add_subdirectory(src/core)
+add_subdirectory(src/io)
+add_subdirectory(src/pump)
+add_subdirectory(src/tribology)
+add_subdirectory(src/app)
+
+if(PISTONGAP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PISTONGAP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+add_executable(pg_bench_tribology tribology_bench.cpp)
+target_link_libraries(pg_bench_tribology PRIVATE pg_tribology benchmark::benchmark benchmark::benchmark_main)
+pg_target_defaults(pg_bench_tribology)

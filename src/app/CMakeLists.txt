@@ -1,0 +1,11 @@
+# app: the pistongap command line.
+add_library(pg_app STATIC
+  check.cpp
+)
+target_link_libraries(pg_app PUBLIC pg_io pg_pump pg_tribology)
+pg_target_defaults(pg_app)
+
+add_executable(pistongap main.cpp)
+target_link_libraries(pistongap PRIVATE pg_app CLI11::CLI11)
+pg_target_defaults(pistongap)
+set_target_properties(pistongap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

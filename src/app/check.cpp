@@ -1,0 +1,171 @@
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "io/schema.hpp"
+#include "pistongap/version.hpp"
+#include "pump/chamber_pressure.hpp"
+#include "pump/kinematics.hpp"
+#include "tribology/flow_factors.hpp"
+
+namespace pg::app {
+
+io::LoadedCase load_checked_case(const std::string& path,
+                                 const std::vector<std::string>& overrides) {
+  io::LoadedCase loaded = io::load_case(path, overrides);
+  pump::validate_geometry(loaded.value);
+  return loaded;
+}
+
+namespace {
+
+std::string origin_tag(const io::LoadedCase& loaded, const std::string& key) {
+  const auto it = loaded.origin.find(key);
+  if (it == loaded.origin.end()) return "";
+  switch (it->second) {
+    case io::Origin::kFile:
+      return "";
+    case io::Origin::kOverride:
+      return "  (--set)";
+    case io::Origin::kDefault:
+      return "  (default)";
+    case io::Origin::kDerived:
+      return "  (derived)";
+  }
+  return "";
+}
+
+std::string display(const io::Field& f, const io::Value& v) {
+  using io::Kind;
+  switch (f.kind) {
+    case Kind::kQuantity:
+      return units::format(v.number, f.unit, f.dimension);
+    case Kind::kNumber:
+      return fmt::format("{:.6g}", v.number);
+    case Kind::kInteger:
+      return fmt::format("{}", v.integer);
+    case Kind::kChoice:
+    case Kind::kString:
+    case Kind::kPath:
+      return v.text.empty() ? "\"\"" : v.text;
+    case Kind::kQuantityList:
+    case Kind::kVector3: {
+      std::string out = "[";
+      for (std::size_t i = 0; i < v.list.size(); ++i) {
+        out += (i ? ", " : "") + units::format(v.list[i], f.unit, f.dimension);
+      }
+      return out + "]";
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+int run_check(const CheckOptions& options) {
+  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
+  const io::Case& c = loaded.value;
+  const pump::Kinematics k(c);
+
+  fmt::print("pistongap {} ({}): case {} is valid.\n", kVersion, kGitCommit, options.case_path);
+  fmt::print("\nResolved case (display units; values not in the file are marked):\n");
+  for (const auto& section : io::case_sections()) {
+    bool header = false;
+    for (const auto& f : io::case_schema()) {
+      if (f.key.substr(0, f.key.find('.')) != section.name) continue;
+      const auto v = f.get(c);
+      if (!v) continue;
+      if (!header) {
+        fmt::print("[{}]\n", section.name);
+        header = true;
+      }
+      fmt::print("  {:<26} {}{}\n", f.key.substr(f.key.find('.') + 1), display(f, *v),
+                 origin_tag(loaded, f.key));
+    }
+  }
+
+  const double sigma =
+      tribology::composite_roughness(c.surfaces.piston_roughness, c.surfaces.bore_roughness);
+  const double area = std::numbers::pi * c.piston.radius * c.piston.radius;
+  const pump::ChamberPressure p_dc(c.chamber);
+  const double e_prime =
+      tribology::composite_modulus(c.surfaces.piston_youngs_modulus, c.surfaces.piston_poisson,
+                                   c.surfaces.bore_youngs_modulus, c.surfaces.bore_poisson);
+  const double alpha = k.cylinder_length_ratio();
+  const char* interface = "";
+  switch (k.interface_type()) {
+    case pump::Interface::kConstant:
+      interface = "C (constant gap length)";
+      break;
+    case pump::Interface::kPartlyVariable:
+      interface = "partly variable (0 < α_L < 1)";
+      break;
+    case pump::Interface::kVariable:
+      interface = "V (gap length varies over the whole stroke)";
+      break;
+  }
+  double gap_min = 1e300;
+  double gap_max = -1e300;
+  double p_max = -1e300;
+  constexpr int kSamples = 720;
+  for (int i = 0; i < kSamples; ++i) {
+    const double phi = 2.0 * std::numbers::pi * i / kSamples;
+    gap_min = std::min(gap_min, k.edges(phi).length);
+    gap_max = std::max(gap_max, k.edges(phi).length);
+    p_max = std::max(p_max, p_dc(phi));
+  }
+
+  auto row = [](const char* name, const std::string& value) {
+    fmt::print("  {:<34} {}\n", name, value);
+  };
+  fmt::print("\nDerived quantities:\n");
+  row("stroke L_stroke", fmt::format("{:.2f} mm", k.stroke() * 1e3));
+  row("minimum overlap L_min (at ODC)", fmt::format("{:.2f} mm", k.min_overlap() * 1e3));
+  row("block position z_case", fmt::format("{:.3f} mm", k.block_position() * 1e3));
+  row("cylinder-length ratio α_L", fmt::format("{:.3f}{}", alpha, alpha >= 1.0 ? " (≥ 1)" : ""));
+  row("interface", interface);
+  row("gap length min / max", fmt::format("{:.2f} mm / {:.2f} mm", gap_min * 1e3, gap_max * 1e3));
+  row("composite roughness σ", fmt::format("{:.4g} um", sigma * 1e6));
+  row("c/σ", sigma > 0 ? fmt::format("{:.4g}", c.bore.clearance / sigma) : "∞ (smooth surfaces)");
+  row("variance ratio V_r1 − V_r2",
+      fmt::format("{:.4f}", tribology::variance_ratio_difference(c.surfaces.piston_roughness,
+                                                                 c.surfaces.bore_roughness)));
+  if (!c.surfaces.contact_modulus_given)
+    row("composite modulus E'", fmt::format("{:.4g} GPa", e_prime * 1e-9));
+  row("contact modulus K·E'", fmt::format("{:.4g} MPa{}", c.surfaces.contact_modulus * 1e-6,
+                                          c.surfaces.contact_modulus_given ? " (given)" : ""));
+  row("inertia J_px / J_py",
+      fmt::format("{:.4g} / {:.4g} kg m^2", c.piston.inertia_x, c.piston.inertia_y));
+  row("piston area A_p", fmt::format("{:.4g} mm^2", area * 1e6));
+  row("peak axial velocity ω R_pitch tanγ", fmt::format("{:.4f} m/s", k.peak_axial_velocity()));
+  row("sliding velocity u = ω R_p", fmt::format("{:.4f} m/s", k.sliding_velocity()));
+  row("peak chamber force p_max A_p", fmt::format("{:.1f} N", p_max * area));
+  row("swash side load p_max A_p tanγ", fmt::format("{:.1f} N", p_max * area * k.tan_tilt()));
+
+  if (!options.resolved_out.empty()) {
+    const std::string text =
+        io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
+                                   fmt::format("from {}", options.case_path)});
+    const std::string tmp = options.resolved_out + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::binary);
+      out << text;
+      if (!out) throw InputError(fmt::format("cannot write \"{}\"", options.resolved_out));
+    }
+    std::rename(tmp.c_str(), options.resolved_out.c_str());
+    fmt::print("\nResolved case written to {}\n", options.resolved_out);
+  }
+  return kExitOk;
+}
+
+int run_case_reference() {
+  fmt::print("{}", io::case_reference_markdown());
+  return kExitOk;
+}
+
+}  // namespace pg::app

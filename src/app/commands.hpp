@@ -1,0 +1,28 @@
+// The pistongap subcommands. Each returns a process exit code (core/error.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/loader.hpp"
+
+namespace pg::app {
+
+/// Loads a case file with --set overrides and checks its geometry over a revolution
+/// (io::load_case + pump::validate_geometry). Throws pg::InputError.
+io::LoadedCase load_checked_case(const std::string& path,
+                                 const std::vector<std::string>& overrides);
+
+struct CheckOptions {
+  std::string case_path;
+  std::vector<std::string> overrides;
+  std::string resolved_out;  // write the resolved case here ("" = no file)
+};
+
+/// `pistongap check`: validate a case, print the resolved values and derived quantities.
+int run_check(const CheckOptions& options);
+
+/// `pistongap case-reference`: print docs/case-reference.md.
+int run_case_reference();
+
+}  // namespace pg::app

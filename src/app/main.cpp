@@ -1,0 +1,49 @@
+// pistongap command line.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "pistongap/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pistongap: the lubricated piston/bore gap of swash-plate axial piston pumps"};
+  app.set_version_flag("--version", fmt::format("pistongap {} ({})", pg::kVersion, pg::kGitCommit));
+  app.require_subcommand(1);
+
+  pg::app::CheckOptions check;
+  auto* check_cmd =
+      app.add_subcommand("check", "Validate a case; print resolved values and derived quantities");
+  check_cmd->add_option("case", check.case_path, "Case file (TOML)")->required();
+  check_cmd->add_option(
+      "--set", check.overrides,
+      "Override a case key: --set KEY=VALUE (repeatable), e.g. --set pump.tilt=\"14 deg\"");
+  check_cmd->add_option("--resolved", check.resolved_out,
+                        "Also write the resolved case (TOML) to this file");
+
+  app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? pg::kExitOk : pg::kExitUsage;
+  }
+
+  try {
+    if (check_cmd->parsed()) return pg::app::run_check(check);
+    if (app.got_subcommand("case-reference")) return pg::app::run_case_reference();
+  } catch (const pg::InputError& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "error: {}\n", e.what());
+    return pg::kExitInvalidInput;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "error: {}\n", e.what());
+    return pg::kExitFailure;
+  }
+  return pg::kExitUsage;
+}

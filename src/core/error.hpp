@@ -1,0 +1,30 @@
+// Error types shared by every layer. Messages are complete sentences meant for users.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace pg {
+
+/// Invalid user input: a case file, a command-line override, a table, a pose.
+/// The message names the offending key (dotted path) and the reason.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A computation that cannot proceed (singular system, integrator failure, ...).
+class SolverError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Process exit codes of the pistongap CLI (documented in docs/user-guide.md).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailure = 1,       // a computation failed midway (partial results are kept)
+  kExitUsage = 2,         // wrong command-line usage
+  kExitInvalidInput = 3,  // the case or another input file is invalid
+};
+
+}  // namespace pg

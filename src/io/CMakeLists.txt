@@ -1,0 +1,9 @@
+# io: the case-file schema, loading and validation, resolved-case output.
+add_library(pg_io STATIC
+  schema.cpp
+  loader.cpp
+  pressure_table.cpp
+  resolved.cpp
+)
+target_link_libraries(pg_io PUBLIC pg_core pg_tribology PRIVATE tomlplusplus::tomlplusplus)
+pg_target_defaults(pg_io)

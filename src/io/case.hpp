@@ -1,0 +1,131 @@
+// The immutable description of a run (MODEL.md §10 lists what the paper's case holds).
+// Every value is SI. Built only by io::load_case(); never modified afterwards.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tribology/contact.hpp"
+
+namespace pg::io {
+
+enum class MeshMethod { kSnapped, kMapped };
+enum class Cavitation { kNone, kClip, kReynolds };
+enum class DynamicsModel { kDynamic, kQuasistatic };
+enum class ChamberModel { kProfile, kTable };
+enum class ContactFriction { kVector, kComponentwise };
+
+struct PistonSpec {
+  double radius = 0;       // R_p [m]
+  double length = 0;       // L_p [m]
+  double head_to_com = 0;  // l_hc [m], head (ball centre) to centre of mass
+  double mass = 0;         // m_p [kg]
+  double inertia_x = 0;    // J_px about the COM [kg m^2]
+  double inertia_y = 0;    // J_py about the COM [kg m^2]
+  bool inertia_x_given = false;
+  bool inertia_y_given = false;
+};
+
+struct BoreSpec {
+  double clearance = 0;        // c = R_c − R_p [m]
+  double cylinder_length = 0;  // L_cyl, guiding length of the bushing [m]
+  // Block position: exactly one of the two is given (MODEL.md §2.1, §10).
+  std::optional<double> min_overlap;     // L_min at ODC at the case's tilt [m]
+  std::optional<double> block_position;  // z_case, case-side bushing edge [m]
+};
+
+struct PumpSpec {
+  double pitch_radius = 0;   // R_pitch [m]
+  double tilt = 0;           // swash-plate tilt γ [rad]
+  double shaft_speed = 0;    // ω [rad/s]
+  double block_inertia = 0;  // J_cz [kg m^2]
+};
+
+struct FluidSpec {
+  double viscosity = 0;  // μ [Pa s]
+};
+
+struct SurfaceSpec {
+  double piston_roughness = 0;  // σ_1 [m]
+  double bore_roughness = 0;    // σ_2 [m]
+  double peklenik = 1;          // γ_s
+  double piston_youngs_modulus = 0;
+  double piston_poisson = 0;
+  double bore_youngs_modulus = 0;
+  double bore_poisson = 0;
+  double asperity_coefficient = 0;  // K of Greenwood–Tripp (dimensionless)
+  double contact_modulus = 0;       // K·E' in use [Pa] (from materials unless given)
+  bool contact_modulus_given = false;
+  double friction_coefficient = 0;  // μ_f
+  tribology::F52Form f52 = tribology::F52Form::kFit;
+  ContactFriction contact_friction = ContactFriction::kVector;
+};
+
+/// A periodic chamber-pressure table (shaft angle [rad], gauge pressure [Pa]).
+struct PressureTable {
+  std::vector<double> shaft_angle;
+  std::vector<double> pressure;
+};
+
+struct ChamberSpec {
+  ChamberModel model = ChamberModel::kProfile;
+  double low_pressure = 0;   // p_low [Pa]
+  double high_pressure = 0;  // p_high [Pa]
+  double rise_start = 0;     // [rad]
+  double rise_end = 0;
+  double fall_start = 0;
+  double fall_end = 0;
+  std::string table_path;  // as written in the case (relative to the case file)
+  std::string table_resolved_path;
+  PressureTable table;
+};
+
+struct FilmSpec {
+  MeshMethod mesh = MeshMethod::kSnapped;
+  int elements_circumferential = 0;
+  int elements_axial = 0;
+  Cavitation cavitation = Cavitation::kReynolds;
+  double cavitation_pressure = 0;  // [Pa], gauge
+  double thickness_floor = 0;      // h_floor / c
+};
+
+struct DynamicsSpec {
+  DynamicsModel model = DynamicsModel::kDynamic;
+  double baumgarte_chi = 0;    // χ [1/s]
+  double baumgarte_kappa = 0;  // κ [1/s]
+  double relative_tolerance = 0;
+  double absolute_tolerance = 0;  // relative to the clearance scale, see docs
+  double min_step = 0;            // [s]
+  int max_order = 0;
+  std::array<double, 3> gravity{};  // [m/s^2] in the world frame
+};
+
+struct PeriodicSpec {
+  double tolerance = 0;  // ε
+  int max_revolutions = 0;
+};
+
+struct OutputSpec {
+  double sample_interval = 0;           // [rad] of shaft angle
+  std::vector<double> snapshot_angles;  // [rad]
+};
+
+struct Case {
+  std::string name;
+  std::string description;
+  std::string source_path;  // the case file it was read from
+  PistonSpec piston;
+  BoreSpec bore;
+  PumpSpec pump;
+  FluidSpec fluid;
+  SurfaceSpec surfaces;
+  ChamberSpec chamber;
+  FilmSpec film;
+  DynamicsSpec dynamics;
+  PeriodicSpec periodic;
+  OutputSpec output;
+};
+
+}  // namespace pg::io

@@ -1,0 +1,506 @@
+#include "io/loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+#include "io/schema.hpp"
+#include "tribology/flow_factors.hpp"
+
+namespace pg::io {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kMaxClearanceRatio = 0.05;  // c/R_p: the gap model is first order in e/R
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "an unknown type";
+  }
+}
+
+// Collects problems; thrown together at the end so users see all of them at once.
+struct Problems {
+  std::vector<std::string> lines;
+  void add(std::string where, std::string_view key, std::string reason) {
+    lines.push_back(where.empty() ? fmt::format("{}: {}", key, reason)
+                                  : fmt::format("{}: {}: {}", where, key, reason));
+  }
+  void add_line(std::string line) { lines.push_back(std::move(line)); }
+  void throw_if_any(std::string_view source) const {
+    if (lines.empty()) return;
+    std::string msg = fmt::format("invalid case {} ({} problem{}):", source, lines.size(),
+                                  lines.size() == 1 ? "" : "s");
+    for (const auto& l : lines) msg += "\n  " + l;
+    throw InputError(msg);
+  }
+};
+
+// A value node and where it came from.
+struct Located {
+  const toml::node* node = nullptr;
+  std::string where;  // "file.toml:12" or "--set"
+  Origin origin = Origin::kFile;
+};
+
+// "a length", "an angle".
+std::string a(const std::string& noun) {
+  const bool vowel = !noun.empty() && std::string_view("aeiou").find(noun[0]) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + noun;
+}
+
+std::string display_number(const Field& f, double si) {
+  if (f.kind == Kind::kNumber || f.kind == Kind::kInteger || f.unit.empty()) {
+    return fmt::format("{:.6g}", si);
+  }
+  return units::format(si, f.unit, f.dimension);
+}
+
+std::string unit_example(const Field& f, double number) {
+  return fmt::format("\"{:g} {}\"", number, f.unit);
+}
+
+// One quantity element (a string with a unit) → SI value.
+std::optional<double> read_quantity(const Field& f, const toml::node& n, const std::string& where,
+                                    std::string_view key, Problems& problems) {
+  if (n.is_integer() || n.is_floating_point()) {
+    const double v =
+        n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+    problems.add(where, key,
+                 fmt::format("{:g} has no unit; {} needs one, e.g. {}", v,
+                             a(units::describe(f.dimension)), unit_example(f, v)));
+    return std::nullopt;
+  }
+  if (!n.is_string()) {
+    problems.add(where, key,
+                 fmt::format("expected {} as a string with a unit (e.g. {}), got {}",
+                             a(units::describe(f.dimension)), f.example, type_name(n)));
+    return std::nullopt;
+  }
+  const std::string text = n.as_string()->get();
+  units::Quantity q;
+  try {
+    q = units::parse_quantity(text);
+  } catch (const std::invalid_argument& e) {
+    problems.add(where, key, fmt::format("cannot read \"{}\": {}", text, e.what()));
+    return std::nullopt;
+  }
+  if (!q.has_unit && !(f.dimension == units::kDimensionless)) {
+    problems.add(where, key,
+                 fmt::format("\"{}\" has no unit; {} needs one, e.g. {}", text,
+                             a(units::describe(f.dimension)), unit_example(f, q.value_si)));
+    return std::nullopt;
+  }
+  if (!(q.dimension == f.dimension)) {
+    problems.add(
+        where, key,
+        fmt::format("\"{}\" is {}, but {} is {} (e.g. {})", text, a(units::describe(q.dimension)),
+                    key, a(units::describe(f.dimension)), f.example));
+    return std::nullopt;
+  }
+  return q.value_si;
+}
+
+bool check_range(const Field& f, double si, const std::string& where, std::string_view key,
+                 Problems& problems) {
+  if (!std::isfinite(si)) {
+    problems.add(where, key, "must be a finite number");
+    return false;
+  }
+  if (f.range.contains(si)) return true;
+  problems.add(
+      where, key,
+      fmt::format("{} is out of range: it must be {}", display_number(f, si), describe_range(f)));
+  return false;
+}
+
+std::optional<Value> read_value(const Field& f, const Located& at, Problems& problems) {
+  const toml::node& n = *at.node;
+  const std::string& key = f.key;
+  Value v;
+  switch (f.kind) {
+    case Kind::kQuantity: {
+      auto q = read_quantity(f, n, at.where, key, problems);
+      if (!q || !check_range(f, *q, at.where, key, problems)) return std::nullopt;
+      v.number = *q;
+      return v;
+    }
+    case Kind::kNumber: {
+      if (n.is_integer()) {
+        v.number = static_cast<double>(n.as_integer()->get());
+      } else if (n.is_floating_point()) {
+        v.number = n.as_floating_point()->get();
+      } else {
+        std::string hint;
+        if (n.is_string()) {
+          try {
+            auto q = units::parse_quantity(n.as_string()->get());
+            hint =
+                q.has_unit ? " (it is dimensionless: give no unit)" : " (write it without quotes)";
+          } catch (const std::invalid_argument&) {
+          }
+        }
+        problems.add(at.where, key,
+                     fmt::format("expected a plain number (e.g. {}), got {}{}", f.example,
+                                 type_name(n), hint));
+        return std::nullopt;
+      }
+      if (!check_range(f, v.number, at.where, key, problems)) return std::nullopt;
+      return v;
+    }
+    case Kind::kInteger: {
+      if (!n.is_integer()) {
+        problems.add(at.where, key,
+                     fmt::format("expected an integer (e.g. {}), got {}", f.example, type_name(n)));
+        return std::nullopt;
+      }
+      v.integer = n.as_integer()->get();
+      if (!check_range(f, static_cast<double>(v.integer), at.where, key, problems))
+        return std::nullopt;
+      return v;
+    }
+    case Kind::kChoice: {
+      if (!n.is_string()) {
+        problems.add(at.where, key,
+                     fmt::format("expected a string, one of {}, got {}", fmt::join(f.choices, ", "),
+                                 type_name(n)));
+        return std::nullopt;
+      }
+      v.text = n.as_string()->get();
+      if (std::find(f.choices.begin(), f.choices.end(), v.text) == f.choices.end()) {
+        problems.add(at.where, key,
+                     fmt::format("\"{}\" is not one of: {}", v.text, fmt::join(f.choices, ", ")));
+        return std::nullopt;
+      }
+      return v;
+    }
+    case Kind::kString:
+    case Kind::kPath: {
+      if (!n.is_string()) {
+        problems.add(at.where, key, fmt::format("expected a string, got {}", type_name(n)));
+        return std::nullopt;
+      }
+      v.text = n.as_string()->get();
+      if (f.kind == Kind::kPath && v.text.empty()) {
+        problems.add(at.where, key, "the file path is empty");
+        return std::nullopt;
+      }
+      return v;
+    }
+    case Kind::kQuantityList:
+    case Kind::kVector3: {
+      if (!n.is_array()) {
+        problems.add(at.where, key,
+                     fmt::format("expected an array of {} strings with units (e.g. {}), got {}",
+                                 units::describe(f.dimension), f.example, type_name(n)));
+        return std::nullopt;
+      }
+      const toml::array& arr = *n.as_array();
+      if (f.kind == Kind::kVector3 && arr.size() != 3) {
+        problems.add(at.where, key,
+                     fmt::format("expected 3 components (x, y, z), got {}", arr.size()));
+        return std::nullopt;
+      }
+      bool ok = true;
+      for (std::size_t i = 0; i < arr.size(); ++i) {
+        const std::string element_key = fmt::format("{}[{}]", key, i);
+        auto q = read_quantity(f, arr[i], at.where, element_key, problems);
+        if (!q || !check_range(f, *q, at.where, element_key, problems)) {
+          ok = false;
+          continue;
+        }
+        v.list.push_back(*q);
+      }
+      if (!ok) return std::nullopt;
+      return v;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string line_of(std::string_view source, const toml::node& n) {
+  const auto& region = n.source();
+  if (region.begin.line == 0) return std::string(source);
+  return fmt::format("{}:{}", source, region.begin.line);
+}
+
+std::string unknown_key_reason(const std::string& key) {
+  const std::string near = nearest_key(key);
+  if (near.empty()) return "unknown key (see docs/case-reference.md for the valid keys)";
+  return fmt::format("unknown key; did you mean \"{}\"?", near);
+}
+
+// Walks the file's tables and reports every key the schema does not know.
+void check_unknown_keys(const toml::table& root, std::string_view source, Problems& problems) {
+  for (auto&& [k, node] : root) {
+    const std::string section(k.str());
+    const bool known_section = std::any_of(case_sections().begin(), case_sections().end(),
+                                           [&](const Section& s) { return s.name == section; });
+    if (!known_section) {
+      const std::string reason = node.is_table() ? "unknown table" : "unknown key";
+      const std::string near = nearest_key(section);
+      problems.add(line_of(source, node), section,
+                   near.empty() ? reason : fmt::format("{}; did you mean \"{}\"?", reason, near));
+      continue;
+    }
+    if (!node.is_table()) {
+      problems.add(line_of(source, node), section,
+                   fmt::format("expected a table [{}], got {}", section, type_name(node)));
+      continue;
+    }
+    for (auto&& [name, value] : *node.as_table()) {
+      const std::string key = section + "." + std::string(name.str());
+      if (find_field(key) == nullptr) {
+        problems.add(line_of(source, value), key, unknown_key_reason(key));
+      }
+    }
+  }
+}
+
+struct OverrideValue {
+  std::string key;
+  std::optional<toml::table> holder;  // holds the parsed value under "v"; empty: remove
+};
+
+// "KEY=VALUE" → key and parsed TOML value (VALUE is read as TOML, else taken as a string).
+std::optional<OverrideValue> parse_override(const std::string& text, Problems& problems) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    problems.add("--set", text, "expected KEY=VALUE, e.g. --set pump.tilt=\"14 deg\"");
+    return std::nullopt;
+  }
+  OverrideValue ov;
+  ov.key = text.substr(0, eq);
+  const std::string raw = text.substr(eq + 1);
+  if (find_field(ov.key) == nullptr) {
+    problems.add("--set", ov.key, unknown_key_reason(ov.key));
+    return std::nullopt;
+  }
+  if (raw.find_first_not_of(" \t") == std::string::npos) return ov;  // empty: remove the key
+  toml::table holder;
+  try {
+    holder = toml::parse("v = " + raw);
+  } catch (const toml::parse_error&) {
+    holder = toml::table{};
+    holder.insert("v", raw);
+  }
+  ov.holder = std::move(holder);
+  return ov;
+}
+
+}  // namespace
+
+LoadedCase load_case_text(std::string_view toml_text, std::string_view source_name,
+                          const std::filesystem::path& base_dir,
+                          const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("invalid case {}: {}:{}:{}: TOML syntax error: {}", source_name,
+                                 source_name, e.source().begin.line, e.source().begin.column,
+                                 e.description()));
+  }
+
+  Problems problems;
+  check_unknown_keys(root, source_name, problems);
+
+  std::vector<OverrideValue> parsed_overrides;
+  for (const auto& o : overrides) {
+    if (auto ov = parse_override(o, problems)) parsed_overrides.push_back(std::move(*ov));
+  }
+
+  LoadedCase out;
+  Case& c = out.value;
+  c.source_path = std::string(source_name);
+  std::set<std::string> given;  // keys with a value from the file or an override
+
+  for (const Field& f : case_schema()) {
+    Located at;
+    const toml::node* file_node = root.at_path(f.key).node();
+    if (file_node != nullptr) at = {file_node, line_of(source_name, *file_node), Origin::kFile};
+    // The last override of a key wins; an empty one removes the key.
+    for (const auto& ov : parsed_overrides) {
+      if (ov.key != f.key) continue;
+      if (ov.holder) {
+        at = {ov.holder->get("v"), "--set", Origin::kOverride};
+      } else {
+        at = {};
+      }
+    }
+    if (at.node == nullptr) {
+      if (f.presence == Presence::kRequired) {
+        problems.add(std::string(source_name), f.key,
+                     fmt::format("missing required key ({}, e.g. {} = {})",
+                                 f.kind == Kind::kQuantity ? units::describe(f.dimension) : "value",
+                                 f.key.substr(f.key.find('.') + 1), f.example));
+        continue;
+      }
+      if (f.presence == Presence::kOptional) continue;
+      toml::table holder = toml::parse("v = " + f.default_toml);
+      Located def{holder.get("v"), "default", Origin::kDefault};
+      auto v = read_value(f, def, problems);
+      if (v) {
+        f.bind(c, *v);
+        out.origin[f.key] = Origin::kDefault;
+      }
+      continue;
+    }
+    auto v = read_value(f, at, problems);
+    if (v) {
+      f.bind(c, *v);
+      out.origin[f.key] = at.origin;
+      given.insert(f.key);
+    }
+  }
+  problems.throw_if_any(source_name);
+
+  // Rules between keys.
+  const std::string src(source_name);
+  auto is_given = [&](const char* key) { return given.count(key) > 0; };
+
+  if (c.piston.head_to_com >= c.piston.length) {
+    problems.add(src, "piston.head_to_com",
+                 fmt::format("{} must be less than piston.length ({}): the head-to-COM distance "
+                             "lies inside the piston",
+                             units::format(c.piston.head_to_com, "mm", units::kLength),
+                             units::format(c.piston.length, "mm", units::kLength)));
+  }
+  if (c.bore.clearance >= kMaxClearanceRatio * c.piston.radius) {
+    problems.add(
+        src, "bore.clearance",
+        fmt::format("{} is not small against piston.radius ({}): the gap model needs "
+                    "c < {} R_p",
+                    units::format(c.bore.clearance, "um", units::kLength),
+                    units::format(c.piston.radius, "mm", units::kLength), kMaxClearanceRatio));
+  }
+  if (c.bore.min_overlap.has_value() == c.bore.block_position.has_value()) {
+    problems.add(src, "bore.min_overlap / bore.block_position",
+                 c.bore.min_overlap ? "both are given; give exactly one of them"
+                                    : "neither is given; give exactly one (the block position, "
+                                      "e.g. min_overlap = \"30 mm\")");
+  }
+  if (c.surfaces.contact_modulus_given) {
+    for (const char* k : {"surfaces.piston_youngs_modulus", "surfaces.piston_poisson",
+                          "surfaces.bore_youngs_modulus", "surfaces.bore_poisson",
+                          "surfaces.asperity_coefficient"}) {
+      if (is_given(k)) {
+        problems.add(src, k,
+                     "cannot be combined with surfaces.contact_modulus (K·E' given directly)");
+      }
+    }
+  } else {
+    const double e_prime =
+        tribology::composite_modulus(c.surfaces.piston_youngs_modulus, c.surfaces.piston_poisson,
+                                     c.surfaces.bore_youngs_modulus, c.surfaces.bore_poisson);
+    c.surfaces.contact_modulus = c.surfaces.asperity_coefficient * e_prime;
+    out.origin["surfaces.contact_modulus"] = Origin::kDerived;
+  }
+  if (tribology::peklenik_index(c.surfaces.peklenik) < 0) {
+    problems.add(src, "surfaces.peklenik",
+                 fmt::format("{:g} is not a tabulated Peklenik number; use one of 1/9, 1/6, 1/3, "
+                             "1, 3, 6, 9",
+                             c.surfaces.peklenik));
+  }
+  if (!c.piston.inertia_x_given || !c.piston.inertia_y_given) {
+    const double R = c.piston.radius;
+    const double L = c.piston.length;
+    const double solid = c.piston.mass * (3.0 * R * R + L * L) / 12.0;  // MODEL.md §8
+    if (!c.piston.inertia_x_given) {
+      c.piston.inertia_x = solid;
+      out.origin["piston.inertia_x"] = Origin::kDerived;
+    }
+    if (!c.piston.inertia_y_given) {
+      c.piston.inertia_y = solid;
+      out.origin["piston.inertia_y"] = Origin::kDerived;
+    }
+  }
+
+  // Chamber pressure.
+  const auto& ch = c.chamber;
+  if (ch.model == ChamberModel::kProfile) {
+    if (is_given("chamber.table")) {
+      problems.add(src, "chamber.table",
+                   "is given but chamber.model is \"profile\"; set chamber.model = \"table\" to "
+                   "use the table");
+    }
+    if (!(ch.rise_start < ch.rise_end && ch.rise_end <= ch.fall_start &&
+          ch.fall_start < ch.fall_end)) {
+      problems.add(src, "chamber.rise_start/rise_end/fall_start/fall_end",
+                   "the ramp angles must satisfy rise_start < rise_end ≤ fall_start < fall_end");
+    } else if (ch.fall_end - ch.rise_start > kTwoPi) {
+      problems.add(src, "chamber.fall_end",
+                   "the profile from rise_start to fall_end spans more than one revolution");
+    }
+  } else {
+    if (ch.table_path.empty()) {
+      problems.add(src, "chamber.table", "chamber.model is \"table\" but no table file is given");
+    } else {
+      std::filesystem::path p(ch.table_path);
+      if (p.is_relative()) p = base_dir / p;
+      c.chamber.table_resolved_path = std::filesystem::absolute(p).lexically_normal().string();
+      try {
+        c.chamber.table = read_pressure_table(p, "chamber.table");
+      } catch (const InputError& e) {
+        problems.add_line(e.what());
+      }
+    }
+  }
+
+  // Output sampling divides the revolution into whole samples.
+  const double samples = kTwoPi / c.output.sample_interval;
+  if (std::abs(samples - std::round(samples)) > 1e-6 * samples) {
+    problems.add(src, "output.sample_interval",
+                 fmt::format("{} does not divide 360 deg into a whole number of samples",
+                             units::format(c.output.sample_interval, "deg", units::kAngle)));
+  }
+  {
+    auto angles = c.output.snapshot_angles;
+    std::sort(angles.begin(), angles.end());
+    if (std::adjacent_find(angles.begin(), angles.end()) != angles.end()) {
+      problems.add(src, "output.snapshot_angles", "lists the same angle twice");
+    }
+  }
+  problems.throw_if_any(source_name);
+  return out;
+}
+
+LoadedCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!std::filesystem::is_regular_file(file) || !in) {
+    throw InputError(fmt::format("cannot open case file \"{}\"", file.string()));
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const auto base = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+  return load_case_text(buffer.str(), file.string(), base, overrides);
+}
+
+}  // namespace pg::io

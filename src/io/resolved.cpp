@@ -1,0 +1,24 @@
+#include <fmt/format.h>
+
+#include "io/loader.hpp"
+#include "io/schema.hpp"
+
+namespace pg::io {
+
+std::string resolved_case_toml(const Case& c, const std::vector<std::string>& provenance) {
+  std::string out = "# Resolved pistongap case: every key with the value used, in display units.\n";
+  for (const auto& line : provenance) out += "# " + line + "\n";
+  for (const auto& section : case_sections()) {
+    std::string body;
+    for (const auto& f : case_schema()) {
+      if (f.key.substr(0, f.key.find('.')) != section.name) continue;
+      const auto v = f.get(c);
+      if (!v) continue;
+      body += fmt::format("{} = {}\n", f.key.substr(f.key.find('.') + 1), to_toml_literal(f, *v));
+    }
+    if (!body.empty()) out += fmt::format("\n[{}]\n{}", section.name, body);
+  }
+  return out;
+}
+
+}  // namespace pg::io

@@ -1,0 +1,694 @@
+#include "io/schema.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace pg::io {
+
+namespace u = units;
+
+bool Range::contains(double v) const {
+  if (lo && (lo_open ? !(v > *lo) : !(v >= *lo))) return false;
+  if (hi && (hi_open ? !(v < *hi) : !(v <= *hi))) return false;
+  return true;
+}
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Range positive() { return {0.0, std::nullopt, true, false}; }
+Range non_negative() { return {0.0, std::nullopt, false, false}; }
+Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range open(double lo, double hi) { return {lo, hi, true, true}; }
+Range left_open(double lo, double hi) { return {lo, hi, true, false}; }
+Range right_open(double lo, double hi) { return {lo, hi, false, true}; }
+Range any() { return {}; }
+
+struct Spec {
+  std::string key;
+  Presence presence;
+  std::string default_or_example;
+  std::string doc;
+};
+
+Field base(Spec s, Kind kind) {
+  Field f;
+  f.key = std::move(s.key);
+  f.kind = kind;
+  f.presence = s.presence;
+  if (s.presence == Presence::kDefaulted) f.default_toml = s.default_or_example;
+  f.example = std::move(s.default_or_example);
+  f.doc = std::move(s.doc);
+  return f;
+}
+
+// Quantity stored in a double member.
+template <typename Ref>
+Field quantity(Spec s, u::Dimension d, std::string unit, Range range, Ref ref) {
+  Field f = base(std::move(s), Kind::kQuantity);
+  f.dimension = d;
+  f.unit = std::move(unit);
+  f.range = range;
+  f.bind = [ref](Case& c, const Value& v) { ref(c) = v.number; };
+  f.get = [ref](const Case& c) -> std::optional<Value> { return Value{.number = ref(c)}; };
+  return f;
+}
+
+// Quantity stored in a std::optional<double> member (may be absent; then not written).
+template <typename Ref>
+Field optional_quantity(Spec s, u::Dimension d, std::string unit, Range range, Ref ref) {
+  Field f = base(std::move(s), Kind::kQuantity);
+  f.presence = Presence::kOptional;
+  f.dimension = d;
+  f.unit = std::move(unit);
+  f.range = range;
+  f.bind = [ref](Case& c, const Value& v) { ref(c) = v.number; };
+  f.get = [ref](const Case& c) -> std::optional<Value> {
+    if (!ref(c)) return std::nullopt;
+    return Value{.number = *ref(c)};
+  };
+  return f;
+}
+
+// Dimensionless number stored in a double member.
+template <typename Ref>
+Field number(Spec s, Range range, Ref ref) {
+  Field f = quantity(std::move(s), u::kDimensionless, "", range, ref);
+  f.kind = Kind::kNumber;
+  return f;
+}
+
+template <typename Ref>
+Field integer(Spec s, Range range, Ref ref) {
+  Field f = base(std::move(s), Kind::kInteger);
+  f.range = range;
+  f.bind = [ref](Case& c, const Value& v) { ref(c) = static_cast<int>(v.integer); };
+  f.get = [ref](const Case& c) -> std::optional<Value> { return Value{.integer = ref(c)}; };
+  return f;
+}
+
+// Enumerated choice; `choices` are in the order of the enum's values.
+template <typename Ref>
+Field choice(Spec s, std::vector<std::string> choices, Ref ref) {
+  Field f = base(std::move(s), Kind::kChoice);
+  f.choices = choices;
+  f.bind = [ref, choices](Case& c, const Value& v) {
+    const auto it = std::find(choices.begin(), choices.end(), v.text);
+    using E = std::remove_reference_t<decltype(ref(c))>;
+    ref(c) = static_cast<E>(it - choices.begin());
+  };
+  f.get = [ref, choices](const Case& c) -> std::optional<Value> {
+    return Value{.text = choices[static_cast<std::size_t>(ref(c))]};
+  };
+  return f;
+}
+
+template <typename Ref>
+Field text(Spec s, Kind kind, Ref ref) {
+  Field f = base(std::move(s), kind);
+  f.bind = [ref](Case& c, const Value& v) { ref(c) = v.text; };
+  f.get = [ref](const Case& c) -> std::optional<Value> { return Value{.text = ref(c)}; };
+  return f;
+}
+
+// Material fields are not written to the resolved case when K·E' was given directly, since
+// the loader rejects the two together.
+template <typename Ref>
+Field material(Spec s, u::Dimension d, std::string unit, Range range, Ref ref) {
+  Field f = quantity(std::move(s), d, std::move(unit), range, ref);
+  f.get = [ref](const Case& c) -> std::optional<Value> {
+    if (c.surfaces.contact_modulus_given) return std::nullopt;
+    return Value{.number = ref(c)};
+  };
+  return f;
+}
+
+std::vector<Field> build_schema() {
+  using P = Presence;
+  std::vector<Field> f;
+
+  // [case]
+  f.push_back(text(
+      Spec{"case.name", P::kDefaulted, "\"\"", "Short name of the case."}, Kind::kString,
+      [](auto& c) -> auto& { return c.name; }));
+  f.push_back(text(
+      Spec{"case.description", P::kDefaulted, "\"\"", "Free text describing the case."},
+      Kind::kString, [](auto& c) -> auto& { return c.description; }));
+
+  // [piston]
+  f.push_back(quantity(
+      Spec{"piston.radius", P::kRequired, "\"8 mm\"", "Piston radius R_p (MODEL.md §1)."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.piston.radius; }));
+  f.push_back(quantity(
+      Spec{"piston.length", P::kRequired, "\"66 mm\"", "Piston length L_p (MODEL.md §1)."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.piston.length; }));
+  f.push_back(quantity(
+      Spec{"piston.head_to_com", P::kRequired, "\"33 mm\"",
+           "Distance l_hc from the head (ball centre, swash-plate end) to the centre of mass; "
+           "must lie inside the piston length (MODEL.md §1)."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.piston.head_to_com; }));
+  f.push_back(quantity(
+      Spec{"piston.mass", P::kRequired, "\"7.05e-2 kg\"", "Piston mass m_p (MODEL.md §8)."},
+      u::kMass, "kg", positive(), [](auto& c) -> auto& { return c.piston.mass; }));
+  {
+    Field jx = quantity(
+        Spec{"piston.inertia_x", P::kOptional, "\"2.67e-5 kg m^2\"",
+             "Moment of inertia J_px about the COM, about x. Default: solid cylinder "
+             "m (3 R_p² + L_p²)/12 (MODEL.md §8)."},
+        u::kMomentOfInertia, "kg m^2", positive(),
+        [](auto& c) -> auto& { return c.piston.inertia_x; });
+    jx.presence = P::kOptional;
+    jx.bind = [](Case& c, const Value& v) {
+      c.piston.inertia_x = v.number;
+      c.piston.inertia_x_given = true;
+    };
+    f.push_back(jx);
+    Field jy = jx;
+    jy.key = "piston.inertia_y";
+    jy.doc =
+        "Moment of inertia J_py about the COM, about y. Default: solid cylinder (MODEL.md §8).";
+    jy.bind = [](Case& c, const Value& v) {
+      c.piston.inertia_y = v.number;
+      c.piston.inertia_y_given = true;
+    };
+    jy.get = [](const Case& c) -> std::optional<Value> {
+      return Value{.number = c.piston.inertia_y};
+    };
+    f.push_back(jy);
+  }
+
+  // [bore]
+  f.push_back(quantity(
+      Spec{"bore.clearance", P::kRequired, "\"0.015 mm\"",
+           "Radial clearance c = R_c − R_p (MODEL.md §2.2); must be below 5 % of the piston "
+           "radius (the gap model is first order in c/R_p)."},
+      u::kLength, "um", left_open(0.0, 1e-3), [](auto& c) -> auto& { return c.bore.clearance; }));
+  f.push_back(quantity(
+      Spec{"bore.cylinder_length", P::kRequired, "\"66 mm\"",
+           "Guiding length L_cyl of the bore (the paper's cylinder, MODEL.md §2.1)."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.bore.cylinder_length; }));
+  f.push_back(optional_quantity(
+      Spec{"bore.min_overlap", P::kOptional, "\"30 mm\"",
+           "Block position given as L_min, the piston/bore overlap at ODC with the piston end "
+           "inside the bore, at this case's tilt (MODEL.md §2.1). Give this or "
+           "bore.block_position, not both."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.bore.min_overlap; }));
+  f.push_back(optional_quantity(
+      Spec{"bore.block_position", P::kOptional, "\"27.498 mm\"",
+           "Block position given as z_case, the axial coordinate of the bore's case-side edge "
+           "in the world frame (MODEL.md §2.1); held fixed when the tilt changes. Give this or "
+           "bore.min_overlap, not both."},
+      u::kLength, "mm", any(), [](auto& c) -> auto& { return c.bore.block_position; }));
+
+  // [pump]
+  f.push_back(quantity(
+      Spec{"pump.pitch_radius", P::kRequired, "\"40 mm\"",
+           "Pitch radius R_pitch of the bores on the cylinder block (MODEL.md §1)."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.pump.pitch_radius; }));
+  f.push_back(quantity(
+      Spec{"pump.tilt", P::kRequired, "\"12 deg\"", "Swash-plate tilt angle γ (MODEL.md §1)."},
+      u::kAngle, "deg", left_open(0.0, 30.0 * kDeg), [](auto& c) -> auto& { return c.pump.tilt; }));
+  f.push_back(quantity(
+      Spec{"pump.shaft_speed", P::kRequired, "\"1500 rpm\"",
+           "Shaft speed ω, constant (MODEL.md §1)."},
+      u::kAngularVelocity, "rpm", left_open(0.0, 2.0 * std::numbers::pi * 1000.0),
+      [](auto& c) -> auto& { return c.pump.shaft_speed; }));
+  f.push_back(quantity(
+      Spec{"pump.block_inertia", P::kDefaulted, "\"0.01 kg m^2\"",
+           "Polar moment of inertia J_cz of the cylinder block in the mass matrix (MODEL.md §8). "
+           "The shaft angle is prescribed, so it only enters the shaft-torque reaction."},
+      u::kMomentOfInertia, "kg m^2", positive(),
+      [](auto& c) -> auto& { return c.pump.block_inertia; }));
+
+  // [fluid]
+  f.push_back(quantity(
+      Spec{"fluid.viscosity", P::kRequired, "\"0.03 Pa s\"",
+           "Dynamic viscosity μ, constant (MODEL.md §3)."},
+      u::kViscosity, "Pa s", left_open(0.0, 100.0),
+      [](auto& c) -> auto& { return c.fluid.viscosity; }));
+
+  // [surfaces]
+  f.push_back(quantity(
+      Spec{"surfaces.piston_roughness", P::kRequired, "\"0.165 um\"",
+           "RMS roughness σ_1 of the piston (MODEL.md §3). 0 on both surfaces: smooth (all "
+           "factors 1, no asperity contact)."},
+      u::kLength, "um", closed(0.0, 1e-4),
+      [](auto& c) -> auto& { return c.surfaces.piston_roughness; }));
+  f.push_back(quantity(
+      Spec{"surfaces.bore_roughness", P::kRequired, "\"0.815 um\"",
+           "RMS roughness σ_2 of the bore (MODEL.md §3)."},
+      u::kLength, "um", closed(0.0, 1e-4),
+      [](auto& c) -> auto& { return c.surfaces.bore_roughness; }));
+  f.push_back(number(
+      Spec{"surfaces.peklenik", P::kDefaulted, "1",
+           "Peklenik number γ_s of the roughness: one of 1/9, 1/6, 1/3, 1, 3, 6, 9 "
+           "(give 0.1111 for 1/9; MODEL.md §4)."},
+      positive(), [](auto& c) -> auto& { return c.surfaces.peklenik; }));
+  f.push_back(material(
+      Spec{"surfaces.piston_youngs_modulus", P::kDefaulted, "\"210 GPa\"",
+           "Young's modulus E_1 of the piston (steel; MODEL.md §5)."},
+      u::kPressure, "GPa", positive(),
+      [](auto& c) -> auto& { return c.surfaces.piston_youngs_modulus; }));
+  f.push_back(material(
+      Spec{"surfaces.piston_poisson", P::kDefaulted, "0.3",
+           "Poisson ratio ν_1 of the piston (MODEL.md §5)."},
+      u::kDimensionless, "", right_open(0.0, 0.5),
+      [](auto& c) -> auto& { return c.surfaces.piston_poisson; }));
+  f.back().kind = Kind::kNumber;
+  f.push_back(material(
+      Spec{"surfaces.bore_youngs_modulus", P::kDefaulted, "\"100 GPa\"",
+           "Young's modulus E_2 of the bore (brass bushing; MODEL.md §5)."},
+      u::kPressure, "GPa", positive(),
+      [](auto& c) -> auto& { return c.surfaces.bore_youngs_modulus; }));
+  f.push_back(material(
+      Spec{"surfaces.bore_poisson", P::kDefaulted, "0.34",
+           "Poisson ratio ν_2 of the bore (MODEL.md §5)."},
+      u::kDimensionless, "", right_open(0.0, 0.5),
+      [](auto& c) -> auto& { return c.surfaces.bore_poisson; }));
+  f.back().kind = Kind::kNumber;
+  f.push_back(material(
+      Spec{"surfaces.asperity_coefficient", P::kDefaulted, "1.198e-4",
+           "Greenwood–Tripp coefficient K, dimensionless (MODEL.md §5)."},
+      u::kDimensionless, "", positive(),
+      [](auto& c) -> auto& { return c.surfaces.asperity_coefficient; }));
+  f.back().kind = Kind::kNumber;
+  {
+    Field ke = quantity(
+        Spec{"surfaces.contact_modulus", P::kOptional, "\"18 MPa\"",
+             "K·E' of the contact law given directly (MODEL.md §5). When given, the materials "
+             "and surfaces.asperity_coefficient must not be."},
+        u::kPressure, "MPa", positive(),
+        [](auto& c) -> auto& { return c.surfaces.contact_modulus; });
+    ke.presence = P::kOptional;
+    ke.bind = [](Case& c, const Value& v) {
+      c.surfaces.contact_modulus = v.number;
+      c.surfaces.contact_modulus_given = true;
+    };
+    ke.get = [](const Case& c) -> std::optional<Value> {
+      if (!c.surfaces.contact_modulus_given) return std::nullopt;
+      return Value{.number = c.surfaces.contact_modulus};
+    };
+    f.push_back(ke);
+  }
+  f.push_back(number(
+      Spec{"surfaces.friction_coefficient", P::kDefaulted, "0.13",
+           "Asperity (Coulomb) friction coefficient μ_f (MODEL.md §5)."},
+      closed(0.0, 2.0), [](auto& c) -> auto& { return c.surfaces.friction_coefficient; }));
+  f.push_back(choice(
+      Spec{"surfaces.f52", P::kDefaulted, "\"fit\"",
+           "F_5/2 of the contact law: the paper's fit, or the exact integral "
+           "(MODEL.md §5)."},
+      {"fit", "exact"}, [](auto& c) -> auto& { return c.surfaces.f52; }));
+  f.push_back(choice(
+      Spec{"surfaces.contact_friction", P::kDefaulted, "\"vector\"",
+           "Direction of asperity friction: opposing the sliding velocity "
+           "(vector), or the paper's per-component form (componentwise; MODEL.md §5)."},
+      {"vector", "componentwise"}, [](auto& c) -> auto& { return c.surfaces.contact_friction; }));
+
+  // [chamber]
+  f.push_back(choice(
+      Spec{"chamber.model", P::kDefaulted, "\"profile\"",
+           "Displacement-chamber pressure p_DC(φ): smooth profile or periodic CSV "
+           "table (MODEL.md §7)."},
+      {"profile", "table"}, [](auto& c) -> auto& { return c.chamber.model; }));
+  f.push_back(quantity(
+      Spec{"chamber.low_pressure", P::kDefaulted, "\"0.1 MPa\"",
+           "Suction pressure p_low of the profile (gauge)."},
+      u::kPressure, "MPa", closed(-1e5, 1e9),
+      [](auto& c) -> auto& { return c.chamber.low_pressure; }));
+  f.push_back(quantity(
+      Spec{"chamber.high_pressure", P::kDefaulted, "\"16 MPa\"",
+           "Delivery pressure p_high of the profile (gauge)."},
+      u::kPressure, "MPa", closed(-1e5, 1e9),
+      [](auto& c) -> auto& { return c.chamber.high_pressure; }));
+  f.push_back(quantity(
+      Spec{"chamber.rise_start", P::kDefaulted, "\"0 deg\"",
+           "Shaft angle where the half-cosine rise from p_low to p_high starts."},
+      u::kAngle, "deg", closed(-180.0 * kDeg, 360.0 * kDeg),
+      [](auto& c) -> auto& { return c.chamber.rise_start; }));
+  f.push_back(quantity(
+      Spec{"chamber.rise_end", P::kDefaulted, "\"10 deg\"",
+           "Shaft angle where the rise ends (p = p_high)."},
+      u::kAngle, "deg", closed(-180.0 * kDeg, 360.0 * kDeg),
+      [](auto& c) -> auto& { return c.chamber.rise_end; }));
+  f.push_back(quantity(
+      Spec{"chamber.fall_start", P::kDefaulted, "\"175 deg\"",
+           "Shaft angle where the half-cosine fall to p_low starts."},
+      u::kAngle, "deg", closed(-180.0 * kDeg, 540.0 * kDeg),
+      [](auto& c) -> auto& { return c.chamber.fall_start; }));
+  f.push_back(quantity(
+      Spec{"chamber.fall_end", P::kDefaulted, "\"185 deg\"",
+           "Shaft angle where the fall ends (p = p_low)."},
+      u::kAngle, "deg", closed(-180.0 * kDeg, 540.0 * kDeg),
+      [](auto& c) -> auto& { return c.chamber.fall_end; }));
+  {
+    Field t = text(
+        Spec{"chamber.table", P::kOptional, "\"pressure.csv\"",
+             "CSV file of (shaft angle, pressure) for chamber.model = \"table\", relative "
+             "to the case file. Header with units in brackets, e.g. "
+             "`shaft_angle [deg], pressure [MPa]`; angles increasing within one "
+             "revolution; interpolated linearly and periodically."},
+        Kind::kPath, [](auto& c) -> auto& { return c.chamber.table_path; });
+    t.get = [](const Case& c) -> std::optional<Value> {
+      if (c.chamber.model != ChamberModel::kTable) return std::nullopt;
+      return Value{.text = c.chamber.table_resolved_path};
+    };
+    f.push_back(t);
+  }
+
+  // [film]
+  f.push_back(choice(
+      Spec{"film.mesh", P::kDefaulted, "\"snapped\"",
+           "Mesh method: the paper's fixed piston mesh with rows snapped to the "
+           "lubrication edges, or a mesh mapped onto the current gap (MODEL.md §9)."},
+      {"snapped", "mapped"}, [](auto& c) -> auto& { return c.film.mesh; }));
+  f.push_back(integer(
+      Spec{"film.elements_circumferential", P::kDefaulted, "40",
+           "Elements around the circumference in the lubricated domain (MODEL.md §9)."},
+      closed(4, 4000), [](auto& c) -> auto& { return c.film.elements_circumferential; }));
+  f.push_back(integer(
+      Spec{"film.elements_axial", P::kDefaulted, "40",
+           "Elements along the lubricated length (MODEL.md §9)."},
+      closed(2, 4000), [](auto& c) -> auto& { return c.film.elements_axial; }));
+  f.push_back(choice(
+      Spec{"film.cavitation", P::kDefaulted, "\"reynolds\"",
+           "Cavitation model: none (linear), clip (half-Sommerfeld), reynolds "
+           "(Swift–Stieber complementarity; MODEL.md §3.2)."},
+      {"none", "clip", "reynolds"}, [](auto& c) -> auto& { return c.film.cavitation; }));
+  f.push_back(quantity(
+      Spec{"film.cavitation_pressure", P::kDefaulted, "\"0 MPa\"",
+           "Cavitation pressure p_cav (gauge; MODEL.md §3.2)."},
+      u::kPressure, "MPa", closed(-101325.0, 1e6),
+      [](auto& c) -> auto& { return c.film.cavitation_pressure; }));
+  f.push_back(number(
+      Spec{"film.thickness_floor", P::kDefaulted, "1e-3",
+           "Floor h_floor/c on the film thickness in the Reynolds coefficients; "
+           "asperity contact uses the true h (MODEL.md §2.2)."},
+      open(0.0, 0.5), [](auto& c) -> auto& { return c.film.thickness_floor; }));
+
+  // [dynamics]
+  f.push_back(choice(
+      Spec{"dynamics.model", P::kDefaulted, "\"dynamic\"",
+           "Micro-motion model: the paper's multibody dynamics, or the quasi-static "
+           "force balance (MODEL.md §8)."},
+      {"dynamic", "quasistatic"}, [](auto& c) -> auto& { return c.dynamics.model; }));
+  f.push_back(quantity(
+      Spec{"dynamics.baumgarte_chi", P::kDefaulted, "\"1500 1/s\"",
+           "Baumgarte damping parameter χ (MODEL.md §8, Table 2)."},
+      u::kFrequency, "1/s", non_negative(),
+      [](auto& c) -> auto& { return c.dynamics.baumgarte_chi; }));
+  f.push_back(quantity(
+      Spec{"dynamics.baumgarte_kappa", P::kDefaulted, "\"1500 1/s\"",
+           "Baumgarte stiffness parameter κ (MODEL.md §8, Table 2)."},
+      u::kFrequency, "1/s", non_negative(),
+      [](auto& c) -> auto& { return c.dynamics.baumgarte_kappa; }));
+  f.push_back(number(
+      Spec{"dynamics.relative_tolerance", P::kDefaulted, "1e-6",
+           "Relative tolerance of the BDF integrator."},
+      open(0.0, 0.1), [](auto& c) -> auto& { return c.dynamics.relative_tolerance; }));
+  f.push_back(number(
+      Spec{"dynamics.absolute_tolerance", P::kDefaulted, "1e-5",
+           "Absolute tolerance of the integrator, as a fraction of each state's scale: "
+           "c for eccentricities, c/L_p for tilts, ω c and ω c/L_p for their rates."},
+      open(0.0, 0.1), [](auto& c) -> auto& { return c.dynamics.absolute_tolerance; }));
+  f.push_back(quantity(
+      Spec{"dynamics.min_step", P::kDefaulted, "\"1e-7 s\"",
+           "Minimum integrator step (the paper's MEBDF value, Table 2)."},
+      u::kTime, "s", closed(0.0, 1e-3), [](auto& c) -> auto& { return c.dynamics.min_step; }));
+  f.push_back(integer(
+      Spec{"dynamics.max_order", P::kDefaulted, "5",
+           "Maximum BDF order. SUNDIALS CVODE's BDF stops at 5; the paper's MEBDF "
+           "went to 6."},
+      closed(1, 5), [](auto& c) -> auto& { return c.dynamics.max_order; }));
+  {
+    Field g;
+    g.key = "dynamics.gravity";
+    g.kind = Kind::kVector3;
+    g.dimension = u::kAcceleration;
+    g.unit = "m/s^2";
+    g.presence = P::kDefaulted;
+    g.default_toml = "[\"0 m/s^2\", \"-9.81 m/s^2\", \"0 m/s^2\"]";
+    g.example = g.default_toml;
+    g.range = closed(-1e4, 1e4);
+    g.doc = "Gravity vector (x, y, z) in the world frame W (MODEL.md §1, §8).";
+    g.bind = [](Case& c, const Value& v) {
+      std::copy(v.list.begin(), v.list.end(), c.dynamics.gravity.begin());
+    };
+    g.get = [](const Case& c) -> std::optional<Value> {
+      return Value{.list = {c.dynamics.gravity.begin(), c.dynamics.gravity.end()}};
+    };
+    f.push_back(g);
+  }
+
+  // [periodic]
+  f.push_back(number(
+      Spec{"periodic.tolerance", P::kDefaulted, "0.01",
+           "Periodic convergence ε between successive revolutions (MODEL.md §8)."},
+      open(0.0, 1.0), [](auto& c) -> auto& { return c.periodic.tolerance; }));
+  f.push_back(integer(
+      Spec{"periodic.max_revolutions", P::kDefaulted, "50",
+           "Revolutions after which a run that is not periodic stops with an error."},
+      closed(1, 100000), [](auto& c) -> auto& { return c.periodic.max_revolutions; }));
+
+  // [output]
+  f.push_back(quantity(
+      Spec{"output.sample_interval", P::kDefaulted, "\"0.5 deg\"",
+           "Shaft-angle interval between time-series samples."},
+      u::kAngle, "deg", left_open(0.0, 90.0 * kDeg),
+      [](auto& c) -> auto& { return c.output.sample_interval; }));
+  {
+    Field s;
+    s.key = "output.snapshot_angles";
+    s.kind = Kind::kQuantityList;
+    s.dimension = u::kAngle;
+    s.unit = "deg";
+    s.presence = P::kDefaulted;
+    s.default_toml = "[\"0 deg\", \"45 deg\", \"90 deg\", \"180 deg\", \"270 deg\"]";
+    s.example = s.default_toml;
+    s.range = right_open(0.0, 360.0 * kDeg);
+    s.doc = "Shaft angles of the converged revolution at which film fields are written.";
+    s.bind = [](Case& c, const Value& v) { c.output.snapshot_angles = v.list; };
+    s.get = [](const Case& c) -> std::optional<Value> {
+      return Value{.list = c.output.snapshot_angles};
+    };
+    f.push_back(s);
+  }
+  return f;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> prev(b.size() + 1);
+  std::vector<std::size_t> cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Shortest text that reads back to the same double, so resolved cases reproduce exactly.
+std::string fmt_number(double v) { return fmt::format("{}", v); }
+
+}  // namespace
+
+const std::vector<Field>& case_schema() {
+  static const std::vector<Field> schema = build_schema();
+  return schema;
+}
+
+const Field* find_field(std::string_view key) {
+  for (const auto& f : case_schema()) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+const std::vector<Section>& case_sections() {
+  static const std::vector<Section> sections = {
+      {"case", "Name and description."},
+      {"piston", "The rigid piston (MODEL.md §1, §8)."},
+      {"bore", "The bore (bushing) and the block position (MODEL.md §2.1)."},
+      {"pump", "Pump kinematics (MODEL.md §1)."},
+      {"fluid", "The oil (MODEL.md §3)."},
+      {"surfaces", "Roughness, materials and asperity contact (MODEL.md §4, §5)."},
+      {"chamber", "Displacement-chamber pressure p_DC(φ) (MODEL.md §7)."},
+      {"film", "Film numerics (MODEL.md §3, §9)."},
+      {"dynamics", "Micro-motion model and integrator (MODEL.md §8)."},
+      {"periodic", "Periodic steady state (MODEL.md §8)."},
+      {"output", "What a run writes."},
+  };
+  return sections;
+}
+
+std::string nearest_key(std::string_view key) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  auto consider = [&](std::string_view candidate) {
+    const std::size_t d = edit_distance(key, candidate);
+    if (d < best_d) {
+      best_d = d;
+      best = std::string(candidate);
+    }
+  };
+  for (const auto& f : case_schema()) {
+    consider(f.key);
+    // Also compare the last component, so "piston.raduis" finds "piston.radius" and
+    // "bore.radius" finds "piston.radius".
+  }
+  for (const auto& s : case_sections()) consider(s.name);
+  const std::size_t limit = std::max<std::size_t>(2, key.size() / 3);
+  if (best_d > limit) {
+    // Try matching the last component alone against every field's last component.
+    const auto last = key.substr(key.rfind('.') == std::string_view::npos ? 0 : key.rfind('.') + 1);
+    std::size_t best_last = std::string::npos;
+    std::string best_field;
+    for (const auto& f : case_schema()) {
+      const std::string_view fk = f.key;
+      const auto flast = fk.substr(fk.rfind('.') + 1);
+      const std::size_t d = edit_distance(last, flast);
+      if (d < best_last) {
+        best_last = d;
+        best_field = f.key;
+      }
+    }
+    if (best_last <= std::max<std::size_t>(1, last.size() / 4)) return best_field;
+    return "";
+  }
+  return best;
+}
+
+std::string to_toml_literal(const Field& field, const Value& value) {
+  auto q = [&](double si) {
+    const std::string unit = field.unit;
+    const double v = units::from_si(si, unit, field.dimension);
+    return fmt::format("\"{} {}\"", fmt_number(v), unit);
+  };
+  switch (field.kind) {
+    case Kind::kQuantity:
+      return q(value.number);
+    case Kind::kNumber:
+      return fmt_number(value.number);
+    case Kind::kInteger:
+      return fmt::format("{}", value.integer);
+    case Kind::kChoice:
+    case Kind::kString:
+    case Kind::kPath: {
+      std::string out = "\"";
+      for (char ch : value.text) {
+        if (ch == '"' || ch == '\\') out += '\\';
+        out += ch;
+      }
+      return out + "\"";
+    }
+    case Kind::kQuantityList:
+    case Kind::kVector3: {
+      std::string out = "[";
+      for (std::size_t i = 0; i < value.list.size(); ++i) {
+        if (i) out += ", ";
+        out += q(value.list[i]);
+      }
+      return out + "]";
+    }
+  }
+  return "";
+}
+
+std::string describe_range(const Field& field) {
+  const Range& r = field.range;
+  auto show = [&](double si) {
+    if (field.kind == Kind::kNumber || field.kind == Kind::kInteger) return fmt_number(si);
+    return units::format(si, field.unit, field.dimension);
+  };
+  if (r.lo && r.hi) {
+    return fmt::format("{} {} and {} {}", r.lo_open ? ">" : "≥", show(*r.lo), r.hi_open ? "<" : "≤",
+                       show(*r.hi));
+  }
+  if (r.lo) return fmt::format("{} {}", r.lo_open ? ">" : "≥", show(*r.lo));
+  if (r.hi) return fmt::format("{} {}", r.hi_open ? "<" : "≤", show(*r.hi));
+  return "any";
+}
+
+std::string case_reference_markdown() {
+  std::string out;
+  out +=
+      "# Case-file reference\n\n"
+      "Generated by `pistongap case-reference` from the same description that validates case "
+      "files (src/io/schema.cpp); a unit test keeps this file and the program in agreement.\n\n"
+      "A case is a TOML file. Every dimensional value is a string with its unit, "
+      "`radius = \"8 mm\"`; dimensionless values are plain numbers. Units: m, g, s, min, h, "
+      "rad, deg, rev, rpm, Hz, Pa, bar, P (poise), N, J, W, L, with prefixes G, M, k, c, m, "
+      "u (or µ), n; products by space or `*`, one `/`, powers by `^` (`\"kg m^2\"`, "
+      "`\"m/s^2\"`, `\"1/s\"`). Any key may be overridden on the command line with "
+      "`--set KEY=VALUE`, validated like the file (`--set pump.tilt=\"14 deg\"`).\n\n"
+      "Presence: **required** keys must be given; **default** keys may be omitted; "
+      "**optional** keys may be absent, as their description says.\n";
+  for (const auto& section : case_sections()) {
+    out += fmt::format("\n## [{}]\n\n{}\n\n", section.name, section.doc);
+    out += "| key | kind | unit | presence / default | range | meaning |\n";
+    out += "|---|---|---|---|---|---|\n";
+    for (const auto& f : case_schema()) {
+      if (f.key.substr(0, f.key.find('.')) != section.name) continue;
+      std::string kind;
+      switch (f.kind) {
+        case Kind::kQuantity:
+          kind = units::describe(f.dimension);
+          break;
+        case Kind::kNumber:
+          kind = "number";
+          break;
+        case Kind::kInteger:
+          kind = "integer";
+          break;
+        case Kind::kChoice: {
+          kind = "one of ";
+          for (std::size_t i = 0; i < f.choices.size(); ++i) {
+            kind += (i ? ", `" : "`") + f.choices[i] + "`";
+          }
+          break;
+        }
+        case Kind::kString:
+          kind = "string";
+          break;
+        case Kind::kPath:
+          kind = "file path";
+          break;
+        case Kind::kQuantityList:
+          kind = "list of " + units::describe(f.dimension);
+          break;
+        case Kind::kVector3:
+          kind = "3-vector of " + units::describe(f.dimension);
+          break;
+      }
+      std::string presence;
+      switch (f.presence) {
+        case Presence::kRequired:
+          presence = fmt::format("required (e.g. `{}`)", f.example);
+          break;
+        case Presence::kDefaulted:
+          presence = fmt::format("default `{}`", f.default_toml);
+          break;
+        case Presence::kOptional:
+          presence = fmt::format("optional (e.g. `{}`)", f.example);
+          break;
+      }
+      const bool ranged = f.kind == Kind::kQuantity || f.kind == Kind::kNumber ||
+                          f.kind == Kind::kInteger || f.kind == Kind::kQuantityList ||
+                          f.kind == Kind::kVector3;
+      out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", f.key.substr(f.key.find('.') + 1),
+                         kind, f.unit.empty() ? "–" : "`" + f.unit + "`", presence,
+                         ranged ? describe_range(f) : "–", f.doc);
+    }
+  }
+  return out;
+}
+
+}  // namespace pg::io

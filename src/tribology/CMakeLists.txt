@@ -1,0 +1,7 @@
+# tribology: Patir–Cheng / Wu–Zheng factors and Greenwood–Tripp contact (MODEL.md §4–5).
+add_library(pg_tribology STATIC
+  flow_factors.cpp
+  contact.cpp
+)
+target_link_libraries(pg_tribology PUBLIC pg_core)
+pg_target_defaults(pg_tribology)

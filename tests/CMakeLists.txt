@@ -1,0 +1,29 @@
+include(GoogleTest)
+
+# One executable per label; each test carries its label through gtest_discover_tests.
+function(pg_test_suite name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pg_app GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    PG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PG_BINARY="$<TARGET_FILE:pistongap>")
+  pg_target_defaults(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pg_test_suite(pg_unit_tests unit
+  unit/units_test.cpp
+  unit/flow_factors_test.cpp
+  unit/contact_test.cpp
+  unit/schema_test.cpp
+  unit/loader_test.cpp
+  unit/kinematics_test.cpp
+  unit/chamber_pressure_test.cpp
+)
+
+pg_test_suite(pg_e2e_tests e2e
+  e2e/cli_test.cpp
+  e2e/bad_cases_test.cpp
+)
+add_dependencies(pg_e2e_tests pistongap)

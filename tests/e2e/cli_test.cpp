@@ -1,0 +1,81 @@
+// Every CLI subcommand, end to end.
+#include <gtest/gtest.h>
+
+#include "e2e/run_cli.hpp"
+
+using pg::testing::baseline_case;
+using pg::testing::run_cli;
+using pg::testing::scratch_dir;
+
+namespace {
+std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+}  // namespace
+
+TEST(Cli, CheckBaselinePrintsDerivedQuantities) {
+  const auto dir = scratch_dir("cli-check");
+  const auto r = run_cli("check " + quoted(baseline_case()), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  for (const char* expected :
+       {"is valid", "stroke L_stroke                    17.00 mm",
+        "minimum overlap L_min (at ODC)     30.00 mm",
+        "block position z_case              27.498 mm",
+        "cylinder-length ratio α_L          2.117 (≥ 1)",
+        "interface                          V (gap length varies", "composite roughness σ",
+        "c/σ                                18.04", "contact modulus K·E'               18.18 MPa",
+        "inertia J_px / J_py", "piston area A_p                    201.1 mm^2",
+        "peak axial velocity ω R_pitch tanγ 1.3355 m/s", "radius                     8 mm",
+        "tilt                       12 deg", "block_inertia              0.01 kg m^2  (default)"}) {
+    EXPECT_NE(r.out.find(expected), std::string::npos) << expected << "\n" << r.out;
+  }
+}
+
+TEST(Cli, CheckWithOverride) {
+  const auto dir = scratch_dir("cli-set");
+  const auto r = run_cli("check " + quoted(baseline_case()) + " --set pump.tilt=\"14 deg\"", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 2 · 40 mm · tan 14° = 19.95 mm; the block stays put, so L_min shrinks (MODEL.md §10).
+  EXPECT_NE(r.out.find("stroke L_stroke                    19.95 mm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tilt                       14 deg  (--set)"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ResolvedCaseReloadsToTheSameResult) {
+  const auto dir = scratch_dir("cli-resolved");
+  const auto resolved = dir / "resolved.toml";
+  const auto first =
+      run_cli("check " + quoted(baseline_case()) + " --resolved " + quoted(resolved), dir);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_TRUE(std::filesystem::exists(resolved));
+  EXPECT_FALSE(std::filesystem::exists(resolved.string() + ".tmp"));
+  const auto second = run_cli("check " + quoted(resolved), dir);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  const auto derived = [](const std::string& s) { return s.substr(s.find("Derived quantities")); };
+  EXPECT_EQ(derived(second.out),
+            derived(first.out.substr(0, first.out.find("\nResolved case written"))) + "");
+}
+
+TEST(Cli, CaseReferenceMatchesTheDocs) {
+  const auto dir = scratch_dir("cli-ref");
+  const auto r = run_cli("case-reference", dir);
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out,
+            pg::testing::read_file(pg::testing::source_dir() / "docs" / "case-reference.md"));
+}
+
+TEST(Cli, VersionAndHelp) {
+  const auto dir = scratch_dir("cli-version");
+  const auto v = run_cli("--version", dir);
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("pistongap 0."), std::string::npos) << v.out;
+  const auto h = run_cli("--help", dir);
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("check"), std::string::npos);
+}
+
+TEST(Cli, UsageErrorsExitWith2) {
+  const auto dir = scratch_dir("cli-usage");
+  EXPECT_EQ(run_cli("", dir).exit_code, 2);
+  EXPECT_EQ(run_cli("frobnicate", dir).exit_code, 2);
+  EXPECT_EQ(run_cli("check", dir).exit_code, 2);
+  EXPECT_EQ(run_cli("check a.toml --bogus", dir).exit_code, 2);
+}
