@@ -135,8 +135,9 @@ int run_check(const CheckOptions& options) {
   row("variance ratio V_r1 − V_r2",
       fmt::format("{:.4f}", tribology::variance_ratio_difference(c.surfaces.piston_roughness,
                                                                  c.surfaces.bore_roughness)));
-  if (!c.surfaces.contact_modulus_given)
+  if (!c.surfaces.contact_modulus_given) {
     row("composite modulus E'", fmt::format("{:.4g} GPa", e_prime * 1e-9));
+  }
   row("contact modulus K·E'", fmt::format("{:.4g} MPa{}", c.surfaces.contact_modulus * 1e-6,
                                           c.surfaces.contact_modulus_given ? " (given)" : ""));
   row("inertia J_px / J_py",

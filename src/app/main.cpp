@@ -9,7 +9,9 @@
 #include "core/error.hpp"
 #include "pistongap/version.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"pistongap: the lubricated piston/bore gap of swash-plate axial piston pumps"};
   app.set_version_flag("--version", fmt::format("pistongap {} ({})", pg::kVersion, pg::kGitCommit));
   app.require_subcommand(1);
@@ -46,4 +48,15 @@ int main(int argc, char** argv) {
     return pg::kExitFailure;
   }
   return pg::kExitUsage;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return pg::kExitFailure;
+  }
 }

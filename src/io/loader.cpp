@@ -72,7 +72,8 @@ struct Located {
 
 // "a length", "an angle".
 std::string a(const std::string& noun) {
-  const bool vowel = !noun.empty() && std::string_view("aeiou").find(noun[0]) != std::string_view::npos;
+  const bool vowel =
+      !noun.empty() && std::string_view("aeiou").find(noun[0]) != std::string_view::npos;
   return (vowel ? "an " : "a ") + noun;
 }
 
@@ -182,8 +183,9 @@ std::optional<Value> read_value(const Field& f, const Located& at, Problems& pro
         return std::nullopt;
       }
       v.integer = n.as_integer()->get();
-      if (!check_range(f, static_cast<double>(v.integer), at.where, key, problems))
+      if (!check_range(f, static_cast<double>(v.integer), at.where, key, problems)) {
         return std::nullopt;
+      }
       return v;
     }
     case Kind::kChoice: {

@@ -93,7 +93,7 @@ Field integer(Spec s, Range range, Ref ref) {
 
 // Enumerated choice; `choices` are in the order of the enum's values.
 template <typename Ref>
-Field choice(Spec s, std::vector<std::string> choices, Ref ref) {
+Field choice(Spec s, const std::vector<std::string>& choices, Ref ref) {
   Field f = base(std::move(s), Kind::kChoice);
   f.choices = choices;
   f.bind = [ref, choices](Case& c, const Value& v) {
