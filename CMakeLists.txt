@@ -34,6 +34,8 @@ configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/pistongap/v
 add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/pump)
+add_subdirectory(src/fem)
+add_subdirectory(src/film)
 add_subdirectory(src/tribology)
 add_subdirectory(src/app)
 

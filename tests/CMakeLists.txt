@@ -22,6 +22,12 @@ pg_test_suite(pg_unit_tests unit
   unit/chamber_pressure_test.cpp
 )
 
+pg_test_suite(pg_verification_tests verification
+  verification/fem_mms_test.cpp
+  verification/film_verification_test.cpp
+)
+target_link_libraries(pg_verification_tests PRIVATE pg_film)
+
 pg_test_suite(pg_e2e_tests e2e
   e2e/cli_test.cpp
   e2e/bad_cases_test.cpp

@@ -65,6 +65,14 @@ double shear_flow(double H, const FactorCoefficients& c) {
   return c.A2 * std::exp(-0.25 * h);
 }
 
+double shear_flow_derivative(double H, const FactorCoefficients& c) {
+  if (H < kShearFitMinH) return 0.0;
+  if (H <= 5.0) {
+    return shear_flow(H, c) * (c.a1 / H - c.a2 + 2.0 * c.a3 * H);
+  }
+  return -0.25 * c.A2 * std::exp(-0.25 * H);
+}
+
 namespace {
 
 // Φf for large H by its series in 1/z (z = H/3): the closed form for H > 3 subtracts terms

@@ -38,6 +38,10 @@ double pressure_flow_y(double H, const FactorCoefficients& c);
 /// Shear-flow factor Φs(H) of one rough surface (MODEL.md §4), before the variance ratio.
 double shear_flow(double H, const FactorCoefficients& c);
 
+/// dΦs/dH (MODEL.md §4), zero below the clamp (where Φs is held constant). Used for the
+/// shear-flow term σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h of the Reynolds source.
+double shear_flow_derivative(double H, const FactorCoefficients& c);
+
 /// Shear-stress factor Φf(H) (MODEL.md §4, isotropic, independent of γ_s).
 double shear_stress_f(double H);
 

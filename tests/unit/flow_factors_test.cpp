@@ -134,3 +134,18 @@ TEST(FlowFactors, VarianceRatioOfThePapersSurfaces) {
   EXPECT_NEAR(t::composite_roughness(0.165e-6, 0.815e-6), 0.83153e-6, 1e-11);
   EXPECT_EQ(t::variance_ratio_difference(0.0, 0.0), 0.0);
 }
+
+TEST(FlowFactors, ShearFlowDerivativeMatchesFiniteDifferences) {
+  // Central differences with step 1e-6 have truncation error ~1e-12 · Φs''' and round-off
+  // ~1e-10: 1e-7 absolute is a safe bound.
+  constexpr double kFdTol = 1e-7;
+  constexpr double d = 1e-6;
+  for (double g : t::kPeklenikNumbers) {
+    const auto& c = t::coefficients(g);
+    for (double H : {0.6, 1.0, 2.5, 4.9, 5.1, 8.0, 20.0}) {
+      const double fd = (t::shear_flow(H + d, c) - t::shear_flow(H - d, c)) / (2 * d);
+      EXPECT_NEAR(t::shear_flow_derivative(H, c), fd, kFdTol) << g << " " << H;
+    }
+    EXPECT_EQ(t::shear_flow_derivative(0.3, c), 0.0);  // clamped region: Φs constant
+  }
+}

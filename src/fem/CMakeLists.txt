@@ -1,0 +1,6 @@
+# fem: periodic structured P1 mesh, fixed-pattern assembly, Cholesky, cavitation (MODEL.md §3.2, §9).
+add_library(pg_fem STATIC
+  strip_fem.cpp
+)
+target_link_libraries(pg_fem PUBLIC pg_core Eigen3::Eigen)
+pg_target_defaults(pg_fem)

@@ -1,0 +1,235 @@
+#include "fem/strip_fem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace pg::fem {
+
+PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference)
+    : n_theta_(n_theta), n_rows_(n_rows), dx_(circumference / n_theta) {
+  if (n_theta < 3 || n_rows < 2) {
+    throw SolverError(fmt::format(
+        "FEM strip needs ≥ 3 elements around and ≥ 2 node rows, got {} × {}", n_theta, n_rows));
+  }
+  const int n = num_nodes();
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<std::size_t>(num_triangles()) * 9);
+  for (int t = 0; t < num_triangles(); ++t) {
+    const auto v = triangle_nodes(t);
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) triplets.emplace_back(v[a], v[b], 0.0);
+    }
+  }
+  // Identity on every diagonal, so that inactive nodes have a stored diagonal.
+  for (int i = 0; i < n; ++i) triplets.emplace_back(i, i, 0.0);
+  k_full_.resize(n, n);
+  k_full_.setFromTriplets(triplets.begin(), triplets.end());
+  k_full_.makeCompressed();
+  k_c_ = k_full_;
+
+  col_of_nnz_.resize(static_cast<std::size_t>(k_full_.nonZeros()));
+  for (int c = 0; c < n; ++c) {
+    for (int k = k_full_.outerIndexPtr()[c]; k < k_full_.outerIndexPtr()[c + 1]; ++k) {
+      col_of_nnz_[static_cast<std::size_t>(k)] = c;
+    }
+  }
+  value_index_.resize(static_cast<std::size_t>(num_triangles()) * 9);
+  for (int t = 0; t < num_triangles(); ++t) {
+    const auto v = triangle_nodes(t);
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        // Column v[b], row v[a]: binary search in the column's sorted row indices.
+        const int* begin = k_full_.innerIndexPtr() + k_full_.outerIndexPtr()[v[b]];
+        const int* end = k_full_.innerIndexPtr() + k_full_.outerIndexPtr()[v[b] + 1];
+        const int* pos = std::lower_bound(begin, end, v[a]);
+        value_index_[static_cast<std::size_t>(t * 9 + a * 3 + b)] =
+            static_cast<int>(pos - k_full_.innerIndexPtr());
+      }
+    }
+  }
+  f_full_ = Eigen::VectorXd::Zero(n);
+  f_c_ = Eigen::VectorXd::Zero(n);
+  p_ = Eigen::VectorXd::Zero(n);
+  bc_value_ = Eigen::VectorXd::Zero(n);
+  status_.assign(static_cast<std::size_t>(n), NodeStatus::kInactive);
+  inputs_.assign(static_cast<std::size_t>(num_triangles()), TriangleInput{});
+  row_y_.assign(static_cast<std::size_t>(n_rows), 0.0);
+  ldlt_.analyzePattern(k_c_);
+}
+
+std::array<int, 3> PeriodicStripFem::triangle_nodes(int t) const {
+  const int q = t / 2;
+  const int i = q % n_theta_;
+  const int j = q / n_theta_;
+  if (t % 2 == 0) return {node(i, j), node(i + 1, j), node(i + 1, j + 1)};
+  return {node(i, j), node(i + 1, j + 1), node(i, j + 1)};
+}
+
+std::array<std::array<double, 3>, 2> PeriodicStripFem::gradients(int k, double dx, double dy) {
+  if (k == 0) return {{{-1.0 / dx, 1.0 / dx, 0.0}, {0.0, -1.0 / dy, 1.0 / dy}}};
+  return {{{0.0, 1.0 / dx, -1.0 / dx}, {-1.0 / dy, 0.0, 1.0 / dy}}};
+}
+
+void PeriodicStripFem::set_band(int row_lo, int row_hi, double p_lo, double p_hi) {
+  if (row_lo < 0 || row_hi >= n_rows_ || row_hi - row_lo < 2) {
+    throw SolverError(
+        fmt::format("FEM band rows {}..{} invalid for {} rows (need ≥ 2 elements along)", row_lo,
+                    row_hi, n_rows_));
+  }
+  row_lo_ = row_lo;
+  row_hi_ = row_hi;
+  for (int j = 0; j < n_rows_; ++j) {
+    for (int i = 0; i < n_theta_; ++i) {
+      const auto id = static_cast<std::size_t>(node(i, j));
+      if (j == row_lo || j == row_hi) {
+        status_[id] = NodeStatus::kDirichlet;
+        bc_value_[static_cast<Eigen::Index>(id)] = j == row_lo ? p_lo : p_hi;
+      } else if (j < row_lo || j > row_hi) {
+        status_[id] = NodeStatus::kInactive;
+        bc_value_[static_cast<Eigen::Index>(id)] = 0.0;
+      } else if (status_[id] != NodeStatus::kCavitated) {
+        status_[id] = NodeStatus::kFree;
+      }
+    }
+  }
+}
+
+void PeriodicStripFem::clear_cavitation() {
+  for (auto& s : status_) {
+    if (s == NodeStatus::kCavitated) s = NodeStatus::kFree;
+  }
+}
+
+void PeriodicStripFem::assemble() {
+  double* values = k_full_.valuePtr();
+  std::fill(values, values + k_full_.nonZeros(), 0.0);
+  f_full_.setZero();
+  const int t_begin = 2 * n_theta_ * row_lo_;
+  const int t_end = 2 * n_theta_ * row_hi_;
+  for (int t = t_begin; t < t_end; ++t) {
+    const int band = triangle_band(t, n_theta_);
+    const double dy =
+        row_y_[static_cast<std::size_t>(band + 1)] - row_y_[static_cast<std::size_t>(band)];
+    const auto g = gradients(t % 2, dx_, dy);
+    const TriangleInput& in = inputs_[static_cast<std::size_t>(t)];
+    const int* idx = &value_index_[static_cast<std::size_t>(t) * 9];
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) {
+        values[idx[a * 3 + b]] += in.kx * g[0][a] * g[0][b] + in.ky * g[1][a] * g[1][b];
+      }
+    }
+    const auto v = triangle_nodes(t);
+    for (int a = 0; a < 3; ++a) f_full_[v[a]] += in.f[a];
+  }
+}
+
+void PeriodicStripFem::apply_constraints() {
+  const double* kv = k_full_.valuePtr();
+  double* cv = k_c_.valuePtr();
+  const int* rows = k_full_.innerIndexPtr();
+  const auto nnz = static_cast<std::size_t>(k_full_.nonZeros());
+  f_c_ = f_full_;
+  for (std::size_t k = 0; k < nnz; ++k) {
+    const int r = rows[k];
+    const int c = col_of_nnz_[k];
+    const bool r_free = status_[static_cast<std::size_t>(r)] == NodeStatus::kFree;
+    const bool c_free = status_[static_cast<std::size_t>(c)] == NodeStatus::kFree;
+    if (r_free && c_free) {
+      cv[k] = kv[k];
+    } else {
+      cv[k] = (r == c) ? 1.0 : 0.0;
+      if (r_free) f_c_[r] -= kv[k] * bc_value_[c];  // lift the known value to the RHS
+    }
+  }
+  for (std::size_t i = 0; i < status_.size(); ++i) {
+    if (status_[i] != NodeStatus::kFree)
+      f_c_[static_cast<Eigen::Index>(i)] = bc_value_[static_cast<Eigen::Index>(i)];
+  }
+}
+
+void PeriodicStripFem::factorize_and_solve() {
+  ldlt_.factorize(k_c_);
+  ++stats_.factorizations;
+  if (ldlt_.info() != Eigen::Success) {
+    throw SolverError(
+        "Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite)");
+  }
+  p_ = ldlt_.solve(f_c_);
+  if (ldlt_.info() != Eigen::Success || !p_.allFinite()) {
+    throw SolverError("Reynolds system: the solve produced non-finite pressures");
+  }
+}
+
+void PeriodicStripFem::solve_linear() {
+  stats_ = {};
+  clear_cavitation();
+  apply_constraints();
+  factorize_and_solve();
+}
+
+void PeriodicStripFem::solve_complementarity(double p_cav, int max_iterations) {
+  stats_ = {};
+  for (std::size_t i = 0; i < status_.size(); ++i) {
+    if (status_[i] == NodeStatus::kCavitated) bc_value_[static_cast<Eigen::Index>(i)] = p_cav;
+  }
+  for (int iter = 1; iter <= max_iterations; ++iter) {
+    apply_constraints();
+    factorize_and_solve();
+    stats_.active_set_iterations = iter;
+    // Scales for the round-off tolerances of the set update.
+    double p_scale = 0.0;
+    double f_scale = 0.0;
+    for (std::size_t i = 0; i < status_.size(); ++i) {
+      if (status_[i] == NodeStatus::kInactive) continue;
+      p_scale = std::max(p_scale, std::abs(p_[static_cast<Eigen::Index>(i)] - p_cav));
+      f_scale = std::max(f_scale, std::abs(f_full_[static_cast<Eigen::Index>(i)]));
+    }
+    const double p_tol = 1e-12 * p_scale;
+    double k_scale = 0.0;
+    for (Eigen::Index k = 0; k < k_full_.nonZeros(); ++k)
+      k_scale = std::max(k_scale, std::abs(k_full_.valuePtr()[k]));
+    const double r_tol = 1e-12 * (f_scale + k_scale * p_scale);
+    bool changed = false;
+    int cavitated = 0;
+    for (std::size_t i = 0; i < status_.size(); ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      if (status_[i] == NodeStatus::kFree && p_[ii] < p_cav - p_tol) {
+        status_[i] = NodeStatus::kCavitated;
+        bc_value_[ii] = p_cav;
+        changed = true;
+      } else if (status_[i] == NodeStatus::kCavitated &&
+                 node_residual(static_cast<int>(i)) < -r_tol) {
+        status_[i] = NodeStatus::kFree;
+        changed = true;
+      }
+      if (status_[i] == NodeStatus::kCavitated) ++cavitated;
+    }
+    stats_.cavitated_nodes = cavitated;
+    if (!changed) return;
+  }
+  throw SolverError(
+      fmt::format("Reynolds cavitation: the active-set iteration did not settle in {} "
+                  "iterations ({} cavitated nodes)",
+                  max_iterations, stats_.cavitated_nodes));
+}
+
+double PeriodicStripFem::node_residual(int node) const {
+  // Column `node` of the symmetric K equals its row.
+  double r = -f_full_[node];
+  for (int k = k_full_.outerIndexPtr()[node]; k < k_full_.outerIndexPtr()[node + 1]; ++k) {
+    r += k_full_.valuePtr()[k] * p_[k_full_.innerIndexPtr()[k]];
+  }
+  return r;
+}
+
+double PeriodicStripFem::row_reaction(int row) const {
+  double sum = 0.0;
+  for (int i = 0; i < n_theta_; ++i) sum += node_residual(node(i, row));
+  return sum;
+}
+
+}  // namespace pg::fem

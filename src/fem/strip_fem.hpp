@@ -1,0 +1,121 @@
+// Linear-triangle FEM on a structured periodic strip (MODEL.md §9): the unwrapped gap,
+// x ∈ [0, circumference) periodic, node rows at positions y_j chosen per solve. Solves
+//   ∇·(A ∇p) = ψ   (A = diag(a_x, a_y)),  weak form  ∫∇N·A∇p dA = −∫ N ψ dA,
+// with Dirichlet rows, inactive rows outside the band, and optionally p ≥ p_cav as a
+// complementarity problem (MODEL.md §3.2). The sparsity pattern covers every node and is
+// fixed for the object's life: inactive and constrained nodes become identity rows, so the
+// symbolic factorisation is done once.
+#pragma once
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace pg::fem {
+
+/// Per-triangle input of one assembly, filled by the caller (film/):
+/// kx = ∫_T a_x dA, ky = ∫_T a_y dA (the P1 gradients are constant on T), and
+/// f[a] = −∫_T N_a ψ dA, the element load vector of vertex a.
+struct TriangleInput {
+  double kx = 0;
+  double ky = 0;
+  std::array<double, 3> f{};
+};
+
+enum class NodeStatus : std::uint8_t { kFree, kDirichlet, kInactive, kCavitated };
+
+/// Statistics of the last solve.
+struct SolveStats {
+  int factorizations = 0;
+  int active_set_iterations = 0;
+  int cavitated_nodes = 0;
+};
+
+class PeriodicStripFem {
+ public:
+  /// n_theta elements (and nodes) around, n_rows node rows along.
+  PeriodicStripFem(int n_theta, int n_rows, double circumference);
+
+  int n_theta() const { return n_theta_; }
+  int n_rows() const { return n_rows_; }
+  int num_nodes() const { return n_theta_ * n_rows_; }
+  int num_triangles() const { return 2 * n_theta_ * (n_rows_ - 1); }
+  double dx() const { return dx_; }
+  int node(int i, int j) const { return j * n_theta_ + ((i % n_theta_) + n_theta_) % n_theta_; }
+
+  /// Triangle t = 2 (j n_theta + i) + k lies in band j (between rows j and j+1), quad
+  /// column i; k = 0: vertices (i,j), (i+1,j), (i+1,j+1); k = 1: (i,j), (i+1,j+1), (i,j+1).
+  std::array<int, 3> triangle_nodes(int t) const;
+  static int triangle_band(int t, int n_theta) { return (t / 2) / n_theta; }
+
+  /// Gradients of the three barycentric functions of triangle kind k (0 or 1) for a quad
+  /// of size dx × dy: returns {gx[3], gy[3]}.
+  static std::array<std::array<double, 3>, 2> gradients(int k, double dx, double dy);
+
+  /// Sets the active band: node rows lo..hi are the gap, rows lo and hi Dirichlet with
+  /// pressures p_lo and p_hi, rows outside inactive. Keeps a previous cavitated set inside
+  /// the band for warm starts (clear_cavitation() to drop it).
+  void set_band(int row_lo, int row_hi, double p_lo, double p_hi);
+  void clear_cavitation();
+  int row_lo() const { return row_lo_; }
+  int row_hi() const { return row_hi_; }
+
+  /// Element inputs, indexed by triangle; only triangles in bands row_lo..row_hi−1 are read.
+  std::vector<TriangleInput>& inputs() { return inputs_; }
+
+  /// Node row positions (y_j, increasing); the caller sets them before assemble().
+  std::vector<double>& row_y() { return row_y_; }
+  const std::vector<double>& row_y() const { return row_y_; }
+
+  /// Assembles K and F over the band from inputs() and row_y(). Allocation-free.
+  void assemble();
+
+  /// Linear solve with the Dirichlet rows (cavitation "none"). Throws pg::SolverError.
+  void solve_linear();
+
+  /// Reynolds cavitation: p ≥ p_cav, r = Kp − F ≥ 0, (p − p_cav) r = 0 on free nodes, by a
+  /// primal–dual active-set method warm-started from the previous cavitated set.
+  /// Throws pg::SolverError if it does not settle within max_iterations.
+  void solve_complementarity(double p_cav, int max_iterations);
+
+  /// Nodal pressures of the last solve (inactive nodes hold 0).
+  const Eigen::VectorXd& pressure() const { return p_; }
+  Eigen::VectorXd& pressure_mut() { return p_; }
+  NodeStatus status(int node) const { return status_[static_cast<std::size_t>(node)]; }
+
+  /// Residual (K p − F)_i of the unconstrained system summed over a node row: the
+  /// consistent boundary flux ∮ N (A∇p)·n_out ds through that row (MODEL.md §6).
+  double row_reaction(int row) const;
+
+  /// (K p − F)_i at one node: the complementarity multiplier at cavitated nodes.
+  double node_residual(int node) const;
+
+  const SolveStats& stats() const { return stats_; }
+
+ private:
+  void apply_constraints();
+  void factorize_and_solve();
+
+  int n_theta_;
+  int n_rows_;
+  double dx_;
+  Eigen::SparseMatrix<double> k_full_;  // unconstrained stiffness, full symmetric pattern
+  Eigen::SparseMatrix<double> k_c_;     // constrained copy that is factorised
+  std::vector<int> col_of_nnz_;         // column index of each stored entry
+  std::vector<int> value_index_;        // 9 per triangle: position of (a,b) in the values
+  Eigen::VectorXd f_full_;
+  Eigen::VectorXd f_c_;
+  Eigen::VectorXd p_;
+  Eigen::VectorXd bc_value_;  // value of constrained nodes
+  std::vector<NodeStatus> status_;
+  std::vector<TriangleInput> inputs_;
+  std::vector<double> row_y_;
+  int row_lo_ = 0;
+  int row_hi_ = 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
+  SolveStats stats_;
+};
+
+}  // namespace pg::fem

@@ -1,0 +1,413 @@
+#include "film/film_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace pg::film {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr int kCavitationMaxIterations = 200;
+// Edges may sit on the piston ends to within round-off of the kinematics.
+constexpr double kEdgeSlack = 1e-12;
+
+int rows_for_case(const io::Case& c) {
+  if (c.film.mesh == io::MeshMethod::kMapped) return c.film.elements_axial + 1;
+  // Snapped: the shortest nominal gap holds elements_axial elements.
+  const pump::Kinematics k(c);
+  double shortest = 1e300;
+  for (int i = 0; i < 720; ++i) shortest = std::min(shortest, k.edges(kTwoPi * i / 720).length);
+  const double step = shortest / c.film.elements_axial;
+  const int body =
+      std::max(c.film.elements_axial, static_cast<int>(std::ceil(c.piston.length / step - 1e-9)));
+  return body + 1;
+}
+
+}  // namespace
+
+FilmSolver::FilmSolver(const io::Case& c)
+    : case_(c),
+      kinematics_(c),
+      chamber_(c.chamber),
+      coeffs_(&tribology::coefficients(c.surfaces.peklenik)),
+      radius_(c.piston.radius),
+      clearance_(c.bore.clearance),
+      viscosity_(c.fluid.viscosity),
+      sigma_(
+          tribology::composite_roughness(c.surfaces.piston_roughness, c.surfaces.bore_roughness)),
+      variance_diff_(tribology::variance_ratio_difference(c.surfaces.piston_roughness,
+                                                          c.surfaces.bore_roughness)),
+      h_floor_(c.film.thickness_floor * c.bore.clearance),
+      smooth_(sigma_ <= 0.0),
+      snapped_(c.film.mesh == io::MeshMethod::kSnapped),
+      n_axial_(c.film.elements_axial),
+      body_start_(-c.piston.head_to_com),
+      body_step_(0.0),
+      fem_(c.film.elements_circumferential, rows_for_case(c), kTwoPi * c.piston.radius) {
+  body_step_ = c.piston.length / (fem_.n_rows() - 1);
+  // Interior 3-point rule (degree 2): barycentric (2/3, 1/6, 1/6) and permutations.
+  bary_ = {{{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}}};
+  // Vertex ζ fractions: kind 0 (i,j),(i+1,j),(i+1,j+1) → (0,0,1); kind 1 → (0,1,1).
+  // Vertex θ fractions: kind 0 → (0,1,1); kind 1 → (0,1,0).
+  const int nt = fem_.n_theta();
+  sin_q_.resize(static_cast<std::size_t>(nt) * 6);
+  cos_q_.resize(sin_q_.size());
+  for (int q = 0; q < 3; ++q) {
+    eta_[0][static_cast<std::size_t>(q)] = bary_[q][2];
+    eta_[1][static_cast<std::size_t>(q)] = bary_[q][1] + bary_[q][2];
+  }
+  for (int i = 0; i < nt; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      for (int q = 0; q < 3; ++q) {
+        const double xi = k == 0 ? bary_[q][1] + bary_[q][2] : bary_[q][1];
+        const double theta = (i + xi) * kTwoPi / nt;
+        const auto idx = static_cast<std::size_t>((i * 2 + k) * 3 + q);
+        sin_q_[idx] = std::sin(theta);
+        cos_q_[idx] = std::cos(theta);
+      }
+    }
+  }
+  // Edge rule: 3-point Gauss–Legendre on each θ segment.
+  const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+  const double gl_w[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+  for (int i = 0; i < nt; ++i) {
+    for (int g = 0; g < 3; ++g) {
+      const double theta = (i + 0.5 + 0.5 * gl_x[g]) * kTwoPi / nt;
+      edge_sin_.push_back(std::sin(theta));
+      edge_cos_.push_back(std::cos(theta));
+      edge_w_.push_back(0.5 * gl_w[g] * fem_.dx());
+    }
+  }
+  h_q_.assign(static_cast<std::size_t>(fem_.num_triangles()) * 3, 0.0);
+  clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
+}
+
+FilmState FilmSolver::nominal_state(double shaft_angle) const {
+  FilmState s;
+  const pump::GapEdges e = kinematics_.edges(shaft_angle);
+  s.outer_edge = e.outer;
+  s.inner_edge = e.inner;
+  s.axial_velocity = kinematics_.axial_velocity(shaft_angle);
+  s.sliding_velocity = kinematics_.sliding_velocity();
+  s.chamber_pressure = chamber_(shaft_angle);
+  return s;
+}
+
+// MODEL.md §2.2: h = c − e_x(ζ) sin θ − e_y(ζ) cos θ.
+double FilmSolver::film_thickness(const FilmState& s, double sin_t, double cos_t,
+                                  double zeta) const {
+  return clearance_ - (s.ecc_x + zeta * s.tilt_y) * sin_t - (s.ecc_y - zeta * s.tilt_x) * cos_t;
+}
+
+void FilmSolver::place_rows(const FilmState& s) {
+  const double body_end = body_start_ + case_.piston.length;
+  if (!(s.outer_edge >= body_start_ - kEdgeSlack) || !(s.inner_edge <= body_end + kEdgeSlack) ||
+      !(s.inner_edge > s.outer_edge)) {
+    throw InputError(
+        fmt::format("film edges ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm must satisfy {:.4f} mm ≤ "
+                    "ζ_OLE < ζ_ILE ≤ {:.4f} "
+                    "mm (the piston body)",
+                    s.outer_edge * 1e3, s.inner_edge * 1e3, body_start_ * 1e3, body_end * 1e3));
+  }
+  auto& y = fem_.row_y();
+  const int n_rows = fem_.n_rows();
+  int lo = 0;
+  int hi = n_rows - 1;
+  if (snapped_) {
+    for (int j = 0; j < n_rows; ++j) y[static_cast<std::size_t>(j)] = body_start_ + j * body_step_;
+    lo = std::clamp(static_cast<int>(std::lround((s.outer_edge - body_start_) / body_step_)), 0,
+                    n_rows - 1);
+    hi = std::clamp(static_cast<int>(std::lround((s.inner_edge - body_start_) / body_step_)), 0,
+                    n_rows - 1);
+    if (hi - lo < 2) {
+      throw SolverError(
+          fmt::format("gap of {:.4f} mm is shorter than two mesh rows ({:.4f} mm each)",
+                      (s.inner_edge - s.outer_edge) * 1e3, body_step_ * 1e3));
+    }
+    y[static_cast<std::size_t>(lo)] = s.outer_edge;
+    y[static_cast<std::size_t>(hi)] = s.inner_edge;
+  } else {
+    const double step = (s.inner_edge - s.outer_edge) / (n_rows - 1);
+    for (int j = 0; j < n_rows; ++j) y[static_cast<std::size_t>(j)] = s.outer_edge + j * step;
+    y[static_cast<std::size_t>(n_rows - 1)] = s.inner_edge;
+  }
+  fem_.set_band(lo, hi, s.case_pressure, s.chamber_pressure);
+}
+
+// MODEL.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
+//   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
+//   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
+void FilmSolver::assemble_inputs(const FilmState& s) {
+  const int nt = fem_.n_theta();
+  const auto& y = fem_.row_y();
+  const double u = s.sliding_velocity;
+  const double v = s.axial_velocity;
+  const double inv12mu = 1.0 / (12.0 * viscosity_);
+  auto& inputs = fem_.inputs();
+  for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
+    const double y0 = y[static_cast<std::size_t>(j)];
+    const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
+    const double w = fem_.dx() * dy / 6.0;  // area/3 per quadrature point
+    for (int i = 0; i < nt; ++i) {
+      for (int k = 0; k < 2; ++k) {
+        const int t = 2 * (j * nt + i) + k;
+        fem::TriangleInput& in = inputs[static_cast<std::size_t>(t)];
+        in = {};
+        for (int q = 0; q < 3; ++q) {
+          const auto tq = static_cast<std::size_t>((i * 2 + k) * 3 + q);
+          const double st = sin_q_[tq];
+          const double ct = cos_q_[tq];
+          const double zeta =
+              y0 + eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
+          const double ex = s.ecc_x + zeta * s.tilt_y;
+          const double ey = s.ecc_y - zeta * s.tilt_x;
+          const double h = clearance_ - ex * st - ey * ct;
+          const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
+                              (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
+          const double dhdx = (-ex * ct + ey * st) / radius_;
+          const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+          h_q_[static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q)] = h;
+          const double hf = std::max(h, h_floor_);
+          double phi_x = 1.0;
+          double phi_y = 1.0;
+          double phi_c = 1.0;
+          double dphis = 0.0;
+          if (!smooth_) {
+            const double H = hf / sigma_;
+            phi_x = tribology::pressure_flow_x(H, *coeffs_);
+            phi_y = tribology::pressure_flow_y(H, *coeffs_);
+            phi_c = tribology::contact_factor(H);
+            dphis = variance_diff_ * tribology::shear_flow_derivative(H, *coeffs_);
+          }
+          const double h3 = hf * hf * hf * inv12mu;
+          in.kx += w * phi_x * h3;
+          in.ky += w * phi_y * h3;
+          const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
+                             dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
+          for (int a = 0; a < 3; ++a) in.f[static_cast<std::size_t>(a)] -= w * bary_[q][a] * psi;
+        }
+      }
+    }
+  }
+}
+
+const FilmLoads& FilmSolver::solve(const FilmState& s) {
+  place_rows(s);
+  assemble_inputs(s);
+  fem_.assemble();
+  const double p_cav = case_.film.cavitation_pressure;
+  switch (case_.film.cavitation) {
+    case io::Cavitation::kNone:
+      fem_.solve_linear();
+      break;
+    case io::Cavitation::kClip: {
+      fem_.solve_linear();
+      auto& p = fem_.pressure_mut();
+      for (int n = 0; n < fem_.num_nodes(); ++n) {
+        const bool clip = fem_.status(n) == fem::NodeStatus::kFree && p[n] < p_cav;
+        clipped_[static_cast<std::size_t>(n)] = clip ? 1 : 0;
+        if (clip) p[n] = p_cav;
+      }
+      break;
+    }
+    case io::Cavitation::kReynolds:
+      fem_.solve_complementarity(p_cav, kCavitationMaxIterations);
+      break;
+  }
+  last_state_ = s;
+  compute_loads(s);
+  return loads_;
+}
+
+// MODEL.md §6.
+void FilmSolver::compute_loads(const FilmState& s) {
+  FilmLoads L;
+  const int nt = fem_.n_theta();
+  const auto& y = fem_.row_y();
+  const auto& p = fem_.pressure();
+  const double u = s.sliding_velocity;
+  const double v = s.axial_velocity;
+  const double ke = case_.surfaces.contact_modulus;
+  const double mu_f = case_.surfaces.friction_coefficient;
+  const auto f52_form = case_.surfaces.f52;
+  const double speed = std::hypot(u, v);
+  const bool componentwise = case_.surfaces.contact_friction == io::ContactFriction::kComponentwise;
+  // Unit direction of the contact shear on the piston: along the bore's motion (u, −v_p).
+  double cdir_x = 0.0;
+  double cdir_y = 0.0;
+  if (componentwise) {
+    cdir_x = (u > 0) - (u < 0);
+    cdir_y = -((v > 0) - (v < 0));
+  } else if (speed > 0) {
+    cdir_x = u / speed;
+    cdir_y = -v / speed;
+  }
+  const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  double area = 0.0;
+  double contact_area = 0.0;
+  double cavitated_area = 0.0;
+  for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
+    const double y0 = y[static_cast<std::size_t>(j)];
+    const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
+    const double w = fem_.dx() * dy / 6.0;
+    for (int i = 0; i < nt; ++i) {
+      for (int k = 0; k < 2; ++k) {
+        const int t = 2 * (j * nt + i) + k;
+        const auto nodes = fem_.triangle_nodes(t);
+        const auto g = fem::PeriodicStripFem::gradients(k, fem_.dx(), dy);
+        double pa[3];
+        double dpdx = 0.0;
+        double dpdy = 0.0;
+        for (int a = 0; a < 3; ++a) {
+          pa[a] = p[nodes[static_cast<std::size_t>(a)]];
+          dpdx += pa[a] * g[0][static_cast<std::size_t>(a)];
+          dpdy += pa[a] * g[1][static_cast<std::size_t>(a)];
+          const auto status = fem_.status(nodes[static_cast<std::size_t>(a)]);
+          if (status == fem::NodeStatus::kCavitated ||
+              (clip_mode &&
+               clipped_[static_cast<std::size_t>(nodes[static_cast<std::size_t>(a)])])) {
+            cavitated_area += w;  // lumped: a third of the triangle per vertex
+          }
+        }
+        for (int q = 0; q < 3; ++q) {
+          const auto tq = static_cast<std::size_t>((i * 2 + k) * 3 + q);
+          const double st = sin_q_[tq];
+          const double ct = cos_q_[tq];
+          const double zeta =
+              y0 + eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
+          const double h = h_q_[static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q)];
+          const double pq = bary_[q][0] * pa[0] + bary_[q][1] * pa[1] + bary_[q][2] * pa[2];
+          const double pc = tribology::asperity_pressure(h, sigma_, ke, f52_form);
+          const double total = pq + pc;
+          // Normal load: dF = −(p + p_c) n dA, n = (sin θ, cos θ, 0).
+          L.force_x -= w * total * st;
+          L.force_y -= w * total * ct;
+          L.moment_x += w * total * zeta * ct;
+          L.moment_y -= w * total * zeta * st;
+          L.contact_force_x -= w * pc * st;
+          L.contact_force_y -= w * pc * ct;
+          L.contact_moment_x += w * pc * zeta * ct;
+          L.contact_moment_y -= w * pc * zeta * st;
+          // Viscous shear on the piston (Patir–Cheng 1979). Below H = 0.5, outside the
+          // fits, the Couette stress is held at its H = 0.5 value (docs/theory.md).
+          const double hf = std::max(h, h_floor_);
+          double couette = 1.0;  // (Φf − φfs)
+          double fp = 1.0;       // Φfp
+          double h_couette = hf;
+          if (!smooth_) {
+            const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
+            couette = tribology::shear_stress_f(H) -
+                      variance_diff_ * tribology::shear_stress_fs(H, *coeffs_);
+            fp = tribology::shear_stress_fp(H, *coeffs_);
+            h_couette = H * sigma_;
+          }
+          const double tau_x = viscosity_ * u / h_couette * couette - fp * 0.5 * hf * dpdx;
+          const double tau_y = -viscosity_ * v / h_couette * couette - fp * 0.5 * hf * dpdy;
+          const double tc = mu_f * pc;
+          const double tc_x = tc * cdir_x;
+          const double tc_y = tc * cdir_y;
+          const double sx = tau_x + tc_x;
+          const double sy = tau_y + tc_y;
+          // Circumferential t(θ) = (cos θ, −sin θ, 0); axial ẑ.
+          L.friction_force_x += w * sx * ct;
+          L.friction_force_y -= w * sx * st;
+          L.friction_axial_viscous += w * tau_y;
+          L.friction_axial_contact += w * tc_y;
+          // r × dF with r = ζ ẑ + R n: (τ_x ζ sin θ + τ_y R cos θ, τ_x ζ cos θ − τ_y R sin θ).
+          L.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
+          L.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
+          // P_f = −∫ τ·V_rel dA, V_rel = (−u, v_p).
+          L.power_loss_viscous += w * (tau_x * u - tau_y * v);
+          L.power_loss_contact += w * (tc_x * u - tc_y * v);
+          L.contact_force += w * pc;
+          area += w;
+          if (pc > 0) contact_area += w;
+        }
+      }
+    }
+  }
+  L.friction_force_axial = L.friction_axial_viscous + L.friction_axial_contact;
+  L.contact_area_fraction = area > 0 ? contact_area / area : 0.0;
+  L.cavitated_area_fraction = area > 0 ? cavitated_area / area : 0.0;
+
+  // Leakage (MODEL.md §6): Poiseuille by the consistent reaction, Couette by its formula.
+  L.leakage_outer_poiseuille = -fem_.row_reaction(fem_.row_lo());
+  L.leakage_inner_poiseuille = fem_.row_reaction(fem_.row_hi());
+  auto couette_flux = [&](double zeta) {
+    double sum = 0.0;
+    for (std::size_t g = 0; g < edge_w_.size(); ++g) {
+      const double h = film_thickness(s, edge_sin_[g], edge_cos_[g], zeta);
+      double mean_gap = std::max(h, 0.0);
+      if (!smooth_) {
+        const double H = h / sigma_;
+        mean_gap = sigma_ * (tribology::mean_gap_ratio(H) +
+                             variance_diff_ * tribology::shear_flow(std::max(H, 0.0), *coeffs_));
+      }
+      sum += edge_w_[g] * mean_gap;
+    }
+    return -0.5 * v * sum;
+  };
+  L.leakage_outer_couette = couette_flux(s.outer_edge);
+  L.leakage_inner_couette = couette_flux(s.inner_edge);
+
+  // MOFT in closed form (h linear in ζ): c − max |e| over the two edges.
+  const double eo_x = s.ecc_x + s.outer_edge * s.tilt_y;
+  const double eo_y = s.ecc_y - s.outer_edge * s.tilt_x;
+  const double ei_x = s.ecc_x + s.inner_edge * s.tilt_y;
+  const double ei_y = s.ecc_y - s.inner_edge * s.tilt_x;
+  const double eo = std::hypot(eo_x, eo_y);
+  const double ei = std::hypot(ei_x, ei_y);
+  const bool outer = eo >= ei;
+  L.moft = clearance_ - std::max(eo, ei);
+  double theta = outer ? std::atan2(eo_x, eo_y) : std::atan2(ei_x, ei_y);
+  if (theta < 0) theta += kTwoPi;
+  L.moft_theta = theta;
+  L.moft_zeta = outer ? s.outer_edge : s.inner_edge;
+
+  double pmax = -1e300;
+  for (int n = 0; n < fem_.num_nodes(); ++n) {
+    if (fem_.status(n) != fem::NodeStatus::kInactive) pmax = std::max(pmax, p[n]);
+  }
+  L.pressure_max = pmax;
+  L.gap_length = s.inner_edge - s.outer_edge;
+  L.factorizations = fem_.stats().factorizations;
+  L.active_set_iterations = fem_.stats().active_set_iterations;
+  loads_ = L;
+  (void)kPi;
+}
+
+FilmFields FilmSolver::fields() const {
+  FilmFields f;
+  const int nt = fem_.n_theta();
+  f.n_theta = nt;
+  f.n_rows = fem_.row_hi() - fem_.row_lo() + 1;
+  for (int i = 0; i < nt; ++i) f.theta.push_back(kTwoPi * i / nt);
+  for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j)
+    f.zeta.push_back(fem_.row_y()[static_cast<std::size_t>(j)]);
+  const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+    const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+    for (int i = 0; i < nt; ++i) {
+      const int n = fem_.node(i, j);
+      const double theta = kTwoPi * i / nt;
+      const double h = film_thickness(last_state_, std::sin(theta), std::cos(theta), zeta);
+      f.h.push_back(h);
+      f.p.push_back(fem_.pressure()[n]);
+      f.p_contact.push_back(tribology::asperity_pressure(h, sigma_, case_.surfaces.contact_modulus,
+                                                         case_.surfaces.f52));
+      const bool cav = fem_.status(n) == fem::NodeStatus::kCavitated ||
+                       (clip_mode && clipped_[static_cast<std::size_t>(n)]);
+      f.cavitated.push_back(cav ? 1.0 : 0.0);
+    }
+  }
+  return f;
+}
+
+}  // namespace pg::film

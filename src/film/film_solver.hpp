@@ -1,0 +1,116 @@
+// The gap for one piston pose: geometry → average Reynolds → loads (MODEL.md §2–6, §9).
+// `pistongap film` and the pump simulation both call FilmSolver::solve().
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "fem/strip_fem.hpp"
+#include "io/case.hpp"
+#include "pump/chamber_pressure.hpp"
+#include "pump/kinematics.hpp"
+#include "tribology/contact.hpp"
+#include "tribology/flow_factors.hpp"
+
+namespace pg::film {
+
+/// Everything the film needs at one instant, in SI. Eccentricities and tilts are those of
+/// the piston axis relative to the bore axis at the COM (MODEL.md §1): e_x(ζ) = ecc_x + ζ θ_y,
+/// e_y(ζ) = ecc_y − ζ θ_x, and likewise for the rates.
+struct FilmState {
+  double outer_edge = 0;        // ζ_OLE [m]
+  double inner_edge = 0;        // ζ_ILE [m]
+  double axial_velocity = 0;    // v_p [m/s], > 0 in the pumping stroke
+  double sliding_velocity = 0;  // u = ω R_p [m/s]
+  double case_pressure = 0;     // p at the OLE [Pa] (gauge, 0)
+  double chamber_pressure = 0;  // p_DC at the ILE [Pa]
+  double ecc_x = 0, ecc_y = 0, tilt_x = 0, tilt_y = 0;
+  double ecc_x_rate = 0, ecc_y_rate = 0, tilt_x_rate = 0, tilt_y_rate = 0;
+};
+
+/// Loads and diagnostics of one solve (MODEL.md §6), SI, signs as documented there.
+struct FilmLoads {
+  // Normal forces and moments on the piston about the COM: film pressure plus contact.
+  double force_x = 0, force_y = 0, moment_x = 0, moment_y = 0;
+  // The asperity-contact part of the above.
+  double contact_force_x = 0, contact_force_y = 0, contact_moment_x = 0, contact_moment_y = 0;
+  // Friction on the piston (viscous + contact): along x, y (world) and axial (+ζ).
+  double friction_force_x = 0, friction_force_y = 0, friction_force_axial = 0;
+  double friction_axial_viscous = 0, friction_axial_contact = 0;
+  double friction_moment_x = 0, friction_moment_y = 0;
+  // Leakage, positive from the chamber into the case, at both edges.
+  double leakage_outer_poiseuille = 0, leakage_outer_couette = 0;
+  double leakage_inner_poiseuille = 0, leakage_inner_couette = 0;
+  // Friction power loss P_f = −∫(τ + τ_c)·V_rel dA.
+  double power_loss_viscous = 0, power_loss_contact = 0;
+  // Film diagnostics.
+  double moft = 0, moft_theta = 0, moft_zeta = 0;
+  double contact_force = 0;  // ∫ p_c dA
+  double contact_area_fraction = 0, cavitated_area_fraction = 0;
+  double pressure_max = 0;
+  double gap_length = 0;
+  // Solver counts of this solve.
+  int factorizations = 0, active_set_iterations = 0;
+};
+
+/// Nodal fields of the last solve over the lubricated domain, for output.
+struct FilmFields {
+  int n_theta = 0;
+  int n_rows = 0;                                  // node rows inside the gap (edges included)
+  std::vector<double> theta;                       // [n_theta]
+  std::vector<double> zeta;                        // [n_rows]
+  std::vector<double> h, p, p_contact, cavitated;  // [n_rows × n_theta], row-major in ζ
+};
+
+class FilmSolver {
+ public:
+  /// Builds the mesh, the sparsity pattern and its symbolic factorisation. For the
+  /// snapped mesh the piston body is meshed so that the shortest gap of the nominal
+  /// revolution holds film.elements_axial elements.
+  explicit FilmSolver(const io::Case& c);
+
+  /// The state on the nominal motion at shaft angle φ: edges, v_p, u and p_DC from the
+  /// case, piston concentric and aligned.
+  FilmState nominal_state(double shaft_angle) const;
+
+  /// Solves the film. Allocation-free. Throws pg::SolverError on a failed solve and
+  /// pg::InputError if an edge lies outside the piston.
+  const FilmLoads& solve(const FilmState& state);
+
+  const FilmLoads& loads() const { return loads_; }
+  FilmFields fields() const;  // of the last solve (allocates; not for the time loop)
+
+  const fem::PeriodicStripFem& fem() const { return fem_; }
+  int mesh_rows() const { return fem_.n_rows(); }
+
+ private:
+  void place_rows(const FilmState& s);
+  void assemble_inputs(const FilmState& s);
+  void compute_loads(const FilmState& s);
+  double film_thickness(const FilmState& s, double sin_t, double cos_t, double zeta) const;
+
+  // Description (immutable after construction).
+  io::Case case_;
+  pump::Kinematics kinematics_;
+  pump::ChamberPressure chamber_;
+  const tribology::FactorCoefficients* coeffs_;
+  double radius_, clearance_, viscosity_, sigma_, variance_diff_, h_floor_;
+  bool smooth_;
+  bool snapped_;
+  int n_axial_;
+  double body_start_, body_step_;
+  // Quadrature tables (3 interior points per triangle, fixed θ per quad column).
+  std::array<std::array<double, 3>, 3> bary_{};       // bary_[q][a]
+  std::array<std::array<double, 3>, 2> eta_{};        // ζ fraction of point q in kind k
+  std::vector<double> sin_q_, cos_q_;                 // [(i*2 + k)*3 + q]
+  std::vector<double> edge_sin_, edge_cos_, edge_w_;  // edge quadrature around a row
+
+  // Workspace.
+  fem::PeriodicStripFem fem_;
+  std::vector<double> h_q_;    // true film thickness at each quadrature point
+  std::vector<char> clipped_;  // clip mode: node was clipped
+  FilmLoads loads_;
+  FilmState last_state_;
+};
+
+}  // namespace pg::film
