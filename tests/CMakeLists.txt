@@ -31,5 +31,7 @@ target_link_libraries(pg_verification_tests PRIVATE pg_film)
 pg_test_suite(pg_e2e_tests e2e
   e2e/cli_test.cpp
   e2e/bad_cases_test.cpp
+  e2e/film_cli_test.cpp
 )
 add_dependencies(pg_e2e_tests pistongap)
+target_link_libraries(pg_e2e_tests PRIVATE nlohmann_json::nlohmann_json)

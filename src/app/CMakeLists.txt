@@ -1,8 +1,9 @@
 # app: the pistongap command line.
 add_library(pg_app STATIC
   check.cpp
+  film.cpp
 )
-target_link_libraries(pg_app PUBLIC pg_io pg_pump pg_tribology)
+target_link_libraries(pg_app PUBLIC pg_film pg_io pg_pump pg_tribology PRIVATE nlohmann_json::nlohmann_json)
 pg_target_defaults(pg_app)
 
 add_executable(pistongap main.cpp)

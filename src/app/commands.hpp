@@ -22,6 +22,19 @@ struct CheckOptions {
 /// `pistongap check`: validate a case, print the resolved values and derived quantities.
 int run_check(const CheckOptions& options);
 
+struct FilmOptions {
+  std::string case_path;
+  std::string pose_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;    // "" = no folder
+  std::string json_path;  // "" = no separate JSON file
+  bool wrapped_vtu = true;
+  std::string command_line;
+};
+
+/// `pistongap film`: solve the gap for one pose; print the loads; write JSON, CSV and VTU.
+int run_film(const FilmOptions& options);
+
 /// `pistongap case-reference`: print docs/case-reference.md.
 int run_case_reference();
 

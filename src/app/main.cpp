@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -26,6 +27,15 @@ int run(int argc, char** argv) {
   check_cmd->add_option("--resolved", check.resolved_out,
                         "Also write the resolved case (TOML) to this file");
 
+  pg::app::FilmOptions film;
+  auto* film_cmd = app.add_subcommand("film", "Solve the gap for one piston pose (MODEL.md §2-6)");
+  film_cmd->add_option("case", film.case_path, "Case file (TOML)")->required();
+  film_cmd->add_option("pose", film.pose_path, "Pose file (TOML with a [pose] table)")->required();
+  film_cmd->add_option("--set", film.overrides, "Override a case key: --set KEY=VALUE (repeatable)");
+  film_cmd->add_option("--out", film.out_dir, "Write results.json, fields.csv, VTU fields and the resolved case here");
+  film_cmd->add_option("--json", film.json_path, "Write the JSON result to this file");
+  film_cmd->add_flag("!--no-wrapped", film.wrapped_vtu, "Skip the wrapped (3-D cylinder) VTU");
+
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
 
   try {
@@ -37,6 +47,10 @@ int run(int argc, char** argv) {
 
   try {
     if (check_cmd->parsed()) return pg::app::run_check(check);
+    if (film_cmd->parsed()) {
+      for (int i = 0; i < argc; ++i) film.command_line += (i ? " " : "") + std::string(argv[i]);
+      return pg::app::run_film(film);
+    }
     if (app.got_subcommand("case-reference")) return pg::app::run_case_reference();
   } catch (const pg::InputError& e) {
     std::fflush(stdout);

@@ -29,14 +29,6 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
   k_full_.resize(n, n);
   k_full_.setFromTriplets(triplets.begin(), triplets.end());
   k_full_.makeCompressed();
-  k_c_ = k_full_;
-
-  col_of_nnz_.resize(static_cast<std::size_t>(k_full_.nonZeros()));
-  for (int c = 0; c < n; ++c) {
-    for (int k = k_full_.outerIndexPtr()[c]; k < k_full_.outerIndexPtr()[c + 1]; ++k) {
-      col_of_nnz_[static_cast<std::size_t>(k)] = c;
-    }
-  }
   value_index_.resize(static_cast<std::size_t>(num_triangles()) * 9);
   for (int t = 0; t < num_triangles(); ++t) {
     const auto v = triangle_nodes(t);
@@ -52,13 +44,45 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
     }
   }
   f_full_ = Eigen::VectorXd::Zero(n);
-  f_c_ = Eigen::VectorXd::Zero(n);
   p_ = Eigen::VectorXd::Zero(n);
   bc_value_ = Eigen::VectorXd::Zero(n);
   status_.assign(static_cast<std::size_t>(n), NodeStatus::kInactive);
   inputs_.assign(static_cast<std::size_t>(num_triangles()), TriangleInput{});
   row_y_.assign(static_cast<std::size_t>(n_rows), 0.0);
-  ldlt_.analyzePattern(k_c_);
+  bands_.resize(static_cast<std::size_t>(n_rows));
+}
+
+PeriodicStripFem::BandSystem& PeriodicStripFem::band_system(int interior_rows) {
+  auto& slot = bands_[static_cast<std::size_t>(interior_rows)];
+  if (slot) return *slot;
+  // Build the pattern from the full one at an offset of one row; every interior row has the
+  // same column structure, so the relative positions hold for any offset.
+  slot = std::make_unique<BandSystem>();
+  BandSystem& b = *slot;
+  const int n_local = interior_rows * n_theta_;
+  const int offset = n_theta_;  // first interior row at full row 1
+  std::vector<int> outer(static_cast<std::size_t>(n_local) + 1, 0);
+  std::vector<int> inner;
+  for (int cl = 0; cl < n_local; ++cl) {
+    const int c = cl + offset;
+    const int begin = k_full_.outerIndexPtr()[c];
+    for (int k = begin; k < k_full_.outerIndexPtr()[c + 1]; ++k) {
+      const int rl = k_full_.innerIndexPtr()[k] - offset;
+      if (rl < 0 || rl >= n_local) continue;
+      inner.push_back(rl);
+      b.rel_pos.push_back(k - begin);
+    }
+    outer[static_cast<std::size_t>(cl) + 1] = static_cast<int>(inner.size());
+  }
+  std::vector<double> values(inner.size(), 0.0);
+  b.k = Eigen::Map<const Eigen::SparseMatrix<double>>(n_local, n_local, static_cast<Eigen::Index>(inner.size()),
+                                                       outer.data(), inner.data(), values.data());
+  b.k.makeCompressed();
+  b.f = Eigen::VectorXd::Zero(n_local);
+  b.p = Eigen::VectorXd::Zero(n_local);
+  b.ldlt.analyzePattern(b.k);
+  ++symbolic_count_;
+  return b;
 }
 
 std::array<int, 3> PeriodicStripFem::triangle_nodes(int t) const {
@@ -82,6 +106,7 @@ void PeriodicStripFem::set_band(int row_lo, int row_hi, double p_lo, double p_hi
   }
   row_lo_ = row_lo;
   row_hi_ = row_hi;
+  band_ = &band_system(row_hi - row_lo - 1);
   for (int j = 0; j < n_rows_; ++j) {
     for (int i = 0; i < n_theta_; ++i) {
       const auto id = static_cast<std::size_t>(node(i, j));
@@ -128,40 +153,56 @@ void PeriodicStripFem::assemble() {
 }
 
 void PeriodicStripFem::apply_constraints() {
+  BandSystem& b = *band_;
+  const int offset = (row_lo_ + 1) * n_theta_;
+  const int n_local = static_cast<int>(b.f.size());
   const double* kv = k_full_.valuePtr();
-  double* cv = k_c_.valuePtr();
+  const int* outer = k_full_.outerIndexPtr();
   const int* rows = k_full_.innerIndexPtr();
-  const auto nnz = static_cast<std::size_t>(k_full_.nonZeros());
-  f_c_ = f_full_;
-  for (std::size_t k = 0; k < nnz; ++k) {
-    const int r = rows[k];
-    const int c = col_of_nnz_[k];
-    const bool r_free = status_[static_cast<std::size_t>(r)] == NodeStatus::kFree;
+  double* bv = b.k.valuePtr();
+  const int* b_outer = b.k.outerIndexPtr();
+  const int* b_rows = b.k.innerIndexPtr();
+  for (int cl = 0; cl < n_local; ++cl) {
+    const int c = cl + offset;
     const bool c_free = status_[static_cast<std::size_t>(c)] == NodeStatus::kFree;
-    if (r_free && c_free) {
-      cv[k] = kv[k];
-    } else {
-      cv[k] = (r == c) ? 1.0 : 0.0;
-      if (r_free) f_c_[r] -= kv[k] * bc_value_[c];  // lift the known value to the RHS
+    const int base = outer[c];
+    for (int k = b_outer[cl]; k < b_outer[cl + 1]; ++k) {
+      const int r = b_rows[k] + offset;
+      const bool r_free = status_[static_cast<std::size_t>(r)] == NodeStatus::kFree;
+      bv[k] = (r_free && c_free) ? kv[base + b.rel_pos[static_cast<std::size_t>(k)]] : (r == c ? 1.0 : 0.0);
     }
-  }
-  for (std::size_t i = 0; i < status_.size(); ++i) {
-    if (status_[i] != NodeStatus::kFree)
-      f_c_[static_cast<Eigen::Index>(i)] = bc_value_[static_cast<Eigen::Index>(i)];
+    if (!c_free) {
+      b.f[cl] = bc_value_[c];
+      continue;
+    }
+    // Row c (= column c, K symmetric): lift every constrained neighbour to the right-hand side.
+    double rhs = f_full_[c];
+    for (int k = base; k < outer[c + 1]; ++k) {
+      const int r = rows[k];
+      if (status_[static_cast<std::size_t>(r)] != NodeStatus::kFree) rhs -= kv[k] * bc_value_[r];
+    }
+    b.f[cl] = rhs;
   }
 }
 
 void PeriodicStripFem::factorize_and_solve() {
-  ldlt_.factorize(k_c_);
+  BandSystem& b = *band_;
+  b.ldlt.factorize(b.k);
   ++stats_.factorizations;
-  if (ldlt_.info() != Eigen::Success) {
-    throw SolverError(
-        "Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite)");
+  if (b.ldlt.info() != Eigen::Success) {
+    throw SolverError("Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite)");
   }
-  p_ = ldlt_.solve(f_c_);
-  if (ldlt_.info() != Eigen::Success || !p_.allFinite()) {
+  b.p = b.ldlt.solve(b.f);
+  if (b.ldlt.info() != Eigen::Success || !b.p.allFinite()) {
     throw SolverError("Reynolds system: the solve produced non-finite pressures");
   }
+  // Scatter: interior nodes from the solve, constrained nodes their values, inactive 0.
+  const int offset = (row_lo_ + 1) * n_theta_;
+  for (std::size_t i = 0; i < status_.size(); ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    p_[ii] = status_[i] == NodeStatus::kInactive ? 0.0 : bc_value_[ii];
+  }
+  p_.segment(offset, b.p.size()) = b.p;
 }
 
 void PeriodicStripFem::solve_linear() {

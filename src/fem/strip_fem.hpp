@@ -2,15 +2,19 @@
 // x ∈ [0, circumference) periodic, node rows at positions y_j chosen per solve. Solves
 //   ∇·(A ∇p) = ψ   (A = diag(a_x, a_y)),  weak form  ∫∇N·A∇p dA = −∫ N ψ dA,
 // with Dirichlet rows, inactive rows outside the band, and optionally p ≥ p_cav as a
-// complementarity problem (MODEL.md §3.2). The sparsity pattern covers every node and is
-// fixed for the object's life: inactive and constrained nodes become identity rows, so the
-// symbolic factorisation is done once.
+// complementarity problem (MODEL.md §3.2). Assembly uses one sparsity pattern over every
+// node, fixed for the object's life. The factorised system holds only the band's interior
+// rows (Dirichlet rows are eliminated, cavitated nodes become identity rows); since the
+// structured pattern is the same for every band of the same height, its symbolic
+// factorisation is computed once per height and cached (a snapped mesh sees a few dozen
+// heights per revolution, a mapped mesh one).
 #pragma once
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pg::fem {
@@ -94,7 +98,23 @@ class PeriodicStripFem {
 
   const SolveStats& stats() const { return stats_; }
 
+  /// The matrix and right-hand side of the last factorisation (for benchmarks and tests).
+  const Eigen::SparseMatrix<double>& constrained_matrix() const { return band_->k; }
+  const Eigen::VectorXd& constrained_rhs() const { return band_->f; }
+
+  /// Number of distinct band heights analysed so far (symbolic factorisations).
+  int symbolic_factorizations() const { return symbolic_count_; }
+
  private:
+  // The factorised system for bands of one height: interior rows only.
+  struct BandSystem {
+    Eigen::SparseMatrix<double> k;
+    std::vector<int> rel_pos;  // per local entry: its position within the full column
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    Eigen::VectorXd f;
+    Eigen::VectorXd p;
+  };
+  BandSystem& band_system(int interior_rows);
   void apply_constraints();
   void factorize_and_solve();
 
@@ -102,11 +122,11 @@ class PeriodicStripFem {
   int n_rows_;
   double dx_;
   Eigen::SparseMatrix<double> k_full_;  // unconstrained stiffness, full symmetric pattern
-  Eigen::SparseMatrix<double> k_c_;     // constrained copy that is factorised
-  std::vector<int> col_of_nnz_;         // column index of each stored entry
   std::vector<int> value_index_;        // 9 per triangle: position of (a,b) in the values
   Eigen::VectorXd f_full_;
-  Eigen::VectorXd f_c_;
+  std::vector<std::unique_ptr<BandSystem>> bands_;  // by number of interior rows
+  BandSystem* band_ = nullptr;
+  int symbolic_count_ = 0;
   Eigen::VectorXd p_;
   Eigen::VectorXd bc_value_;  // value of constrained nodes
   std::vector<NodeStatus> status_;
@@ -114,7 +134,6 @@ class PeriodicStripFem {
   std::vector<double> row_y_;
   int row_lo_ = 0;
   int row_hi_ = 0;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt_;
   SolveStats stats_;
 };
 

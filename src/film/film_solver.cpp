@@ -37,6 +37,7 @@ FilmSolver::FilmSolver(const io::Case& c)
       kinematics_(c),
       chamber_(c.chamber),
       coeffs_(&tribology::coefficients(c.surfaces.peklenik)),
+      factors_(*coeffs_),
       radius_(c.piston.radius),
       clearance_(c.bore.clearance),
       viscosity_(c.fluid.viscosity),
@@ -180,11 +181,11 @@ void FilmSolver::assemble_inputs(const FilmState& s) {
           double phi_c = 1.0;
           double dphis = 0.0;
           if (!smooth_) {
-            const double H = hf / sigma_;
-            phi_x = tribology::pressure_flow_x(H, *coeffs_);
-            phi_y = tribology::pressure_flow_y(H, *coeffs_);
-            phi_c = tribology::contact_factor(H);
-            dphis = variance_diff_ * tribology::shear_flow_derivative(H, *coeffs_);
+            const tribology::Factors fac = factors_.at(hf / sigma_);
+            phi_x = fac.phi_x;
+            phi_y = fac.phi_y;
+            phi_c = fac.phi_c;
+            dphis = variance_diff_ * fac.dphi_s;
           }
           const double h3 = hf * hf * hf * inv12mu;
           in.kx += w * phi_x * h3;
@@ -303,9 +304,9 @@ void FilmSolver::compute_loads(const FilmState& s) {
           double h_couette = hf;
           if (!smooth_) {
             const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
-            couette = tribology::shear_stress_f(H) -
-                      variance_diff_ * tribology::shear_stress_fs(H, *coeffs_);
-            fp = tribology::shear_stress_fp(H, *coeffs_);
+            const tribology::Factors fac = factors_.at(H);
+            couette = fac.phi_f - variance_diff_ * fac.phi_fs;
+            fp = fac.phi_fp;
             h_couette = H * sigma_;
           }
           const double tau_x = viscosity_ * u / h_couette * couette - fp * 0.5 * hf * dpdx;

@@ -10,6 +10,7 @@
 #include "pump/chamber_pressure.hpp"
 #include "pump/kinematics.hpp"
 #include "tribology/contact.hpp"
+#include "tribology/factor_table.hpp"
 #include "tribology/flow_factors.hpp"
 
 namespace pg::film {
@@ -94,6 +95,7 @@ class FilmSolver {
   pump::Kinematics kinematics_;
   pump::ChamberPressure chamber_;
   const tribology::FactorCoefficients* coeffs_;
+  tribology::FactorTable factors_;
   double radius_, clearance_, viscosity_, sigma_, variance_diff_, h_floor_;
   bool smooth_;
   bool snapped_;

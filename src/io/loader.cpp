@@ -12,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "io/schema.hpp"
+#include "io/toml_support.hpp"
 #include "tribology/flow_factors.hpp"
 
 namespace pg::io {
@@ -21,61 +22,12 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kMaxClearanceRatio = 0.05;  // c/R_p: the gap model is first order in e/R
 
-std::string type_name(const toml::node& n) {
-  switch (n.type()) {
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a floating-point number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    default:
-      return "an unknown type";
-  }
-}
-
-// Collects problems; thrown together at the end so users see all of them at once.
-struct Problems {
-  std::vector<std::string> lines;
-  void add(std::string where, std::string_view key, std::string reason) {
-    lines.push_back(where.empty() ? fmt::format("{}: {}", key, reason)
-                                  : fmt::format("{}: {}: {}", where, key, reason));
-  }
-  void add_line(std::string line) { lines.push_back(std::move(line)); }
-  void throw_if_any(std::string_view source) const {
-    if (lines.empty()) return;
-    std::string msg = fmt::format("invalid case {} ({} problem{}):", source, lines.size(),
-                                  lines.size() == 1 ? "" : "s");
-    for (const auto& l : lines) msg += "\n  " + l;
-    throw InputError(msg);
-  }
-};
-
 // A value node and where it came from.
 struct Located {
   const toml::node* node = nullptr;
   std::string where;  // "file.toml:12" or "--set"
   Origin origin = Origin::kFile;
 };
-
-// "a length", "an angle".
-std::string a(const std::string& noun) {
-  const bool vowel =
-      !noun.empty() && std::string_view("aeiou").find(noun[0]) != std::string_view::npos;
-  return (vowel ? "an " : "a ") + noun;
-}
 
 std::string display_number(const Field& f, double si) {
   if (f.kind == Kind::kNumber || f.kind == Kind::kInteger || f.unit.empty()) {
@@ -84,49 +36,11 @@ std::string display_number(const Field& f, double si) {
   return units::format(si, f.unit, f.dimension);
 }
 
-std::string unit_example(const Field& f, double number) {
-  return fmt::format("\"{:g} {}\"", number, f.unit);
-}
 
 // One quantity element (a string with a unit) → SI value.
 std::optional<double> read_quantity(const Field& f, const toml::node& n, const std::string& where,
                                     std::string_view key, Problems& problems) {
-  if (n.is_integer() || n.is_floating_point()) {
-    const double v =
-        n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
-    problems.add(where, key,
-                 fmt::format("{:g} has no unit; {} needs one, e.g. {}", v,
-                             a(units::describe(f.dimension)), unit_example(f, v)));
-    return std::nullopt;
-  }
-  if (!n.is_string()) {
-    problems.add(where, key,
-                 fmt::format("expected {} as a string with a unit (e.g. {}), got {}",
-                             a(units::describe(f.dimension)), f.example, type_name(n)));
-    return std::nullopt;
-  }
-  const std::string text = n.as_string()->get();
-  units::Quantity q;
-  try {
-    q = units::parse_quantity(text);
-  } catch (const std::invalid_argument& e) {
-    problems.add(where, key, fmt::format("cannot read \"{}\": {}", text, e.what()));
-    return std::nullopt;
-  }
-  if (!q.has_unit && !(f.dimension == units::kDimensionless)) {
-    problems.add(where, key,
-                 fmt::format("\"{}\" has no unit; {} needs one, e.g. {}", text,
-                             a(units::describe(f.dimension)), unit_example(f, q.value_si)));
-    return std::nullopt;
-  }
-  if (!(q.dimension == f.dimension)) {
-    problems.add(
-        where, key,
-        fmt::format("\"{}\" is {}, but {} is {} (e.g. {})", text, a(units::describe(q.dimension)),
-                    key, a(units::describe(f.dimension)), f.example));
-    return std::nullopt;
-  }
-  return q.value_si;
+  return read_quantity_node(n, f.dimension, f.unit, f.example, where, key, problems);
 }
 
 bool check_range(const Field& f, double si, const std::string& where, std::string_view key,
@@ -247,11 +161,6 @@ std::optional<Value> read_value(const Field& f, const Located& at, Problems& pro
   return std::nullopt;
 }
 
-std::string line_of(std::string_view source, const toml::node& n) {
-  const auto& region = n.source();
-  if (region.begin.line == 0) return std::string(source);
-  return fmt::format("{}:{}", source, region.begin.line);
-}
 
 std::string unknown_key_reason(const std::string& key) {
   const std::string near = nearest_key(key);
@@ -331,7 +240,7 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
                                  e.description()));
   }
 
-  Problems problems;
+  Problems problems{"case"};
   check_unknown_keys(root, source_name, problems);
 
   std::vector<OverrideValue> parsed_overrides;

@@ -529,6 +529,19 @@ const std::vector<Section>& case_sections() {
   return sections;
 }
 
+std::string nearest_name(std::string_view key, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(key, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  return best_d <= std::max<std::size_t>(2, key.size() / 3) ? best : "";
+}
+
 std::string nearest_key(std::string_view key) {
   std::string best;
   std::size_t best_d = std::string::npos;

@@ -74,6 +74,9 @@ struct Section {
 };
 const std::vector<Section>& case_sections();
 
+/// The candidate closest to `key` by edit distance, or "" if none is close.
+std::string nearest_name(std::string_view key, const std::vector<std::string>& candidates);
+
 /// The closest known key or section to `key` by edit distance, or "" if none is close.
 std::string nearest_key(std::string_view key);
 

@@ -2,6 +2,7 @@
 add_library(pg_tribology STATIC
   flow_factors.cpp
   contact.cpp
+  factor_table.cpp
 )
 target_link_libraries(pg_tribology PUBLIC pg_core)
 pg_target_defaults(pg_tribology)

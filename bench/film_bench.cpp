@@ -1,0 +1,86 @@
+// Film solve (assembly, factorisation, solve, loads) against a bare factorise + solve of the
+// same constrained matrix in the same binary (issue 3 target: within 2× at 40 × 40).
+#include <benchmark/benchmark.h>
+
+#include <Eigen/SparseCholesky>
+#include <cstdlib>
+#include <numbers>
+#include <string>
+
+#include "film/film_solver.hpp"
+#include "io/loader.hpp"
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+pg::io::Case bench_case(int n) {
+  return pg::io::load_case(PG_SOURCE_DIR "/cases/zhao2021_baseline.toml",
+                           {std::string("film.mesh=") + (std::getenv("PG_BENCH_MESH") ? std::getenv("PG_BENCH_MESH") : "\"snapped\""),
+                            "film.elements_circumferential=" + std::to_string(n),
+                            "film.elements_axial=" + std::to_string(n)})
+      .value;
+}
+
+// A pose without cavitation (the issue's example pose) and one with an active set.
+pg::film::FilmState pose(const pg::film::FilmSolver& solver, bool cavitating) {
+  if (!cavitating) {
+    pg::film::FilmState s = solver.nominal_state(37 * kDeg);
+    s.ecc_x = 2e-6;
+    s.ecc_y = -4e-6;
+    s.tilt_x = 1e-4;
+    return s;
+  }
+  pg::film::FilmState s = solver.nominal_state(90 * kDeg);
+  s.ecc_x = 6e-6;
+  s.ecc_y = -8e-6;
+  s.tilt_x = 2e-4;
+  s.ecc_x_rate = 2e-4;
+  return s;
+}
+
+void BM_FilmSolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool cavitating = state.range(1) != 0;
+  pg::film::FilmSolver solver(bench_case(n));
+  const auto s = pose(solver, cavitating);
+  solver.solve(s);  // warm start: the active set of the previous solve is reused
+  int factorizations = 0;
+  for (auto _ : state) {
+    const auto& loads = solver.solve(s);
+    factorizations += loads.factorizations;
+    benchmark::DoNotOptimize(loads.force_y);
+  }
+  state.counters["nodes"] = solver.fem().num_nodes();
+  state.counters["gap_nodes"] = solver.fem().n_theta() * (solver.fem().row_hi() - solver.fem().row_lo() + 1);
+  state.counters["factorizations"] = benchmark::Counter(factorizations, benchmark::Counter::kAvgIterations);
+  state.counters["cavitated"] = solver.loads().cavitated_area_fraction;
+  state.SetLabel(cavitating ? "cavitating" : "full film");
+}
+BENCHMARK(BM_FilmSolve)
+    ->ArgsProduct({{20, 40, 80, 160}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_BareFactorizeSolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool cavitating = state.range(1) != 0;
+  pg::film::FilmSolver solver(bench_case(n));
+  solver.solve(pose(solver, cavitating));
+  const Eigen::SparseMatrix<double> k = solver.fem().constrained_matrix();
+  const Eigen::VectorXd f = solver.fem().constrained_rhs();
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+  ldlt.analyzePattern(k);
+  Eigen::VectorXd p(f.size());
+  for (auto _ : state) {
+    ldlt.factorize(k);
+    p = ldlt.solve(f);
+    benchmark::DoNotOptimize(p.data());
+  }
+  state.counters["nodes"] = static_cast<double>(k.rows());
+  state.SetLabel(cavitating ? "cavitating" : "full film");
+}
+BENCHMARK(BM_BareFactorizeSolve)
+    ->ArgsProduct({{20, 40, 80, 160}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace

@@ -1,0 +1,227 @@
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "core/error.hpp"
+#include "film/film_solver.hpp"
+#include "io/fields.hpp"
+#include "io/pose.hpp"
+#include "pistongap/version.hpp"
+
+namespace pg::app {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+struct Entry {
+  const char* key;
+  double film::FilmLoads::*member;
+  const char* unit;
+};
+
+// The keys of `results` in the JSON (issue 3), with their SI units.
+const std::vector<Entry>& result_entries() {
+  using L = film::FilmLoads;
+  static const std::vector<Entry> entries = {
+      {"force_x", &L::force_x, "N"},
+      {"force_y", &L::force_y, "N"},
+      {"moment_x", &L::moment_x, "N m"},
+      {"moment_y", &L::moment_y, "N m"},
+      {"contact_force_x", &L::contact_force_x, "N"},
+      {"contact_force_y", &L::contact_force_y, "N"},
+      {"contact_moment_x", &L::contact_moment_x, "N m"},
+      {"contact_moment_y", &L::contact_moment_y, "N m"},
+      {"friction_force_x", &L::friction_force_x, "N"},
+      {"friction_force_y", &L::friction_force_y, "N"},
+      {"friction_force_axial", &L::friction_force_axial, "N"},
+      {"friction_axial_viscous", &L::friction_axial_viscous, "N"},
+      {"friction_axial_contact", &L::friction_axial_contact, "N"},
+      {"friction_moment_x", &L::friction_moment_x, "N m"},
+      {"friction_moment_y", &L::friction_moment_y, "N m"},
+      {"leakage_outer_poiseuille", &L::leakage_outer_poiseuille, "m^3/s"},
+      {"leakage_outer_couette", &L::leakage_outer_couette, "m^3/s"},
+      {"leakage_inner_poiseuille", &L::leakage_inner_poiseuille, "m^3/s"},
+      {"leakage_inner_couette", &L::leakage_inner_couette, "m^3/s"},
+      {"power_loss_viscous", &L::power_loss_viscous, "W"},
+      {"power_loss_contact", &L::power_loss_contact, "W"},
+      {"moft", &L::moft, "m"},
+      {"moft_theta", &L::moft_theta, "rad"},
+      {"moft_zeta", &L::moft_zeta, "m"},
+      {"contact_force", &L::contact_force, "N"},
+      {"contact_area_fraction", &L::contact_area_fraction, "1"},
+      {"cavitated_area_fraction", &L::cavitated_area_fraction, "1"},
+      {"pressure_max", &L::pressure_max, "Pa"},
+      {"gap_length", &L::gap_length, "m"},
+  };
+  return entries;
+}
+
+film::FilmState state_for(const film::FilmSolver& solver, const io::Pose& pose) {
+  film::FilmState s = solver.nominal_state(pose.shaft_angle);
+  s.ecc_x = pose.ecc_x;
+  s.ecc_y = pose.ecc_y;
+  s.tilt_x = pose.tilt_x;
+  s.tilt_y = pose.tilt_y;
+  s.ecc_x_rate = pose.ecc_x_rate;
+  s.ecc_y_rate = pose.ecc_y_rate;
+  s.tilt_x_rate = pose.tilt_x_rate;
+  s.tilt_y_rate = pose.tilt_y_rate;
+  if (pose.outer_edge) s.outer_edge = *pose.outer_edge;
+  if (pose.inner_edge) s.inner_edge = *pose.inner_edge;
+  if (pose.axial_velocity) s.axial_velocity = *pose.axial_velocity;
+  if (pose.sliding_velocity) s.sliding_velocity = *pose.sliding_velocity;
+  if (pose.chamber_pressure) s.chamber_pressure = *pose.chamber_pressure;
+  return s;
+}
+
+std::string fields_csv(const film::FilmFields& f) {
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(out, "theta [rad],zeta [m],h [m],p [Pa],p_contact [Pa],p_total [Pa],cavitated [1]\n");
+  for (int j = 0; j < f.n_rows; ++j) {
+    for (int i = 0; i < f.n_theta; ++i) {
+      const auto k = static_cast<std::size_t>(j * f.n_theta + i);
+      fmt::format_to(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", f.theta[static_cast<std::size_t>(i)],
+                     f.zeta[static_cast<std::size_t>(j)], f.h[k], f.p[k], f.p_contact[k], f.p[k] + f.p_contact[k],
+                     static_cast<int>(f.cavitated[k]));
+    }
+  }
+  return fmt::to_string(b);
+}
+
+// Unwrapped (x = R θ, y = ζ; the seam column is repeated at θ = 2π) or wrapped onto the
+// piston surface (R sin θ, R cos θ, ζ) in the piston frame.
+void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& f, double radius, bool wrapped) {
+  const int cols = wrapped ? f.n_theta : f.n_theta + 1;
+  std::vector<double> points;
+  std::vector<int> tris;
+  std::vector<io::NamedArray> data = {{"h", {}}, {"p", {}}, {"p_contact", {}}, {"p_total", {}}, {"cavitated", {}}};
+  for (int j = 0; j < f.n_rows; ++j) {
+    for (int c = 0; c < cols; ++c) {
+      const int i = c % f.n_theta;
+      const double theta = 2.0 * std::numbers::pi * c / f.n_theta;
+      const double zeta = f.zeta[static_cast<std::size_t>(j)];
+      if (wrapped) {
+        points.insert(points.end(), {radius * std::sin(theta), radius * std::cos(theta), zeta});
+      } else {
+        points.insert(points.end(), {radius * theta, zeta, 0.0});
+      }
+      const auto k = static_cast<std::size_t>(j * f.n_theta + i);
+      data[0].values.push_back(f.h[k]);
+      data[1].values.push_back(f.p[k]);
+      data[2].values.push_back(f.p_contact[k]);
+      data[3].values.push_back(f.p[k] + f.p_contact[k]);
+      data[4].values.push_back(f.cavitated[k]);
+    }
+  }
+  for (int j = 0; j + 1 < f.n_rows; ++j) {
+    for (int i = 0; i < f.n_theta; ++i) {
+      const int i1 = wrapped ? (i + 1) % f.n_theta : i + 1;
+      const int a = j * cols + i;
+      const int b = j * cols + i1;
+      const int c = (j + 1) * cols + i1;
+      const int d = (j + 1) * cols + i;
+      tris.insert(tris.end(), {a, b, c, a, c, d});
+    }
+  }
+  io::write_vtu(file, points, tris, data);
+}
+
+}  // namespace
+
+int run_film(const FilmOptions& options) {
+  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
+  const io::Case& c = loaded.value;
+  const io::Pose pose = io::read_pose(options.pose_path);
+
+  film::FilmSolver solver(c);
+  const film::FilmState state = state_for(solver, pose);
+  const auto t0 = std::chrono::steady_clock::now();
+  const film::FilmLoads loads = solver.solve(state);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  ordered_json j;
+  j["pistongap"] = {{"version", kVersion}, {"commit", kGitCommit}};
+  j["case"] = options.case_path;
+  j["pose_file"] = options.pose_path;
+  j["state"] = {{"outer_edge", state.outer_edge},
+                {"inner_edge", state.inner_edge},
+                {"axial_velocity", state.axial_velocity},
+                {"sliding_velocity", state.sliding_velocity},
+                {"chamber_pressure", state.chamber_pressure},
+                {"eccentricity_x", state.ecc_x},
+                {"eccentricity_y", state.ecc_y},
+                {"tilt_x", state.tilt_x},
+                {"tilt_y", state.tilt_y},
+                {"eccentricity_x_rate", state.ecc_x_rate},
+                {"eccentricity_y_rate", state.ecc_y_rate},
+                {"tilt_x_rate", state.tilt_x_rate},
+                {"tilt_y_rate", state.tilt_y_rate}};
+  j["state_units"] = {{"outer_edge", "m"},          {"inner_edge", "m"},         {"axial_velocity", "m/s"},
+                      {"sliding_velocity", "m/s"},  {"chamber_pressure", "Pa"},  {"eccentricity_x", "m"},
+                      {"eccentricity_y", "m"},      {"tilt_x", "rad"},           {"tilt_y", "rad"},
+                      {"eccentricity_x_rate", "m/s"}, {"eccentricity_y_rate", "m/s"}, {"tilt_x_rate", "rad/s"},
+                      {"tilt_y_rate", "rad/s"}};
+  ordered_json results;
+  ordered_json units;
+  for (const auto& e : result_entries()) {
+    results[e.key] = loads.*(e.member);
+    units[e.key] = e.unit;
+  }
+  j["results"] = results;
+  j["units"] = units;
+  j["solver"] = {{"mesh", c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped"},
+                 {"elements_circumferential", solver.fem().n_theta()},
+                 {"mesh_rows", solver.mesh_rows()},
+                 {"rows_in_gap", solver.fem().row_hi() - solver.fem().row_lo() + 1},
+                 {"factorizations", loads.factorizations},
+                 {"active_set_iterations", loads.active_set_iterations},
+                 {"wall_time_s", wall}};
+  const std::string json_text = j.dump(2) + "\n";
+
+  fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n", kVersion,
+             pose.shaft_angle * 180.0 / std::numbers::pi, c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped",
+             solver.fem().n_theta(), solver.fem().row_hi() - solver.fem().row_lo() + 1);
+  fmt::print("  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
+             loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3, state.axial_velocity,
+             state.sliding_velocity, state.chamber_pressure * 1e-6);
+  fmt::print("  force x/y        {:12.4f} {:12.4f} N      moment x/y {:12.5f} {:12.5f} N m\n", loads.force_x,
+             loads.force_y, loads.moment_x, loads.moment_y);
+  fmt::print("  friction axial   {:12.4f} N (viscous {:.4f}, contact {:.4f})\n", loads.friction_force_axial,
+             loads.friction_axial_viscous, loads.friction_axial_contact);
+  fmt::print("  leakage outer    {:12.4e} m^3/s (Poiseuille {:.4e}, Couette {:.4e})\n",
+             loads.leakage_outer_poiseuille + loads.leakage_outer_couette, loads.leakage_outer_poiseuille,
+             loads.leakage_outer_couette);
+  fmt::print("  power loss       {:12.4f} W (viscous {:.4f}, contact {:.4f})\n",
+             loads.power_loss_viscous + loads.power_loss_contact, loads.power_loss_viscous, loads.power_loss_contact);
+  fmt::print("  MOFT             {:12.4f} um at θ {:.1f} deg, ζ {:.3f} mm; contact force {:.3f} N\n", loads.moft * 1e6,
+             loads.moft_theta * 180 / std::numbers::pi, loads.moft_zeta * 1e3, loads.contact_force);
+  fmt::print("  cavitated        {:12.4f} of the area; p_max {:.3f} MPa; {} factorisation(s), {:.2f} ms\n",
+             loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
+
+  if (!options.json_path.empty()) io::write_text_atomically(options.json_path, json_text);
+  if (!options.out_dir.empty()) {
+    const std::filesystem::path dir(options.out_dir);
+    std::filesystem::create_directories(dir);
+    const film::FilmFields fields = solver.fields();
+    io::write_text_atomically(dir / "results.json", json_text);
+    io::write_text_atomically(dir / "fields.csv", fields_csv(fields));
+    write_field_vtu(dir / "film_unwrapped.vtu", fields, c.piston.radius, false);
+    if (options.wrapped_vtu) write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
+    io::write_text_atomically(dir / "case.resolved.toml",
+                              io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
+                                                         "command: " + options.command_line}));
+    io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
+    io::write_text_atomically(dir / "command.txt", options.command_line + "\n");
+    fmt::print("  wrote {}\n", dir.string());
+  }
+  return kExitOk;
+}
+
+}  // namespace pg::app

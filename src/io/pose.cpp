@@ -1,0 +1,127 @@
+#include "io/pose.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/schema.hpp"
+#include "io/toml_support.hpp"
+
+namespace pg::io {
+
+namespace {
+
+struct PoseField {
+  const char* name;
+  units::Dimension dimension;
+  const char* unit;
+  const char* example;
+  double Pose::*value;                  // plain member, or
+  std::optional<double> Pose::*option;  // optional override
+};
+
+const std::vector<PoseField>& pose_fields() {
+  static const std::vector<PoseField> fields = {
+      {"shaft_angle", units::kAngle, "deg", "\"37 deg\"", &Pose::shaft_angle, nullptr},
+      {"eccentricity_x", units::kLength, "um", "\"2 um\"", &Pose::ecc_x, nullptr},
+      {"eccentricity_y", units::kLength, "um", "\"-4 um\"", &Pose::ecc_y, nullptr},
+      {"tilt_x", units::kAngle, "rad", "\"1e-4 rad\"", &Pose::tilt_x, nullptr},
+      {"tilt_y", units::kAngle, "rad", "\"0 rad\"", &Pose::tilt_y, nullptr},
+      {"eccentricity_x_rate", units::kVelocity, "m/s", "\"0 m/s\"", &Pose::ecc_x_rate, nullptr},
+      {"eccentricity_y_rate", units::kVelocity, "m/s", "\"0 m/s\"", &Pose::ecc_y_rate, nullptr},
+      {"tilt_x_rate", units::kAngularVelocity, "rad/s", "\"0 rad/s\"", &Pose::tilt_x_rate, nullptr},
+      {"tilt_y_rate", units::kAngularVelocity, "rad/s", "\"0 rad/s\"", &Pose::tilt_y_rate, nullptr},
+      {"outer_edge", units::kLength, "mm", "\"-10 mm\"", nullptr, &Pose::outer_edge},
+      {"inner_edge", units::kLength, "mm", "\"33 mm\"", nullptr, &Pose::inner_edge},
+      {"axial_velocity", units::kVelocity, "m/s", "\"1.3 m/s\"", nullptr, &Pose::axial_velocity},
+      {"sliding_velocity", units::kVelocity, "m/s", "\"1.2566 m/s\"", nullptr, &Pose::sliding_velocity},
+      {"chamber_pressure", units::kPressure, "MPa", "\"16 MPa\"", nullptr, &Pose::chamber_pressure},
+  };
+  return fields;
+}
+
+}  // namespace
+
+Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("invalid pose {}: {}:{}:{}: TOML syntax error: {}", source_name,
+                                 source_name, e.source().begin.line, e.source().begin.column,
+                                 e.description()));
+  }
+  Problems problems{"pose"};
+  std::vector<std::string> names;
+  for (const auto& f : pose_fields()) names.push_back(std::string("pose.") + f.name);
+  const toml::table* pose = root["pose"].as_table();
+  for (auto&& [k, node] : root) {
+    if (k.str() != "pose") {
+      problems.add(line_of(source_name, node), k.str(), "unknown key; a pose file holds one [pose] table");
+    }
+  }
+  if (pose == nullptr) {
+    problems.add(std::string(source_name), "pose", "missing [pose] table");
+    problems.throw_if_any(source_name);
+  }
+  for (auto&& [k, node] : *pose) {
+    const std::string key = "pose." + std::string(k.str());
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      const std::string near = nearest_name(key, names);
+      problems.add(line_of(source_name, node), key,
+                   near.empty() ? "unknown key" : fmt::format("unknown key; did you mean \"{}\"?", near));
+    }
+  }
+  Pose out;
+  for (const auto& f : pose_fields()) {
+    const std::string key = std::string("pose.") + f.name;
+    const toml::node* node = pose->get(f.name);
+    if (node == nullptr) {
+      if (f.value == &Pose::shaft_angle) {
+        problems.add(std::string(source_name), key,
+                     fmt::format("missing required key (angle, e.g. shaft_angle = {})", f.example));
+      }
+      continue;
+    }
+    const auto v = read_quantity_node(*node, f.dimension, f.unit, f.example, line_of(source_name, *node), key, problems);
+    if (!v) continue;
+    if (f.value != nullptr) {
+      out.*(f.value) = *v;
+    } else {
+      out.*(f.option) = *v;
+    }
+  }
+  problems.throw_if_any(source_name);
+  return out;
+}
+
+Pose read_pose(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!std::filesystem::is_regular_file(file) || !in) {
+    throw InputError(fmt::format("cannot open pose file \"{}\"", file.string()));
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return read_pose_text(buffer.str(), file.string());
+}
+
+std::string pose_toml(const Pose& pose) {
+  std::string out = "[pose]\n";
+  for (const auto& f : pose_fields()) {
+    double v = 0;
+    if (f.value != nullptr) {
+      v = pose.*(f.value);
+    } else if ((pose.*(f.option)).has_value()) {
+      v = *(pose.*(f.option));
+    } else {
+      continue;
+    }
+    out += fmt::format("{} = \"{} {}\"\n", f.name, units::from_si(v, f.unit, f.dimension), f.unit);
+  }
+  return out;
+}
+
+}  // namespace pg::io

@@ -1,0 +1,42 @@
+// Shared pieces of reading TOML input files (case, pose): problem collection and quantity
+// values with units. Internal to io/.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/units.hpp"
+
+namespace pg::io {
+
+/// "a string", "an integer", ... for messages.
+std::string type_name(const toml::node& n);
+
+/// "a length", "an angle".
+std::string with_article(const std::string& noun);
+
+/// Collects problems, thrown together so users see all of them at once.
+struct Problems {
+  std::string what;  // "case", "pose": the message starts "invalid <what> <source>"
+  std::vector<std::string> lines;
+  void add(const std::string& where, std::string_view key, const std::string& reason);
+  void add_line(std::string line) { lines.push_back(std::move(line)); }
+  void throw_if_any(std::string_view source) const;  // throws pg::InputError
+};
+
+/// A quantity given as a string with a unit ("8 mm"), converted to SI and checked against
+/// `dimension`; problems are recorded with `where` and `key`. `unit` is the display unit
+/// used in suggestions, `example` a valid TOML literal.
+std::optional<double> read_quantity_node(const toml::node& n, units::Dimension dimension,
+                                         const std::string& unit, const std::string& example,
+                                         const std::string& where, std::string_view key,
+                                         Problems& problems);
+
+/// "file.toml:12" for a node with a source position, else `source`.
+std::string line_of(std::string_view source, const toml::node& n);
+
+}  // namespace pg::io

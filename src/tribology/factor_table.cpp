@@ -1,0 +1,64 @@
+#include "tribology/factor_table.hpp"
+
+#include <cmath>
+
+namespace pg::tribology {
+
+FactorTable::FactorTable(const FactorCoefficients& c)
+    : coeffs_(&c), coeffs_y_(&coefficients(1.0 / c.gamma_s)) {
+  cubic_.resize(static_cast<std::size_t>(kIntervals));
+  const double step = 1.0 / kPerUnit;
+  // Sample each branch strictly inside the interval at t = ε, 1/3, 2/3, 1 − ε; the tiny
+  // inset keeps an endpoint sample on the interval's own side of a switch point.
+  constexpr double kInset = 1e-9;
+  const double ts[4] = {kInset, 1.0 / 3.0, 2.0 / 3.0, 1.0 - kInset};
+  for (int k = 0; k < kIntervals; ++k) {
+    std::array<std::array<double, 4>, kFunctions> samples{};
+    for (int s = 0; s < 4; ++s) {
+      const Factors f = exact((k + ts[s]) * step);
+      const double v[kFunctions] = {f.phi_x, f.phi_y, f.phi_c, f.dphi_s, f.phi_f, f.phi_fs, f.phi_fp};
+      for (int fn = 0; fn < kFunctions; ++fn) samples[static_cast<std::size_t>(fn)][static_cast<std::size_t>(s)] = v[fn];
+    }
+    // Cubic through the four samples (Newton divided differences), expanded in t.
+    for (int fn = 0; fn < kFunctions; ++fn) {
+      const auto& y = samples[static_cast<std::size_t>(fn)];
+      const double x0 = ts[0], x1 = ts[1], x2 = ts[2], x3 = ts[3];
+      const double d01 = (y[1] - y[0]) / (x1 - x0);
+      const double d12 = (y[2] - y[1]) / (x2 - x1);
+      const double d23 = (y[3] - y[2]) / (x3 - x2);
+      const double d012 = (d12 - d01) / (x2 - x0);
+      const double d123 = (d23 - d12) / (x3 - x1);
+      const double d0123 = (d123 - d012) / (x3 - x0);
+      // p(t) = y0 + d01 (t−x0) + d012 (t−x0)(t−x1) + d0123 (t−x0)(t−x1)(t−x2)
+      const double a3 = d0123;
+      const double a2 = d012 - d0123 * (x0 + x1 + x2);
+      const double a1 = d01 - d012 * (x0 + x1) + d0123 * (x0 * x1 + x0 * x2 + x1 * x2);
+      const double a0 = y[0] - d01 * x0 + d012 * x0 * x1 - d0123 * x0 * x1 * x2;
+      cubic_[static_cast<std::size_t>(k)][static_cast<std::size_t>(fn)] = {a0, a1, a2, a3};
+    }
+  }
+}
+
+Factors FactorTable::exact(double H) const {
+  Factors f;
+  f.phi_x = pressure_flow_x(H, *coeffs_);
+  f.phi_y = pressure_flow_x(H, *coeffs_y_);
+  f.phi_c = contact_factor(H);
+  f.dphi_s = shear_flow_derivative(H, *coeffs_);
+  f.phi_f = shear_stress_f(H);
+  f.phi_fs = shear_stress_fs(H, *coeffs_);
+  f.phi_fp = shear_stress_fp(H, *coeffs_);
+  return f;
+}
+
+Factors FactorTable::at(double H) const {
+  if (!(H < kMaxH)) return exact(H);
+  const double x = H > 0.0 ? H * kPerUnit : 0.0;  // every factor is clamped below H = 0
+  const int k = static_cast<int>(x);
+  const double t = x - k;
+  const auto& c = cubic_[static_cast<std::size_t>(k)];
+  auto ev = [t](const std::array<double, 4>& a) { return a[0] + t * (a[1] + t * (a[2] + t * a[3])); };
+  return {ev(c[0]), ev(c[1]), ev(c[2]), ev(c[3]), ev(c[4]), ev(c[5]), ev(c[6])};
+}
+
+}  // namespace pg::tribology
