@@ -15,10 +15,12 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 pg::io::Case bench_case(int n) {
-  return pg::io::load_case(PG_SOURCE_DIR "/cases/zhao2021_baseline.toml",
-                           {std::string("film.mesh=") + (std::getenv("PG_BENCH_MESH") ? std::getenv("PG_BENCH_MESH") : "\"snapped\""),
-                            "film.elements_circumferential=" + std::to_string(n),
-                            "film.elements_axial=" + std::to_string(n)})
+  return pg::io::load_case(
+             PG_SOURCE_DIR "/cases/zhao2021_baseline.toml",
+             {std::string("film.mesh=") +
+                  (std::getenv("PG_BENCH_MESH") ? std::getenv("PG_BENCH_MESH") : "\"snapped\""),
+              "film.elements_circumferential=" + std::to_string(n),
+              "film.elements_axial=" + std::to_string(n)})
       .value;
 }
 
@@ -52,14 +54,14 @@ void BM_FilmSolve(benchmark::State& state) {
     benchmark::DoNotOptimize(loads.force_y);
   }
   state.counters["nodes"] = solver.fem().num_nodes();
-  state.counters["gap_nodes"] = solver.fem().n_theta() * (solver.fem().row_hi() - solver.fem().row_lo() + 1);
-  state.counters["factorizations"] = benchmark::Counter(factorizations, benchmark::Counter::kAvgIterations);
+  state.counters["gap_nodes"] =
+      solver.fem().n_theta() * (solver.fem().row_hi() - solver.fem().row_lo() + 1);
+  state.counters["factorizations"] =
+      benchmark::Counter(factorizations, benchmark::Counter::kAvgIterations);
   state.counters["cavitated"] = solver.loads().cavitated_area_fraction;
   state.SetLabel(cavitating ? "cavitating" : "full film");
 }
-BENCHMARK(BM_FilmSolve)
-    ->ArgsProduct({{20, 40, 80, 160}, {0, 1}})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FilmSolve)->ArgsProduct({{20, 40, 80, 160}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 void BM_BareFactorizeSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

@@ -20,6 +20,7 @@ pg_test_suite(pg_unit_tests unit
   unit/loader_test.cpp
   unit/kinematics_test.cpp
   unit/chamber_pressure_test.cpp
+  unit/strip_fem_test.cpp
 )
 
 pg_test_suite(pg_verification_tests verification

@@ -83,12 +83,14 @@ film::FilmState state_for(const film::FilmSolver& solver, const io::Pose& pose) 
 std::string fields_csv(const film::FilmFields& f) {
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
-  fmt::format_to(out, "theta [rad],zeta [m],h [m],p [Pa],p_contact [Pa],p_total [Pa],cavitated [1]\n");
+  fmt::format_to(out,
+                 "theta [rad],zeta [m],h [m],p [Pa],p_contact [Pa],p_total [Pa],cavitated [1]\n");
   for (int j = 0; j < f.n_rows; ++j) {
     for (int i = 0; i < f.n_theta; ++i) {
       const auto k = static_cast<std::size_t>(j * f.n_theta + i);
-      fmt::format_to(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", f.theta[static_cast<std::size_t>(i)],
-                     f.zeta[static_cast<std::size_t>(j)], f.h[k], f.p[k], f.p_contact[k], f.p[k] + f.p_contact[k],
+      fmt::format_to(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
+                     f.theta[static_cast<std::size_t>(i)], f.zeta[static_cast<std::size_t>(j)],
+                     f.h[k], f.p[k], f.p_contact[k], f.p[k] + f.p_contact[k],
                      static_cast<int>(f.cavitated[k]));
     }
   }
@@ -97,11 +99,13 @@ std::string fields_csv(const film::FilmFields& f) {
 
 // Unwrapped (x = R θ, y = ζ; the seam column is repeated at θ = 2π) or wrapped onto the
 // piston surface (R sin θ, R cos θ, ζ) in the piston frame.
-void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& f, double radius, bool wrapped) {
+void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& f, double radius,
+                     bool wrapped) {
   const int cols = wrapped ? f.n_theta : f.n_theta + 1;
   std::vector<double> points;
   std::vector<int> tris;
-  std::vector<io::NamedArray> data = {{"h", {}}, {"p", {}}, {"p_contact", {}}, {"p_total", {}}, {"cavitated", {}}};
+  std::vector<io::NamedArray> data = {
+      {"h", {}}, {"p", {}}, {"p_contact", {}}, {"p_total", {}}, {"cavitated", {}}};
   for (int j = 0; j < f.n_rows; ++j) {
     for (int c = 0; c < cols; ++c) {
       const int i = c % f.n_theta;
@@ -163,10 +167,18 @@ int run_film(const FilmOptions& options) {
                 {"eccentricity_y_rate", state.ecc_y_rate},
                 {"tilt_x_rate", state.tilt_x_rate},
                 {"tilt_y_rate", state.tilt_y_rate}};
-  j["state_units"] = {{"outer_edge", "m"},          {"inner_edge", "m"},         {"axial_velocity", "m/s"},
-                      {"sliding_velocity", "m/s"},  {"chamber_pressure", "Pa"},  {"eccentricity_x", "m"},
-                      {"eccentricity_y", "m"},      {"tilt_x", "rad"},           {"tilt_y", "rad"},
-                      {"eccentricity_x_rate", "m/s"}, {"eccentricity_y_rate", "m/s"}, {"tilt_x_rate", "rad/s"},
+  j["state_units"] = {{"outer_edge", "m"},
+                      {"inner_edge", "m"},
+                      {"axial_velocity", "m/s"},
+                      {"sliding_velocity", "m/s"},
+                      {"chamber_pressure", "Pa"},
+                      {"eccentricity_x", "m"},
+                      {"eccentricity_y", "m"},
+                      {"tilt_x", "rad"},
+                      {"tilt_y", "rad"},
+                      {"eccentricity_x_rate", "m/s"},
+                      {"eccentricity_y_rate", "m/s"},
+                      {"tilt_x_rate", "rad/s"},
                       {"tilt_y_rate", "rad/s"}};
   ordered_json results;
   ordered_json units;
@@ -185,25 +197,32 @@ int run_film(const FilmOptions& options) {
                  {"wall_time_s", wall}};
   const std::string json_text = j.dump(2) + "\n";
 
-  fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n", kVersion,
-             pose.shaft_angle * 180.0 / std::numbers::pi, c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped",
-             solver.fem().n_theta(), solver.fem().row_hi() - solver.fem().row_lo() + 1);
-  fmt::print("  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
-             loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3, state.axial_velocity,
-             state.sliding_velocity, state.chamber_pressure * 1e-6);
-  fmt::print("  force x/y        {:12.4f} {:12.4f} N      moment x/y {:12.5f} {:12.5f} N m\n", loads.force_x,
-             loads.force_y, loads.moment_x, loads.moment_y);
-  fmt::print("  friction axial   {:12.4f} N (viscous {:.4f}, contact {:.4f})\n", loads.friction_force_axial,
-             loads.friction_axial_viscous, loads.friction_axial_contact);
+  fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",
+             kVersion, pose.shaft_angle * 180.0 / std::numbers::pi,
+             c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped", solver.fem().n_theta(),
+             solver.fem().row_hi() - solver.fem().row_lo() + 1);
+  fmt::print(
+      "  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
+      loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3, state.axial_velocity,
+      state.sliding_velocity, state.chamber_pressure * 1e-6);
+  fmt::print("  force x/y        {:12.4f} {:12.4f} N      moment x/y {:12.5f} {:12.5f} N m\n",
+             loads.force_x, loads.force_y, loads.moment_x, loads.moment_y);
+  fmt::print("  friction axial   {:12.4f} N (viscous {:.4f}, contact {:.4f})\n",
+             loads.friction_force_axial, loads.friction_axial_viscous,
+             loads.friction_axial_contact);
   fmt::print("  leakage outer    {:12.4e} m^3/s (Poiseuille {:.4e}, Couette {:.4e})\n",
-             loads.leakage_outer_poiseuille + loads.leakage_outer_couette, loads.leakage_outer_poiseuille,
-             loads.leakage_outer_couette);
+             loads.leakage_outer_poiseuille + loads.leakage_outer_couette,
+             loads.leakage_outer_poiseuille, loads.leakage_outer_couette);
   fmt::print("  power loss       {:12.4f} W (viscous {:.4f}, contact {:.4f})\n",
-             loads.power_loss_viscous + loads.power_loss_contact, loads.power_loss_viscous, loads.power_loss_contact);
-  fmt::print("  MOFT             {:12.4f} um at θ {:.1f} deg, ζ {:.3f} mm; contact force {:.3f} N\n", loads.moft * 1e6,
-             loads.moft_theta * 180 / std::numbers::pi, loads.moft_zeta * 1e3, loads.contact_force);
-  fmt::print("  cavitated        {:12.4f} of the area; p_max {:.3f} MPa; {} factorisation(s), {:.2f} ms\n",
-             loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
+             loads.power_loss_viscous + loads.power_loss_contact, loads.power_loss_viscous,
+             loads.power_loss_contact);
+  fmt::print(
+      "  MOFT             {:12.4f} um at θ {:.1f} deg, ζ {:.3f} mm; contact force {:.3f} N\n",
+      loads.moft * 1e6, loads.moft_theta * 180 / std::numbers::pi, loads.moft_zeta * 1e3,
+      loads.contact_force);
+  fmt::print(
+      "  cavitated        {:12.4f} of the area; p_max {:.3f} MPa; {} factorisation(s), {:.2f} ms\n",
+      loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
 
   if (!options.json_path.empty()) io::write_text_atomically(options.json_path, json_text);
   if (!options.out_dir.empty()) {
@@ -213,10 +232,12 @@ int run_film(const FilmOptions& options) {
     io::write_text_atomically(dir / "results.json", json_text);
     io::write_text_atomically(dir / "fields.csv", fields_csv(fields));
     write_field_vtu(dir / "film_unwrapped.vtu", fields, c.piston.radius, false);
-    if (options.wrapped_vtu) write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
-    io::write_text_atomically(dir / "case.resolved.toml",
-                              io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
-                                                         "command: " + options.command_line}));
+    if (options.wrapped_vtu)
+      write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
+    io::write_text_atomically(
+        dir / "case.resolved.toml",
+        io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
+                                   "command: " + options.command_line}));
     io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
     io::write_text_atomically(dir / "command.txt", options.command_line + "\n");
     fmt::print("  wrote {}\n", dir.string());

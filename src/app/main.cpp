@@ -31,8 +31,10 @@ int run(int argc, char** argv) {
   auto* film_cmd = app.add_subcommand("film", "Solve the gap for one piston pose (MODEL.md §2-6)");
   film_cmd->add_option("case", film.case_path, "Case file (TOML)")->required();
   film_cmd->add_option("pose", film.pose_path, "Pose file (TOML with a [pose] table)")->required();
-  film_cmd->add_option("--set", film.overrides, "Override a case key: --set KEY=VALUE (repeatable)");
-  film_cmd->add_option("--out", film.out_dir, "Write results.json, fields.csv, VTU fields and the resolved case here");
+  film_cmd->add_option("--set", film.overrides,
+                       "Override a case key: --set KEY=VALUE (repeatable)");
+  film_cmd->add_option("--out", film.out_dir,
+                       "Write results.json, fields.csv, VTU fields and the resolved case here");
   film_cmd->add_option("--json", film.json_path, "Write the JSON result to this file");
   film_cmd->add_flag("!--no-wrapped", film.wrapped_vtu, "Skip the wrapped (3-D cylinder) VTU");
 

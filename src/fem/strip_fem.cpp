@@ -75,8 +75,9 @@ PeriodicStripFem::BandSystem& PeriodicStripFem::band_system(int interior_rows) {
     outer[static_cast<std::size_t>(cl) + 1] = static_cast<int>(inner.size());
   }
   std::vector<double> values(inner.size(), 0.0);
-  b.k = Eigen::Map<const Eigen::SparseMatrix<double>>(n_local, n_local, static_cast<Eigen::Index>(inner.size()),
-                                                       outer.data(), inner.data(), values.data());
+  b.k = Eigen::Map<const Eigen::SparseMatrix<double>>(n_local, n_local,
+                                                      static_cast<Eigen::Index>(inner.size()),
+                                                      outer.data(), inner.data(), values.data());
   b.k.makeCompressed();
   b.f = Eigen::VectorXd::Zero(n_local);
   b.p = Eigen::VectorXd::Zero(n_local);
@@ -169,7 +170,8 @@ void PeriodicStripFem::apply_constraints() {
     for (int k = b_outer[cl]; k < b_outer[cl + 1]; ++k) {
       const int r = b_rows[k] + offset;
       const bool r_free = status_[static_cast<std::size_t>(r)] == NodeStatus::kFree;
-      bv[k] = (r_free && c_free) ? kv[base + b.rel_pos[static_cast<std::size_t>(k)]] : (r == c ? 1.0 : 0.0);
+      bv[k] = (r_free && c_free) ? kv[base + b.rel_pos[static_cast<std::size_t>(k)]]
+                                 : (r == c ? 1.0 : 0.0);
     }
     if (!c_free) {
       b.f[cl] = bc_value_[c];
@@ -189,8 +191,15 @@ void PeriodicStripFem::factorize_and_solve() {
   BandSystem& b = *band_;
   b.ldlt.factorize(b.k);
   ++stats_.factorizations;
-  if (b.ldlt.info() != Eigen::Success) {
-    throw SolverError("Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite)");
+  // The Reynolds matrix is symmetric positive definite; LDLᵀ also factorises indefinite
+  // matrices, so a non-positive pivot is checked for explicitly.
+  bool positive = b.ldlt.info() == Eigen::Success;
+  const auto& pivots = b.ldlt.vectorD();
+  for (Eigen::Index i = 0; positive && i < pivots.size(); ++i) positive = pivots[i] > 0.0;
+  if (!positive) {
+    throw SolverError(
+        "Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite; "
+        "a non-positive film coefficient?)");
   }
   b.p = b.ldlt.solve(b.f);
   if (b.ldlt.info() != Eigen::Success || !b.p.allFinite()) {

@@ -18,7 +18,9 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
   }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) throw SolverError(fmt::format("cannot rename \"{}\" to \"{}\": {}", tmp.string(), file.string(), ec.message()));
+  if (ec)
+    throw SolverError(fmt::format("cannot rename \"{}\" to \"{}\": {}", tmp.string(), file.string(),
+                                  ec.message()));
 }
 
 void write_vtu(const std::filesystem::path& file, const std::vector<double>& points,
@@ -38,15 +40,21 @@ void write_vtu(const std::filesystem::path& file, const std::vector<double>& poi
     for (double v : a.values) fmt::format_to(out, "{:.9g}\n", v);
     fmt::format_to(out, "</DataArray>\n");
   }
-  fmt::format_to(out, "</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+                 "format=\"ascii\">\n");
   for (std::size_t i = 0; i < n_points; ++i) {
-    fmt::format_to(out, "{:.9g} {:.9g} {:.9g}\n", points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+    fmt::format_to(out, "{:.9g} {:.9g} {:.9g}\n", points[3 * i], points[3 * i + 1],
+                   points[3 * i + 2]);
   }
-  fmt::format_to(out, "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" "
+                 "Name=\"connectivity\" format=\"ascii\">\n");
   for (std::size_t c = 0; c < n_cells; ++c) {
     fmt::format_to(out, "{} {} {}\n", triangles[3 * c], triangles[3 * c + 1], triangles[3 * c + 2]);
   }
-  fmt::format_to(out, "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+  fmt::format_to(out,
+                 "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
   for (std::size_t c = 0; c < n_cells; ++c) fmt::format_to(out, "{}\n", 3 * (c + 1));
   fmt::format_to(out, "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
   for (std::size_t c = 0; c < n_cells; ++c) fmt::format_to(out, "5\n");  // VTK_TRIANGLE

@@ -36,7 +36,6 @@ std::string display_number(const Field& f, double si) {
   return units::format(si, f.unit, f.dimension);
 }
 
-
 // One quantity element (a string with a unit) → SI value.
 std::optional<double> read_quantity(const Field& f, const toml::node& n, const std::string& where,
                                     std::string_view key, Problems& problems) {
@@ -160,7 +159,6 @@ std::optional<Value> read_value(const Field& f, const Located& at, Problems& pro
   }
   return std::nullopt;
 }
-
 
 std::string unknown_key_reason(const std::string& key) {
   const std::string near = nearest_key(key);

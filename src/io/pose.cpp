@@ -37,7 +37,8 @@ const std::vector<PoseField>& pose_fields() {
       {"outer_edge", units::kLength, "mm", "\"-10 mm\"", nullptr, &Pose::outer_edge},
       {"inner_edge", units::kLength, "mm", "\"33 mm\"", nullptr, &Pose::inner_edge},
       {"axial_velocity", units::kVelocity, "m/s", "\"1.3 m/s\"", nullptr, &Pose::axial_velocity},
-      {"sliding_velocity", units::kVelocity, "m/s", "\"1.2566 m/s\"", nullptr, &Pose::sliding_velocity},
+      {"sliding_velocity", units::kVelocity, "m/s", "\"1.2566 m/s\"", nullptr,
+       &Pose::sliding_velocity},
       {"chamber_pressure", units::kPressure, "MPa", "\"16 MPa\"", nullptr, &Pose::chamber_pressure},
   };
   return fields;
@@ -60,7 +61,8 @@ Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
   const toml::table* pose = root["pose"].as_table();
   for (auto&& [k, node] : root) {
     if (k.str() != "pose") {
-      problems.add(line_of(source_name, node), k.str(), "unknown key; a pose file holds one [pose] table");
+      problems.add(line_of(source_name, node), k.str(),
+                   "unknown key; a pose file holds one [pose] table");
     }
   }
   if (pose == nullptr) {
@@ -71,8 +73,9 @@ Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
     const std::string key = "pose." + std::string(k.str());
     if (std::find(names.begin(), names.end(), key) == names.end()) {
       const std::string near = nearest_name(key, names);
-      problems.add(line_of(source_name, node), key,
-                   near.empty() ? "unknown key" : fmt::format("unknown key; did you mean \"{}\"?", near));
+      problems.add(
+          line_of(source_name, node), key,
+          near.empty() ? "unknown key" : fmt::format("unknown key; did you mean \"{}\"?", near));
     }
   }
   Pose out;
@@ -86,7 +89,8 @@ Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
       }
       continue;
     }
-    const auto v = read_quantity_node(*node, f.dimension, f.unit, f.example, line_of(source_name, *node), key, problems);
+    const auto v = read_quantity_node(*node, f.dimension, f.unit, f.example,
+                                      line_of(source_name, *node), key, problems);
     if (!v) continue;
     if (f.value != nullptr) {
       out.*(f.value) = *v;

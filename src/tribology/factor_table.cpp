@@ -16,8 +16,10 @@ FactorTable::FactorTable(const FactorCoefficients& c)
     std::array<std::array<double, 4>, kFunctions> samples{};
     for (int s = 0; s < 4; ++s) {
       const Factors f = exact((k + ts[s]) * step);
-      const double v[kFunctions] = {f.phi_x, f.phi_y, f.phi_c, f.dphi_s, f.phi_f, f.phi_fs, f.phi_fp};
-      for (int fn = 0; fn < kFunctions; ++fn) samples[static_cast<std::size_t>(fn)][static_cast<std::size_t>(s)] = v[fn];
+      const double v[kFunctions] = {f.phi_x, f.phi_y,  f.phi_c, f.dphi_s,
+                                    f.phi_f, f.phi_fs, f.phi_fp};
+      for (int fn = 0; fn < kFunctions; ++fn)
+        samples[static_cast<std::size_t>(fn)][static_cast<std::size_t>(s)] = v[fn];
     }
     // Cubic through the four samples (Newton divided differences), expanded in t.
     for (int fn = 0; fn < kFunctions; ++fn) {
@@ -57,7 +59,9 @@ Factors FactorTable::at(double H) const {
   const int k = static_cast<int>(x);
   const double t = x - k;
   const auto& c = cubic_[static_cast<std::size_t>(k)];
-  auto ev = [t](const std::array<double, 4>& a) { return a[0] + t * (a[1] + t * (a[2] + t * a[3])); };
+  auto ev = [t](const std::array<double, 4>& a) {
+    return a[0] + t * (a[1] + t * (a[2] + t * a[3]));
+  };
   return {ev(c[0]), ev(c[1]), ev(c[2]), ev(c[3]), ev(c[4]), ev(c[5]), ev(c[6])};
 }
 

@@ -14,13 +14,13 @@
 namespace pg::tribology {
 
 struct Factors {
-  double phi_x;      // pressure-flow factor φx
-  double phi_y;      // pressure-flow factor φy
-  double phi_c;      // contact factor φc
-  double dphi_s;     // dΦs/dH (before the variance ratio)
-  double phi_f;      // shear-stress factor Φf
-  double phi_fs;     // shear-stress factor Φfs (before the variance ratio)
-  double phi_fp;     // shear-stress factor Φfp
+  double phi_x;   // pressure-flow factor φx
+  double phi_y;   // pressure-flow factor φy
+  double phi_c;   // contact factor φc
+  double dphi_s;  // dΦs/dH (before the variance ratio)
+  double phi_f;   // shear-stress factor Φf
+  double phi_fs;  // shear-stress factor Φfs (before the variance ratio)
+  double phi_fp;  // shear-stress factor Φfp
 };
 
 class FactorTable {

@@ -18,8 +18,8 @@ const std::filesystem::path kPose = pg::testing::source_dir() / "cases" / "examp
 TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
   const auto dir = scratch_dir("film-out");
   const auto out = dir / "result";
-  const auto r = run_cli("film " + q(baseline_case()) + " " + q(kPose) + " --out " + q(out) + " --json " +
-                             q(dir / "r.json"),
+  const auto r = run_cli("film " + q(baseline_case()) + " " + q(kPose) + " --out " + q(out) +
+                             " --json " + q(dir / "r.json"),
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"results.json", "fields.csv", "film_unwrapped.vtu", "film_wrapped.vtu",
@@ -29,12 +29,31 @@ TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
   const auto j = nlohmann::json::parse(read_file(dir / "r.json"));
   EXPECT_EQ(j, nlohmann::json::parse(read_file(out / "results.json")));
   // Every key the issue lists, each with a unit.
-  for (const char* key :
-       {"force_x", "force_y", "moment_x", "moment_y", "friction_force_x", "friction_force_y",
-        "friction_force_axial", "friction_axial_viscous", "friction_axial_contact", "friction_moment_x",
-        "friction_moment_y", "leakage_outer_poiseuille", "leakage_outer_couette", "leakage_inner_poiseuille",
-        "leakage_inner_couette", "power_loss_viscous", "power_loss_contact", "moft", "moft_theta", "moft_zeta",
-        "contact_force", "contact_area_fraction", "cavitated_area_fraction", "pressure_max", "gap_length"}) {
+  for (const char* key : {"force_x",
+                          "force_y",
+                          "moment_x",
+                          "moment_y",
+                          "friction_force_x",
+                          "friction_force_y",
+                          "friction_force_axial",
+                          "friction_axial_viscous",
+                          "friction_axial_contact",
+                          "friction_moment_x",
+                          "friction_moment_y",
+                          "leakage_outer_poiseuille",
+                          "leakage_outer_couette",
+                          "leakage_inner_poiseuille",
+                          "leakage_inner_couette",
+                          "power_loss_viscous",
+                          "power_loss_contact",
+                          "moft",
+                          "moft_theta",
+                          "moft_zeta",
+                          "contact_force",
+                          "contact_area_fraction",
+                          "cavitated_area_fraction",
+                          "pressure_max",
+                          "gap_length"}) {
     ASSERT_TRUE(j["results"].contains(key)) << key;
     EXPECT_TRUE(j["results"][key].is_number()) << key;
     EXPECT_TRUE(j["units"].contains(key)) << key;
@@ -48,7 +67,8 @@ TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
   EXPECT_NEAR(j["results"]["moft"].get<double>(), 15e-6 - std::hypot(2e-6, 7.3e-6), 1e-12);
   // Couette leakage −πDcv/2 at the concentric-equivalent mean gap (h_T → h for H ≳ 3).
   const double v = j["state"]["axial_velocity"].get<double>();
-  EXPECT_NEAR(j["results"]["leakage_outer_couette"].get<double>(), -M_PI * 16e-3 * 15e-6 * v / 2, 1e-3 * 3e-7);
+  EXPECT_NEAR(j["results"]["leakage_outer_couette"].get<double>(), -M_PI * 16e-3 * 15e-6 * v / 2,
+              1e-3 * 3e-7);
   // CSV: header with units, one row per gap node.
   const std::string csv = read_file(out / "fields.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
@@ -58,8 +78,10 @@ TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + rows * around);
   // VTU: the arrays named in the docs.
   const std::string vtu = read_file(out / "film_unwrapped.vtu");
-  for (const std::string& name : std::vector<std::string>{"Name=\"h\"", "Name=\"p\"", "Name=\"p_contact\"", "Name=\"p_total\"", "Name=\"cavitated\"",
-                           "NumberOfPoints=\"" + std::to_string(rows * (around + 1)) + "\""}) {
+  for (const std::string& name :
+       std::vector<std::string>{"Name=\"h\"", "Name=\"p\"", "Name=\"p_contact\"",
+                                "Name=\"p_total\"", "Name=\"cavitated\"",
+                                "NumberOfPoints=\"" + std::to_string(rows * (around + 1)) + "\""}) {
     EXPECT_NE(vtu.find(name), std::string::npos) << name;
   }
   EXPECT_NE(r.out.find("MOFT"), std::string::npos);
@@ -67,13 +89,15 @@ TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
 
 TEST(FilmCli, PoseOverridesAndCaseOverrides) {
   const auto dir = scratch_dir("film-override");
-  pg::testing::write_file(dir / "pose.toml",
-                          "[pose]\nshaft_angle = \"90 deg\"\nouter_edge = \"-10 mm\"\ninner_edge = \"20 mm\"\n"
-                          "axial_velocity = \"0 m/s\"\nsliding_velocity = \"0 m/s\"\nchamber_pressure = \"10 MPa\"\n");
-  const auto r = run_cli("film " + q(baseline_case()) + " " + q(dir / "pose.toml") +
-                             " --set 'surfaces.piston_roughness=\"0 um\"' --set surfaces.bore_roughness=\"0 um\"" +
-                             " --json " + q(dir / "r.json"),
-                         dir);
+  pg::testing::write_file(
+      dir / "pose.toml",
+      "[pose]\nshaft_angle = \"90 deg\"\nouter_edge = \"-10 mm\"\ninner_edge = \"20 mm\"\n"
+      "axial_velocity = \"0 m/s\"\nsliding_velocity = \"0 m/s\"\nchamber_pressure = \"10 MPa\"\n");
+  const auto r = run_cli(
+      "film " + q(baseline_case()) + " " + q(dir / "pose.toml") +
+          " --set 'surfaces.piston_roughness=\"0 um\"' --set surfaces.bore_roughness=\"0 um\"" +
+          " --json " + q(dir / "r.json"),
+      dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "r.json"));
   EXPECT_DOUBLE_EQ(j["results"]["gap_length"].get<double>(), 0.030);
@@ -101,9 +125,11 @@ TEST(FilmCli, BadPoseFilesAreRejected) {
   };
   for (const auto& b : bad) {
     pg::testing::write_file(dir / "pose.toml", b.text);
-    const auto r = run_cli("film " + q(baseline_case()) + " " + q(dir / "pose.toml") + " --out " + q(dir / "o"), dir);
+    const auto r = run_cli(
+        "film " + q(baseline_case()) + " " + q(dir / "pose.toml") + " --out " + q(dir / "o"), dir);
     EXPECT_EQ(r.exit_code, 3) << b.text << r.err;
-    EXPECT_NE(r.err.find(b.expected), std::string::npos) << "expected: " << b.expected << "\ngot: " << r.err;
+    EXPECT_NE(r.err.find(b.expected), std::string::npos)
+        << "expected: " << b.expected << "\ngot: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "o")) << "no results may be written for bad input";
   }
   const auto missing = run_cli("film " + q(baseline_case()) + " " + q(dir / "none.toml"), dir);

@@ -162,17 +162,25 @@ TEST(FactorTable, MatchesTheFormulasAndKeepsTheirJumps) {
     for (double H = -0.5; H < 45.0; H += 0.00731) {
       const t::Factors a = table.at(H);
       const t::Factors e = table.exact(H);
-      ASSERT_NEAR(a.phi_x, e.phi_x, kTableRelTol * std::max(1.0, std::abs(e.phi_x))) << g << " " << H;
-      ASSERT_NEAR(a.phi_y, e.phi_y, kTableRelTol * std::max(1.0, std::abs(e.phi_y))) << g << " " << H;
-      ASSERT_NEAR(a.phi_c, e.phi_c, kTableRelTol * std::max(1.0, std::abs(e.phi_c))) << g << " " << H;
-      ASSERT_NEAR(a.dphi_s, e.dphi_s, kTableRelTol * std::max(1.0, std::abs(e.dphi_s))) << g << " " << H;
-      ASSERT_NEAR(a.phi_f, e.phi_f, kTableRelTol * std::max(1.0, std::abs(e.phi_f))) << g << " " << H;
-      ASSERT_NEAR(a.phi_fs, e.phi_fs, kTableRelTol * std::max(1.0, std::abs(e.phi_fs))) << g << " " << H;
-      ASSERT_NEAR(a.phi_fp, e.phi_fp, kTableRelTol * std::max(1.0, std::abs(e.phi_fp))) << g << " " << H;
+      ASSERT_NEAR(a.phi_x, e.phi_x, kTableRelTol * std::max(1.0, std::abs(e.phi_x)))
+          << g << " " << H;
+      ASSERT_NEAR(a.phi_y, e.phi_y, kTableRelTol * std::max(1.0, std::abs(e.phi_y)))
+          << g << " " << H;
+      ASSERT_NEAR(a.phi_c, e.phi_c, kTableRelTol * std::max(1.0, std::abs(e.phi_c)))
+          << g << " " << H;
+      ASSERT_NEAR(a.dphi_s, e.dphi_s, kTableRelTol * std::max(1.0, std::abs(e.dphi_s)))
+          << g << " " << H;
+      ASSERT_NEAR(a.phi_f, e.phi_f, kTableRelTol * std::max(1.0, std::abs(e.phi_f)))
+          << g << " " << H;
+      ASSERT_NEAR(a.phi_fs, e.phi_fs, kTableRelTol * std::max(1.0, std::abs(e.phi_fs)))
+          << g << " " << H;
+      ASSERT_NEAR(a.phi_fp, e.phi_fp, kTableRelTol * std::max(1.0, std::abs(e.phi_fp)))
+          << g << " " << H;
     }
     // The jump of Φfs at H = 7 and of φc at H = 3 stay where the formulas put them.
     EXPECT_EQ(table.at(7.0 + 1e-12).phi_fs, 0.0);
-    EXPECT_NEAR(table.at(7.0 - 1e-9).phi_fs, t::shear_stress_fs(7.0 - 1e-9, t::coefficients(g)), kTableRelTol);
+    EXPECT_NEAR(table.at(7.0 - 1e-9).phi_fs, t::shear_stress_fs(7.0 - 1e-9, t::coefficients(g)),
+                kTableRelTol);
     EXPECT_EQ(table.at(3.0 + 1e-9).phi_c, 1.0);
   }
 }

@@ -86,6 +86,19 @@ TEST(FilmVerification, AxialSlidingCouetteLeakageAndFriction) {
   const double L = 30e-3;
   const double v = 1.3;
   const double eps = 0.5;
+  // Exact at every mesh of the refinement sequence (the integrands are trigonometric
+  // polynomials or their reciprocals' periodic quadratures, spectrally accurate).
+  for (int n : {10, 20}) {
+    film::FilmSolver coarse(make_case(n, n));
+    film::FilmState s = gap(L);
+    s.axial_velocity = v;
+    s.ecc_x = eps * c;
+    const auto& r = coarse.solve(s);
+    EXPECT_NEAR(r.leakage_outer_couette, -kPi * D * c * v / 2, kExactTol * kPi * D * c * v / 2)
+        << n;
+    const double f = mu * v * kPi * D * L / (c * std::sqrt(1 - eps * eps));
+    EXPECT_NEAR(r.friction_axial_viscous, -f, 1e-6 * f) << n;  // 1/h: spectral, 1e-6 at n = 10
+  }
   film::FilmSolver solver(make_case(40, 40));
   film::FilmState s = gap(L);
   s.axial_velocity = v;
