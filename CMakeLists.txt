@@ -36,6 +36,7 @@ add_subdirectory(src/io)
 add_subdirectory(src/pump)
 add_subdirectory(src/fem)
 add_subdirectory(src/film)
+add_subdirectory(src/dynamics)
 add_subdirectory(src/tribology)
 add_subdirectory(src/app)
 

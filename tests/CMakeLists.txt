@@ -26,8 +26,9 @@ pg_test_suite(pg_unit_tests unit
 pg_test_suite(pg_verification_tests verification
   verification/fem_mms_test.cpp
   verification/film_verification_test.cpp
+  verification/stiff_integrator_test.cpp
 )
-target_link_libraries(pg_verification_tests PRIVATE pg_film)
+target_link_libraries(pg_verification_tests PRIVATE pg_film pg_dynamics)
 
 pg_test_suite(pg_e2e_tests e2e
   e2e/cli_test.cpp

@@ -1,0 +1,171 @@
+#include "dynamics/stiff_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace pg::dynamics {
+
+struct StiffIntegrator::Impl {
+  int n = 0;
+  Rhs rhs;
+  Jacobian jacobian;
+  SUNContext ctx = nullptr;
+  N_Vector y = nullptr;
+  N_Vector atol = nullptr;
+  SUNMatrix a = nullptr;
+  SUNLinearSolver ls = nullptr;
+  void* cvode = nullptr;
+  std::exception_ptr pending;  // exception thrown inside a callback
+  std::string last_message;    // CVODE's last error message
+  long user_jacobians = 0;
+  bool non_finite = false;
+
+  ~Impl() {
+    if (cvode) CVodeFree(&cvode);
+    if (ls) SUNLinSolFree(ls);
+    if (a) SUNMatDestroy(a);
+    if (atol) N_VDestroy(atol);
+    if (y) N_VDestroy(y);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+
+  static int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    try {
+      self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+      const double* d = N_VGetArrayPointer(ydot);
+      for (int i = 0; i < self->n; ++i) {
+        if (!std::isfinite(d[i])) {
+          self->non_finite = true;
+          return 1;  // recoverable: CVODE retries with a smaller step
+        }
+      }
+      return 0;
+    } catch (...) {
+      self->pending = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jac_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* data,
+                          N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(data);
+    try {
+      self->jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), SUNDenseMatrix_Data(jac));
+      ++self->user_jacobians;
+      return 0;
+    } catch (...) {
+      self->pending = std::current_exception();
+      return -1;
+    }
+  }
+
+  static void error_handler(int, const char* module, const char* function, char* msg, void* data) {
+    auto* self = static_cast<Impl*>(data);
+    self->last_message = fmt::format("{} ({}: {})", msg, module, function);
+  }
+};
+
+namespace {
+void check(int flag, const char* call) {
+  if (flag < 0) {
+    throw SolverError(
+        fmt::format("integrator set-up: {} failed with {}", call, CVodeGetReturnFlagName(flag)));
+  }
+}
+}  // namespace
+
+StiffIntegrator::StiffIntegrator(int size, Rhs rhs, Jacobian jacobian,
+                                 const IntegratorOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  describe_time = [](double t) { return fmt::format("t = {:.6e} s", t); };
+  Impl& m = *impl_;
+  m.n = size;
+  m.rhs = std::move(rhs);
+  m.jacobian = std::move(jacobian);
+  if (static_cast<int>(options.absolute_tolerance.size()) != size) {
+    throw SolverError(fmt::format("integrator set-up: {} absolute tolerances for {} states",
+                                  options.absolute_tolerance.size(), size));
+  }
+  check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
+  m.y = N_VNew_Serial(size, m.ctx);
+  m.atol = N_VNew_Serial(size, m.ctx);
+  if (!m.y || !m.atol) throw SolverError("integrator set-up: cannot allocate vectors");
+  for (int i = 0; i < size; ++i) {
+    N_VGetArrayPointer(m.atol)[i] = options.absolute_tolerance[static_cast<std::size_t>(i)];
+    N_VGetArrayPointer(m.y)[i] = 0.0;
+  }
+  m.cvode = CVodeCreate(CV_BDF, m.ctx);
+  if (!m.cvode) throw SolverError("integrator set-up: CVodeCreate failed");
+  check(CVodeSetErrHandlerFn(m.cvode, &Impl::error_handler, &m), "CVodeSetErrHandlerFn");
+  check(CVodeInit(m.cvode, &Impl::rhs_callback, 0.0, m.y), "CVodeInit");
+  check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
+  check(CVodeSVtolerances(m.cvode, options.relative_tolerance, m.atol), "CVodeSVtolerances");
+  m.a = SUNDenseMatrix(size, size, m.ctx);
+  m.ls = SUNLinSol_Dense(m.y, m.a, m.ctx);
+  if (!m.a || !m.ls) throw SolverError("integrator set-up: cannot create the dense linear solver");
+  check(CVodeSetLinearSolver(m.cvode, m.ls, m.a), "CVodeSetLinearSolver");
+  if (m.jacobian) check(CVodeSetJacFn(m.cvode, &Impl::jac_callback), "CVodeSetJacFn");
+  check(CVodeSetMaxOrd(m.cvode, options.max_order), "CVodeSetMaxOrd");
+  check(CVodeSetMaxNumSteps(m.cvode, options.max_steps), "CVodeSetMaxNumSteps");
+  if (options.min_step > 0) check(CVodeSetMinStep(m.cvode, options.min_step), "CVodeSetMinStep");
+  if (options.max_step > 0) check(CVodeSetMaxStep(m.cvode, options.max_step), "CVodeSetMaxStep");
+}
+
+StiffIntegrator::~StiffIntegrator() = default;
+
+void StiffIntegrator::reset(double t0, const double* y0) {
+  Impl& m = *impl_;
+  for (int i = 0; i < m.n; ++i) N_VGetArrayPointer(m.y)[i] = y0[i];
+  check(CVodeReInit(m.cvode, t0, m.y), "CVodeReInit");
+  t_ = t0;
+}
+
+void StiffIntegrator::advance_to(double t_out, double* y) {
+  Impl& m = *impl_;
+  m.pending = nullptr;
+  m.non_finite = false;
+  sunrealtype t_reached = t_;
+  const int flag = CVode(m.cvode, t_out, m.y, &t_reached, CV_NORMAL);
+  if (m.pending) std::rethrow_exception(m.pending);
+  if (flag < 0) {
+    sunrealtype t_fail = t_reached;
+    CVodeGetCurrentTime(m.cvode, &t_fail);
+    std::string reason = CVodeGetReturnFlagName(flag);
+    if (!m.last_message.empty()) reason += ": " + m.last_message;
+    if (m.non_finite) reason += " (the right-hand side was not finite)";
+    throw SolverError(fmt::format("integration failed at {}: {}", describe_time(t_fail), reason));
+  }
+  t_ = t_reached;
+  for (int i = 0; i < m.n; ++i) y[i] = N_VGetArrayPointer(m.y)[i];
+}
+
+IntegratorStats StiffIntegrator::stats() const {
+  const Impl& m = *impl_;
+  IntegratorStats s;
+  long v = 0;
+  CVodeGetNumSteps(m.cvode, &s.steps);
+  CVodeGetNumRhsEvals(m.cvode, &s.rhs_evaluations);
+  CVodeGetNumJacEvals(m.cvode, &v);
+  s.jacobian_evaluations = v;
+  CVodeGetNumLinRhsEvals(m.cvode, &s.rhs_for_jacobian);
+  CVodeGetNumLinSolvSetups(m.cvode, &s.linear_setups);
+  CVodeGetNumErrTestFails(m.cvode, &s.error_test_failures);
+  CVodeGetNumNonlinSolvIters(m.cvode, &s.nonlinear_iterations);
+  CVodeGetNumNonlinSolvConvFails(m.cvode, &s.nonlinear_failures);
+  CVodeGetLastOrder(m.cvode, &s.last_order);
+  CVodeGetLastStep(m.cvode, &s.last_step);
+  return s;
+}
+
+}  // namespace pg::dynamics

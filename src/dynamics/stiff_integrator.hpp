@@ -1,0 +1,71 @@
+// The one wrapper around SUNDIALS CVODE (variable-order BDF, Newton with a dense direct
+// linear solver), MODEL.md §8. Every return flag is checked; failures become
+// pg::SolverError naming the time (or what the caller maps it to) and CVODE's reason.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pg::dynamics {
+
+struct IntegratorOptions {
+  double relative_tolerance = 1e-6;
+  std::vector<double> absolute_tolerance;  // one per state component
+  double min_step = 0.0;                   // [s]; 0: CVODE's default
+  double max_step = 0.0;                   // [s]; 0: unbounded
+  int max_order = 5;                       // BDF order ≤ 5
+  long max_steps = 100000;                 // between two output times
+};
+
+/// Counters since construction (CVODE's, plus the wrapper's Jacobian calls).
+struct IntegratorStats {
+  long steps = 0;
+  long rhs_evaluations = 0;       // by the integrator itself
+  long jacobian_evaluations = 0;  // user or difference-quotient Jacobians
+  long rhs_for_jacobian = 0;      // RHS calls of difference-quotient Jacobians
+  long linear_setups = 0;
+  long error_test_failures = 0;
+  long nonlinear_iterations = 0;
+  long nonlinear_failures = 0;
+  int last_order = 0;
+  double last_step = 0.0;
+};
+
+class StiffIntegrator {
+ public:
+  /// ẏ = f(t, y). Throwing from `rhs` aborts the step; the exception is rethrown.
+  using Rhs = std::function<void(double t, const double* y, double* ydot)>;
+  /// J = ∂f/∂y, column-major n × n (J[i + n j] = ∂f_i/∂y_j). `fy` is f(t, y).
+  using Jacobian = std::function<void(double t, const double* y, const double* fy, double* jac)>;
+
+  /// `jacobian` may be empty: CVODE then builds it by difference quotients.
+  StiffIntegrator(int size, Rhs rhs, Jacobian jacobian, const IntegratorOptions& options);
+  ~StiffIntegrator();
+  StiffIntegrator(const StiffIntegrator&) = delete;
+  StiffIntegrator& operator=(const StiffIntegrator&) = delete;
+
+  /// Sets the state at t0 and restarts the method (order 1, new step size).
+  void reset(double t0, const double* y0);
+
+  /// Integrates to t_out (CV_NORMAL: interpolated at t_out) and writes y(t_out).
+  /// Throws pg::SolverError with `describe(t)` of the failure time and CVODE's reason.
+  void advance_to(double t_out, double* y);
+
+  /// Current internal time (after advance_to: t_out).
+  double time() const { return t_; }
+
+  IntegratorStats stats() const;
+
+  /// How failure times are named in messages ("t = 1.2e-3 s" by default; the pump
+  /// simulation names the shaft angle).
+  std::function<std::string(double t)> describe_time;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double t_ = 0.0;
+};
+
+}  // namespace pg::dynamics

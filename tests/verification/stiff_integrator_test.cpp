@@ -1,0 +1,118 @@
+// The CVODE wrapper on a stiff linear system with a known solution (MODEL.md §8).
+#include "dynamics/stiff_integrator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace dyn = pg::dynamics;
+
+namespace {
+
+// y' = A y, A = V Λ V⁻¹ with Λ = diag(−1, −1e4, −1e6) and a fixed orthogonal V: stiffness
+// ratio 1e6, like the film's squeeze damping against the piston's stroke time scale.
+struct StiffSystem {
+  Eigen::Matrix3d a;
+  Eigen::Matrix3d v;
+  Eigen::Vector3d lambda{-1.0, -1e4, -1e6};
+  StiffSystem() {
+    const Eigen::Matrix3d m = (Eigen::Matrix3d() << 1, 2, 0, -1, 1, 1, 0.5, 0, 2).finished();
+    v = Eigen::HouseholderQR<Eigen::Matrix3d>(m).householderQ();
+    a = v * lambda.asDiagonal() * v.transpose();
+  }
+  Eigen::Vector3d exact(double t, const Eigen::Vector3d& y0) const {
+    const Eigen::Vector3d e = (lambda * t).array().exp();
+    return v * e.asDiagonal() * v.transpose() * y0;
+  }
+};
+
+dyn::IntegratorOptions options(double rtol) {
+  dyn::IntegratorOptions o;
+  o.relative_tolerance = rtol;
+  o.absolute_tolerance = {1e-12, 1e-12, 1e-12};
+  return o;
+}
+
+}  // namespace
+
+TEST(StiffIntegrator, StiffLinearSystemMatchesTheExactSolution) {
+  const StiffSystem sys;
+  const Eigen::Vector3d y0(1.0, -2.0, 0.5);
+  for (bool analytic_jacobian : {true, false}) {
+    SCOPED_TRACE(analytic_jacobian ? "analytic Jacobian" : "difference quotients");
+    auto rhs = [&](double, const double* y, double* ydot) {
+      Eigen::Map<Eigen::Vector3d> out(ydot);
+      out = sys.a * Eigen::Map<const Eigen::Vector3d>(y);
+    };
+    dyn::StiffIntegrator::Jacobian jac;
+    if (analytic_jacobian) {
+      jac = [&](double, const double*, const double*, double* j) {
+        Eigen::Map<Eigen::Matrix3d> out(j);
+        out = sys.a;
+      };
+    }
+    double err_coarse = 0, err_fine = 0;
+    for (double rtol : {1e-6, 1e-9}) {
+      dyn::StiffIntegrator integ(3, rhs, jac, options(rtol));
+      integ.reset(0.0, y0.data());
+      double worst = 0.0;
+      Eigen::Vector3d y;
+      for (double t : {1e-6, 1e-4, 1e-2, 0.5, 1.0, 3.0}) {
+        integ.advance_to(t, y.data());
+        const Eigen::Vector3d e = sys.exact(t, y0);
+        worst = std::max(worst, (y - e).norm() / std::max(e.norm(), 1e-3));
+      }
+      (rtol > 1e-7 ? err_coarse : err_fine) = worst;
+      const auto s = integ.stats();
+      EXPECT_GT(s.steps, 0);
+      EXPECT_GT(s.jacobian_evaluations, 0);
+      // A stiff solver takes few steps: an explicit method would need ~1e6 · 3 / 2.
+      EXPECT_LT(s.steps, 5000);
+    }
+    // Global error follows the tolerance: below 100 × rtol in this problem.
+    EXPECT_LT(err_coarse, 1e-4);
+    EXPECT_LT(err_fine, 1e-7);
+    EXPECT_LT(err_fine, err_coarse);
+  }
+}
+
+TEST(StiffIntegrator, FailuresAreErrorsThatNameTheTime) {
+  auto bad = [](double t, const double*, double* ydot) { ydot[0] = t > 0.5 ? NAN : -1.0; };
+  dyn::IntegratorOptions o;
+  o.absolute_tolerance = {1e-10};
+  dyn::StiffIntegrator integ(1, bad, {}, o);
+  integ.describe_time = [](double t) { return "shaft angle " + std::to_string(t * 100) + " deg"; };
+  const double y0 = 1.0;
+  integ.reset(0.0, &y0);
+  double y = 0;
+  try {
+    integ.advance_to(1.0, &y);
+    FAIL() << "expected a SolverError";
+  } catch (const pg::SolverError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("integration failed at shaft angle 5"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("not finite"), std::string::npos) << msg;
+  }
+  // An exception thrown by the right-hand side reaches the caller unchanged.
+  auto throwing = [](double, const double*, double*) {
+    throw pg::InputError("film edge outside the piston");
+  };
+  dyn::StiffIntegrator integ2(1, throwing, {}, o);
+  integ2.reset(0.0, &y0);
+  EXPECT_THROW(integ2.advance_to(1.0, &y), pg::InputError);
+  // Too few steps allowed: CVODE's CV_TOO_MUCH_WORK becomes a SolverError.
+  o.max_steps = 3;
+  auto stiff = [](double, const double* yy, double* ydot) { ydot[0] = -1e6 * (yy[0] - 1.0); };
+  dyn::StiffIntegrator integ3(1, stiff, {}, o);
+  const double zero = 0.0;
+  integ3.reset(0.0, &zero);
+  try {
+    integ3.advance_to(10.0, &y);
+    FAIL() << "expected a SolverError";
+  } catch (const pg::SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("CV_TOO_MUCH_WORK"), std::string::npos) << e.what();
+  }
+}
