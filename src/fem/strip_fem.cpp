@@ -81,6 +81,8 @@ PeriodicStripFem::BandSystem& PeriodicStripFem::band_system(int interior_rows) {
   b.k.makeCompressed();
   b.f = Eigen::VectorXd::Zero(n_local);
   b.p = Eigen::VectorXd::Zero(n_local);
+  b.s = Eigen::VectorXd::Zero(n_local);
+  b.ds = Eigen::VectorXd::Zero(n_local);
   b.ldlt.analyzePattern(b.k);
   ++symbolic_count_;
   return b;
@@ -265,6 +267,21 @@ void PeriodicStripFem::solve_complementarity(double p_cav, int max_iterations) {
       fmt::format("Reynolds cavitation: the active-set iteration did not settle in {} "
                   "iterations ({} cavitated nodes)",
                   max_iterations, stats_.cavitated_nodes));
+}
+
+void PeriodicStripFem::solve_sensitivity(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
+  BandSystem& b = *band_;
+  const int offset = (row_lo_ + 1) * n_theta_;
+  for (Eigen::Index l = 0; l < b.s.size(); ++l) {
+    const auto node = static_cast<std::size_t>(l + offset);
+    b.s[l] = status_[node] == NodeStatus::kFree ? rhs[static_cast<Eigen::Index>(node)] : 0.0;
+  }
+  b.ds = b.ldlt.solve(b.s);
+  x.setZero();
+  for (Eigen::Index l = 0; l < b.s.size(); ++l) {
+    const auto node = static_cast<std::size_t>(l + offset);
+    if (status_[node] == NodeStatus::kFree) x[static_cast<Eigen::Index>(node)] = b.ds[l];
+  }
 }
 
 double PeriodicStripFem::node_residual(int node) const {

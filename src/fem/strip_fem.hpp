@@ -84,6 +84,12 @@ class PeriodicStripFem {
   /// Throws pg::SolverError if it does not settle within max_iterations.
   void solve_complementarity(double p_cav, int max_iterations);
 
+  /// Solves K_ff x_f = r_f with the factorisation of the last solve, for a right-hand side
+  /// whose constrained entries (Dirichlet, cavitated) are zero: the derivative of the
+  /// pressure with respect to a parameter that enters only the element loads, at a fixed
+  /// active set. Constrained entries of x are 0. Allocation-free.
+  void solve_sensitivity(const Eigen::VectorXd& rhs, Eigen::VectorXd& x);
+
   /// Nodal pressures of the last solve (inactive nodes hold 0).
   const Eigen::VectorXd& pressure() const { return p_; }
   Eigen::VectorXd& pressure_mut() { return p_; }
@@ -113,6 +119,8 @@ class PeriodicStripFem {
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
     Eigen::VectorXd f;
     Eigen::VectorXd p;
+    Eigen::VectorXd s;   // sensitivity right-hand side
+    Eigen::VectorXd ds;  // sensitivity solution
   };
   BandSystem& band_system(int interior_rows);
   void apply_constraints();

@@ -86,7 +86,15 @@ FilmSolver::FilmSolver(const io::Case& c)
       edge_w_.push_back(0.5 * gl_w[g] * fem_.dx());
     }
   }
-  h_q_.assign(static_cast<std::size_t>(fem_.num_triangles()) * 3, 0.0);
+  const auto n_points = static_cast<std::size_t>(fem_.num_triangles()) * 3;
+  h_q_.assign(n_points, 0.0);
+  phi_c_q_.assign(n_points, 1.0);
+  dphis_q_.assign(n_points, 0.0);
+  shear_p_q_.assign(n_points, 0.0);
+  shear_v_q_.assign(n_points, 0.0);
+  pc_q_.assign(n_points, 0.0);
+  dsource_ = Eigen::VectorXd::Zero(fem_.num_nodes());
+  dpressure_ = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
 }
 
@@ -174,7 +182,8 @@ void FilmSolver::assemble_inputs(const FilmState& s) {
                               (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
           const double dhdx = (-ex * ct + ey * st) / radius_;
           const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
-          h_q_[static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q)] = h;
+          const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
+          h_q_[qi] = h;
           const double hf = std::max(h, h_floor_);
           double phi_x = 1.0;
           double phi_y = 1.0;
@@ -187,6 +196,8 @@ void FilmSolver::assemble_inputs(const FilmState& s) {
             phi_c = fac.phi_c;
             dphis = variance_diff_ * fac.dphi_s;
           }
+          phi_c_q_[qi] = phi_c;
+          dphis_q_[qi] = dphis;
           const double h3 = hf * hf * hf * inv12mu;
           in.kx += w * phi_x * h3;
           in.ky += w * phi_y * h3;
@@ -309,6 +320,10 @@ void FilmSolver::compute_loads(const FilmState& s) {
             fp = fac.phi_fp;
             h_couette = H * sigma_;
           }
+          const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
+          shear_p_q_[qi] = fp * 0.5 * hf;
+          shear_v_q_[qi] = viscosity_ * couette / h_couette;
+          pc_q_[qi] = pc;
           const double tau_x = viscosity_ * u / h_couette * couette - fp * 0.5 * hf * dpdx;
           const double tau_y = -viscosity_ * v / h_couette * couette - fp * 0.5 * hf * dpdy;
           const double tc = mu_f * pc;
@@ -382,6 +397,121 @@ void FilmSolver::compute_loads(const FilmState& s) {
   L.active_set_iterations = fem_.stats().active_set_iterations;
   loads_ = L;
   (void)kPi;
+}
+
+const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivatives() {
+  const FilmState& s = last_state_;
+  const int nt = fem_.n_theta();
+  const auto& y = fem_.row_y();
+  const double u = s.sliding_velocity;
+  const double v = s.axial_velocity;
+  const double speed = std::hypot(u, v);
+  const bool vector_friction = case_.surfaces.contact_friction == io::ContactFriction::kVector;
+  const double mu_f = case_.surfaces.friction_coefficient;
+  const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  for (int k = 0; k < kNumVelocities; ++k) {
+    // Element loads of ∂ψ/∂(velocity k); ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
+    dsource_.setZero();
+    for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
+      const double y0 = y[static_cast<std::size_t>(j)];
+      const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
+      const double w = fem_.dx() * dy / 6.0;
+      for (int i = 0; i < nt; ++i) {
+        for (int kind = 0; kind < 2; ++kind) {
+          const int t = 2 * (j * nt + i) + kind;
+          const auto nodes = fem_.triangle_nodes(t);
+          for (int q = 0; q < 3; ++q) {
+            const auto tq = static_cast<std::size_t>((i * 2 + kind) * 3 + q);
+            const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
+            const double st = sin_q_[tq];
+            const double ct = cos_q_[tq];
+            const double zeta =
+                y0 + eta_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(q)] * dy;
+            const double pc = phi_c_q_[qi];
+            double dpsi = 0.0;
+            switch (k) {
+              case kEccXRate:
+                dpsi = -pc * st;
+                break;
+              case kEccYRate:
+                dpsi = -pc * ct;
+                break;
+              case kTiltXRate:
+                dpsi = pc * zeta * ct;
+                break;
+              case kTiltYRate:
+                dpsi = -pc * zeta * st;
+                break;
+              default: {
+                const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+                dpsi = (-0.5 * pc + 0.5 * dphis_q_[qi]) * dhdy;
+              }
+            }
+            for (int a = 0; a < 3; ++a) {
+              dsource_[nodes[static_cast<std::size_t>(a)]] -= w * bary_[q][a] * dpsi;
+            }
+          }
+        }
+      }
+    }
+    fem_.solve_sensitivity(dsource_, dpressure_);
+    if (clip_mode) {
+      for (int n = 0; n < fem_.num_nodes(); ++n) {
+        if (clipped_[static_cast<std::size_t>(n)]) dpressure_[n] = 0.0;
+      }
+    }
+    LoadDerivative d;
+    for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
+      const double y0 = y[static_cast<std::size_t>(j)];
+      const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
+      const double w = fem_.dx() * dy / 6.0;
+      for (int i = 0; i < nt; ++i) {
+        for (int kind = 0; kind < 2; ++kind) {
+          const int t = 2 * (j * nt + i) + kind;
+          const auto nodes = fem_.triangle_nodes(t);
+          const auto g = fem::PeriodicStripFem::gradients(kind, fem_.dx(), dy);
+          double pa[3];
+          double dpdx = 0.0;
+          double dpdy = 0.0;
+          for (int a = 0; a < 3; ++a) {
+            pa[a] = dpressure_[nodes[static_cast<std::size_t>(a)]];
+            dpdx += pa[a] * g[0][static_cast<std::size_t>(a)];
+            dpdy += pa[a] * g[1][static_cast<std::size_t>(a)];
+          }
+          for (int q = 0; q < 3; ++q) {
+            const auto tq = static_cast<std::size_t>((i * 2 + kind) * 3 + q);
+            const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
+            const double st = sin_q_[tq];
+            const double ct = cos_q_[tq];
+            const double zeta =
+                y0 + eta_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(q)] * dy;
+            const double pq = bary_[q][0] * pa[0] + bary_[q][1] * pa[1] + bary_[q][2] * pa[2];
+            d.force_x -= w * pq * st;
+            d.force_y -= w * pq * ct;
+            d.moment_x += w * pq * zeta * ct;
+            d.moment_y -= w * pq * zeta * st;
+            double sx = -shear_p_q_[qi] * dpdx;
+            double sy = -shear_p_q_[qi] * dpdy;
+            if (k == kAxialVelocity) {
+              sy -= shear_v_q_[qi];  // τ_y ∋ −μ v_p (Φf − φfs)/h_c
+              if (vector_friction && speed > 0) {
+                const double inv3 = 1.0 / (speed * speed * speed);
+                sx += mu_f * pc_q_[qi] * (-u * v * inv3);
+                sy += mu_f * pc_q_[qi] * (-u * u * inv3);
+              }
+            }
+            d.friction_force_x += w * sx * ct;
+            d.friction_force_y -= w * sx * st;
+            d.friction_force_axial += w * sy;
+            d.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
+            d.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
+          }
+        }
+      }
+    }
+    derivatives_[static_cast<std::size_t>(k)] = d;
+  }
+  return derivatives_;
 }
 
 FilmFields FilmSolver::fields() const {

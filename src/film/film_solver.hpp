@@ -63,6 +63,24 @@ struct FilmFields {
   std::vector<double> h, p, p_contact, cavitated;  // [n_rows × n_theta], row-major in ζ
 };
 
+/// Derivatives of the loads that enter the piston's generalised forces with respect to one
+/// velocity (MODEL.md §8).
+struct LoadDerivative {
+  double force_x = 0, force_y = 0, moment_x = 0, moment_y = 0;
+  double friction_force_x = 0, friction_force_y = 0, friction_force_axial = 0;
+  double friction_moment_x = 0, friction_moment_y = 0;
+};
+
+/// The velocities the film loads are affine in at a fixed active set, in this order.
+enum VelocityIndex : int {
+  kEccXRate = 0,
+  kEccYRate,
+  kTiltXRate,
+  kTiltYRate,
+  kAxialVelocity,
+  kNumVelocities
+};
+
 class FilmSolver {
  public:
   /// Builds the mesh, the sparsity pattern and its symbolic factorisation. For the
@@ -79,6 +97,12 @@ class FilmSolver {
   const FilmLoads& solve(const FilmState& state);
 
   const FilmLoads& loads() const { return loads_; }
+
+  /// ∂(loads)/∂(velocity) at the last solve for ė_x, ė_y, θ̇_x, θ̇_y and v_p: the Reynolds
+  /// source is linear in them, so each column is one back-substitution with the last
+  /// factorisation (cavitated set held fixed; with `clip`, clipped nodes held fixed).
+  /// Contact friction's dependence on the sliding direction is included. Allocation-free.
+  const std::array<LoadDerivative, kNumVelocities>& velocity_derivatives();
   FilmFields fields() const;  // of the last solve (allocates; not for the time loop)
 
   const fem::PeriodicStripFem& fem() const { return fem_; }
@@ -109,7 +133,15 @@ class FilmSolver {
 
   // Workspace.
   fem::PeriodicStripFem fem_;
-  std::vector<double> h_q_;    // true film thickness at each quadrature point
+  std::vector<double> h_q_;        // true film thickness at each quadrature point
+  std::vector<double> phi_c_q_;    // contact factor φc at each quadrature point
+  std::vector<double> dphis_q_;    // (V_r1 − V_r2) Φs'(H) at each quadrature point
+  std::vector<double> shear_p_q_;  // Φfp h_f / 2: shear per unit pressure gradient
+  std::vector<double> shear_v_q_;  // μ (Φf − φfs)/h_c: Couette shear per unit velocity
+  std::vector<double> pc_q_;       // asperity pressure
+  Eigen::VectorXd dsource_;        // sensitivity right-hand side (nodes)
+  Eigen::VectorXd dpressure_;      // sensitivity of the nodal pressure
+  std::array<LoadDerivative, kNumVelocities> derivatives_{};
   std::vector<char> clipped_;  // clip mode: node was clipped
   FilmLoads loads_;
   FilmState last_state_;

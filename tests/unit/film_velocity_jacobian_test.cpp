@@ -1,0 +1,112 @@
+// The analytic velocity Jacobian of the film loads (MODEL.md §8: affine in the rates)
+// against central finite differences of full solves.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "film/film_solver.hpp"
+#include "io/loader.hpp"
+#include "test_support.hpp"
+
+namespace film = pg::film;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::array<double, 9> components(const film::FilmLoads& l) {
+  return {l.force_x,
+          l.force_y,
+          l.moment_x,
+          l.moment_y,
+          l.friction_force_x,
+          l.friction_force_y,
+          l.friction_force_axial,
+          l.friction_moment_x,
+          l.friction_moment_y};
+}
+std::array<double, 9> components(const film::LoadDerivative& l) {
+  return {l.force_x,
+          l.force_y,
+          l.moment_x,
+          l.moment_y,
+          l.friction_force_x,
+          l.friction_force_y,
+          l.friction_force_axial,
+          l.friction_moment_x,
+          l.friction_moment_y};
+}
+
+double& velocity(film::FilmState& s, int k) {
+  switch (k) {
+    case film::kEccXRate:
+      return s.ecc_x_rate;
+    case film::kEccYRate:
+      return s.ecc_y_rate;
+    case film::kTiltXRate:
+      return s.tilt_x_rate;
+    case film::kTiltYRate:
+      return s.tilt_y_rate;
+    default:
+      return s.axial_velocity;
+  }
+}
+
+void check_against_finite_differences(const std::vector<std::string>& overrides, double shaft_deg,
+                                      bool expect_cavitation, bool expect_contact = false) {
+  const auto c = pg::io::load_case(pg::testing::baseline_case(), overrides).value;
+  film::FilmSolver solver(c);
+  film::FilmState s = solver.nominal_state(shaft_deg * kDeg);
+  s.ecc_x = 3e-6;
+  s.ecc_y = -5e-6;
+  s.tilt_x = 1.5e-4;
+  s.tilt_y = -4e-5;
+  s.ecc_x_rate = 1e-4;
+  s.ecc_y_rate = -2e-4;
+  s.tilt_x_rate = 5e-3;
+  s.tilt_y_rate = 2e-3;
+  const film::FilmLoads base = solver.solve(s);
+  EXPECT_EQ(base.cavitated_area_fraction > 0, expect_cavitation);
+  EXPECT_EQ(base.contact_force > 0, expect_contact);
+  const auto analytic = solver.velocity_derivatives();
+  // Steps small enough to keep the active set, large enough against round-off (~1e-13 of
+  // the loads): the loads are affine in these velocities, so the central difference is
+  // exact up to round-off, and contact friction's curvature in v_p is O(δ²).
+  const double steps[film::kNumVelocities] = {1e-7, 1e-7, 1e-5, 1e-5, 1e-6};
+  for (int k = 0; k < film::kNumVelocities; ++k) {
+    film::FilmState plus = s;
+    film::FilmState minus = s;
+    velocity(plus, k) += steps[k];
+    velocity(minus, k) -= steps[k];
+    const auto lp = components(solver.solve(plus));
+    const auto lm = components(solver.solve(minus));
+    const auto a = components(analytic[static_cast<std::size_t>(k)]);
+    double scale = 0.0;
+    for (double x : a) scale = std::max(scale, std::abs(x));
+    ASSERT_GT(scale, 0.0) << k;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double fd = (lp[i] - lm[i]) / (2 * steps[k]);
+      // 1e-6 of the column's largest entry: round-off of the differenced loads.
+      EXPECT_NEAR(a[i], fd, 1e-6 * scale) << "velocity " << k << ", load " << i;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(FilmVelocityJacobian, MatchesFiniteDifferencesFullFilm) {
+  check_against_finite_differences({}, 37, false);
+}
+
+TEST(FilmVelocityJacobian, MatchesFiniteDifferencesWithCavitationAndContact) {
+  // A tilted, eccentric pose at 90° cavitates; the thinner clearance adds asperity contact.
+  check_against_finite_differences({"bore.clearance=\"9 um\""}, 90, true, true);
+}
+
+TEST(FilmVelocityJacobian, MatchesFiniteDifferencesForClipAndSmooth) {
+  check_against_finite_differences(
+      {"film.cavitation=\"clip\"", "surfaces.piston_roughness=\"0 um\"",
+       "surfaces.bore_roughness=\"0 um\""},
+      90, true);
+}
