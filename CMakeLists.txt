@@ -37,6 +37,7 @@ add_subdirectory(src/pump)
 add_subdirectory(src/fem)
 add_subdirectory(src/film)
 add_subdirectory(src/dynamics)
+add_subdirectory(src/sim)
 add_subdirectory(src/tribology)
 add_subdirectory(src/app)
 

@@ -211,6 +211,7 @@ void FilmSolver::assemble_inputs(const FilmState& s) {
 }
 
 const FilmLoads& FilmSolver::solve(const FilmState& s) {
+  ++solve_count_;
   place_rows(s);
   assemble_inputs(s);
   fem_.assemble();

@@ -98,6 +98,9 @@ class FilmSolver {
 
   const FilmLoads& loads() const { return loads_; }
 
+  /// Number of solve() calls since construction.
+  long solve_count() const { return solve_count_; }
+
   /// ∂(loads)/∂(velocity) at the last solve for ė_x, ė_y, θ̇_x, θ̇_y and v_p: the Reynolds
   /// source is linear in them, so each column is one back-substitution with the last
   /// factorisation (cavitated set held fixed; with `clip`, clipped nodes held fixed).
@@ -145,6 +148,7 @@ class FilmSolver {
   std::vector<char> clipped_;  // clip mode: node was clipped
   FilmLoads loads_;
   FilmState last_state_;
+  long solve_count_ = 0;
 };
 
 }  // namespace pg::film

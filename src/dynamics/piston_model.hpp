@@ -1,0 +1,89 @@
+// The piston's multibody model (MODEL.md §8): generalised coordinates
+// q = (x_O, y_O, z_O, θ_x, θ_y, φ), mass matrix diag(m, m, m, J_px, J_py, J_cz), the
+// swash-plate and shaft-speed constraints with Baumgarte stabilisation, and the film,
+// friction, gravity and chamber-pressure generalised forces. Two micro-motion models:
+// `dynamic` (the paper's; 12 states q, q̇) and `quasistatic` (force balance for the
+// squeeze velocities; 4 states e_x, e_y, θ_x, θ_y at the COM).
+#pragma once
+
+#include <array>
+
+#include "film/film_solver.hpp"
+#include "io/case.hpp"
+#include "pump/chamber_pressure.hpp"
+#include "pump/kinematics.hpp"
+
+namespace pg::dynamics {
+
+using Vec6 = std::array<double, 6>;
+
+/// Everything recorded about the piston at one instant.
+struct PistonSnapshot {
+  double time = 0, shaft_angle = 0;
+  Vec6 q{}, qdot{};
+  film::FilmState film;  // the film state the loads were computed for
+  film::FilmLoads loads;
+  double swash_reaction_normal = 0;  // λ_1: the swash-plate constraint force [N]
+  double shaft_torque = 0;           // λ_2 [N m]
+  double constraint_residual = 0;    // |Φ_1| [m]
+  double quasistatic_residual = 0;   // force-balance residual (quasistatic model) [N]
+};
+
+class PistonModel {
+ public:
+  PistonModel(const io::Case& c, film::FilmSolver& film);
+
+  bool quasistatic() const { return quasistatic_; }
+  int state_size() const { return quasistatic_ ? 4 : 12; }
+
+  /// Initial state: concentric, aligned, on the nominal motion at t (MODEL.md §8).
+  void initial_state(double t, double* y) const;
+
+  /// ẏ = f(t, y) (film solve inside). Fills `snapshot` with the evaluation's details.
+  void rhs(double t, const double* y, double* ydot);
+
+  /// ∂f/∂y, column-major (dynamic model): velocity columns from the film's sensitivities,
+  /// position columns by forward differences of film solves.
+  void jacobian(double t, const double* y, double* jac);
+
+  /// Evaluates the model at a state and returns the record (film solve inside).
+  const PistonSnapshot& evaluate(double t, const double* y);
+
+  /// Absolute-tolerance scales per state (c for eccentricities, c/L_p for tilts, …).
+  void state_scales(double* scale) const;
+
+  /// Eccentricities and tilts of a state, relative to the bore axis at the COM.
+  std::array<double, 4> micro_position(double t, const double* y) const;
+  std::array<double, 4> micro_velocity(double t, const double* y) const;
+
+  double omega() const { return omega_; }
+  const pump::Kinematics& kinematics() const { return kinematics_; }
+
+ private:
+  // Dynamic model pieces.
+  void film_state_dynamic(double t, const double* q, const double* qdot, film::FilmState& s) const;
+  Vec6 generalised_forces(const film::FilmLoads& l, double chamber_pressure) const;
+  void accelerations(double t, const double* q, const double* qdot, const Vec6& Q, double* qddot,
+                     double* lambda) const;
+  // Quasistatic pieces.
+  void quasistatic_solve(double t, const double* e);
+
+  const io::Case& case_;
+  film::FilmSolver& film_;
+  pump::Kinematics kinematics_;
+  pump::ChamberPressure chamber_;
+  bool quasistatic_;
+  double mass_, jx_, jy_, jz_, l_hc_, tan_tilt_, pitch_radius_, omega_, area_;
+  double chi_, kappa_;
+  std::array<double, 3> gravity_;
+  // Constant constraint algebra: Φ_q (2 × 6), M⁻¹, S⁻¹ = (Φ_q M⁻¹ Φ_qᵀ)⁻¹.
+  std::array<Vec6, 2> phi_q_{};
+  Vec6 m_inv_{};
+  std::array<std::array<double, 2>, 2> s_inv_{};
+  // Workspace.
+  PistonSnapshot snap_;
+  std::array<double, 4> qs_velocity_{};  // quasistatic: last squeeze velocities (warm start)
+  Vec6 qs_accel_{};                      // dynamic: δq̈ of the last evaluation
+};
+
+}  // namespace pg::dynamics

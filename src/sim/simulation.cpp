@@ -1,0 +1,125 @@
+#include "sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace pg::sim {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+}
+
+Simulation::Simulation(const io::Case& c) : case_(c), film_(c), model_(c, film_) {}
+
+RunResult Simulation::run(const std::function<void(const Progress&)>& on_progress) {
+  RunResult result;
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const int n = model_.state_size();
+  const double omega = model_.omega();
+  const double period = kTwoPi / omega;
+  const int samples = static_cast<int>(std::lround(kTwoPi / case_.output.sample_interval));
+  const double dt = period / samples;
+
+  dynamics::IntegratorOptions opts;
+  opts.relative_tolerance = case_.dynamics.relative_tolerance;
+  std::vector<double> scale(static_cast<std::size_t>(n));
+  model_.state_scales(scale.data());
+  for (double s : scale) opts.absolute_tolerance.push_back(case_.dynamics.absolute_tolerance * s);
+  opts.min_step = case_.dynamics.min_step;
+  opts.max_order = case_.dynamics.max_order;
+  opts.max_step = dt;  // never step over a sample (the chamber ramps last 20 samples)
+  dynamics::StiffIntegrator::Jacobian jac;
+  if (!model_.quasistatic()) {
+    jac = [this](double t, const double* y, const double*, double* j) { model_.jacobian(t, y, j); };
+  }
+  dynamics::StiffIntegrator integ(
+      n, [this](double t, const double* y, double* ydot) { model_.rhs(t, y, ydot); }, jac, opts);
+  integ.describe_time = [omega](double t) {
+    const double deg = std::fmod(omega * t, kTwoPi) * 180.0 / std::numbers::pi;
+    return fmt::format("revolution {}, shaft angle {:.2f} deg (t = {:.6e} s)",
+                       static_cast<int>(omega * t / kTwoPi) + 1, deg, t);
+  };
+
+  std::vector<double> y(static_cast<std::size_t>(n));
+  std::vector<double> y_start(static_cast<std::size_t>(n));
+  model_.initial_state(0.0, y.data());
+  integ.reset(0.0, y.data());
+  result.samples.reserve(static_cast<std::size_t>(samples));
+  std::vector<dynamics::PistonSnapshot> current;
+  current.reserve(static_cast<std::size_t>(samples));
+  Progress progress;
+  progress.max_revolutions = case_.periodic.max_revolutions;
+  try {
+    for (int rev = 1; rev <= case_.periodic.max_revolutions; ++rev) {
+      const double t0 = (rev - 1) * period;
+      y_start = y;
+      current.clear();
+      std::array<double, 4> vmax{};
+      for (int k = 0; k < samples; ++k) {
+        const double t = t0 + k * dt;
+        if (k > 0) integ.advance_to(t, y.data());
+        current.push_back(model_.evaluate(t, y.data()));
+        current.back().shaft_angle = k * case_.output.sample_interval;
+        const auto v = model_.micro_velocity(t, y.data());
+        for (int i = 0; i < 4; ++i) vmax[static_cast<std::size_t>(i)] = std::max(vmax[static_cast<std::size_t>(i)], std::abs(v[static_cast<std::size_t>(i)]));
+        if (on_progress) {
+          progress.revolution = rev;
+          progress.shaft_angle_deg = k * case_.output.sample_interval * 180.0 / std::numbers::pi;
+          progress.elapsed_s = elapsed();
+          on_progress(progress);
+        }
+      }
+      integ.advance_to(rev * period, y.data());
+      result.revolutions = rev;
+      // Periodic convergence (MODEL.md §8): eccentricities relative to c, tilts relative to
+      // c/L_gap, velocities relative to their revolution maximum.
+      const double c = case_.bore.clearance;
+      const double l_gap = current.front().loads.gap_length;
+      const auto p0 = model_.micro_position(t0, y_start.data());
+      const auto p1 = model_.micro_position(rev * period, y.data());
+      double change = 0.0;
+      for (int i = 0; i < 4; ++i) {
+        const double s = i < 2 ? c : c / l_gap;
+        change = std::max(change, std::abs(p1[static_cast<std::size_t>(i)] - p0[static_cast<std::size_t>(i)]) / s);
+      }
+      if (!model_.quasistatic()) {
+        const auto v0 = model_.micro_velocity(t0, y_start.data());
+        const auto v1 = model_.micro_velocity(rev * period, y.data());
+        for (int i = 0; i < 4; ++i) {
+          const double s = std::max(vmax[static_cast<std::size_t>(i)], 1e-30);
+          change = std::max(change, std::abs(v1[static_cast<std::size_t>(i)] - v0[static_cast<std::size_t>(i)]) / s);
+        }
+      }
+      result.history.push_back({rev, change, elapsed()});
+      progress.last_change = change;
+      result.samples = current;
+      if (change < case_.periodic.tolerance && rev > 1) {
+        result.status = "converged";
+        break;
+      }
+    }
+    if (result.status.empty()) {
+      result.status = "not periodic";
+      result.failure = fmt::format("the motion did not become periodic to ε = {} within {} revolutions (last change {:.3g})",
+                                   case_.periodic.tolerance, case_.periodic.max_revolutions,
+                                   result.history.empty() ? 0.0 : result.history.back().change);
+    }
+  } catch (const std::exception& e) {
+    result.status = "failed";
+    result.failure = e.what();
+    result.samples = current;  // what this revolution computed before the failure
+  }
+  result.integrator = integ.stats();
+  result.film_solves = film_.solve_count();
+  result.wall_time_s = elapsed();
+  return result;
+}
+
+}  // namespace pg::sim
