@@ -2,8 +2,10 @@
 add_library(pg_app STATIC
   check.cpp
   film.cpp
+  field_output.cpp
+  run.cpp
 )
-target_link_libraries(pg_app PUBLIC pg_film pg_io pg_pump pg_tribology PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pg_app PUBLIC pg_sim pg_film pg_io pg_pump pg_tribology PRIVATE nlohmann_json::nlohmann_json)
 pg_target_defaults(pg_app)
 
 add_executable(pistongap main.cpp)

@@ -35,6 +35,17 @@ struct FilmOptions {
 /// `pistongap film`: solve the gap for one pose; print the loads; write JSON, CSV and VTU.
 int run_film(const FilmOptions& options);
 
+struct RunOptions {
+  std::string case_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;  // "" = results/<case name>
+  bool quiet = false;   // no progress output
+  std::string command_line;
+};
+
+/// `pistongap run`: revolutions until periodic; time series, summary, snapshots.
+int run_simulation(const RunOptions& options);
+
 /// `pistongap case-reference`: print docs/case-reference.md.
 int run_case_reference();
 

@@ -38,6 +38,14 @@ int run(int argc, char** argv) {
   film_cmd->add_option("--json", film.json_path, "Write the JSON result to this file");
   film_cmd->add_flag("!--no-wrapped", film.wrapped_vtu, "Skip the wrapped (3-D cylinder) VTU");
 
+  pg::app::RunOptions run;
+  auto* run_cmd = app.add_subcommand(
+      "run", "Simulate revolutions until periodic; write time series and summary");
+  run_cmd->add_option("case", run.case_path, "Case file (TOML)")->required();
+  run_cmd->add_option("--set", run.overrides, "Override a case key: --set KEY=VALUE (repeatable)");
+  run_cmd->add_option("--out", run.out_dir, "Result folder (default results/<case name>)");
+  run_cmd->add_flag("--quiet", run.quiet, "No progress output");
+
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
 
   try {
@@ -49,6 +57,10 @@ int run(int argc, char** argv) {
 
   try {
     if (check_cmd->parsed()) return pg::app::run_check(check);
+    if (run_cmd->parsed()) {
+      for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
+      return pg::app::run_simulation(run);
+    }
     if (film_cmd->parsed()) {
       for (int i = 0; i < argc; ++i) film.command_line += (i ? " " : "") + std::string(argv[i]);
       return pg::app::run_film(film);

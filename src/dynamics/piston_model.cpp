@@ -84,7 +84,8 @@ Nominal nominal(double t, double R, double w, double tan_g, double l_hc) {
 }
 }  // namespace
 
-void PistonModel::film_state_dynamic(double, const double* q, const double* qdot, film::FilmState& s) const {
+void PistonModel::film_state_dynamic(double, const double* q, const double* qdot,
+                                     film::FilmState& s) const {
   const double phi = q[5];
   const double sp = std::sin(phi);
   const double cp = std::cos(phi);
@@ -116,8 +117,8 @@ Vec6 PistonModel::generalised_forces(const film::FilmLoads& l, double chamber_pr
 }
 
 // [M Φ_qᵀ; Φ_q 0] [q̈; λ] = [Q; −2χΦ̇ − κ²Φ]  (γ_c = 0: the constraints are linear in q).
-void PistonModel::accelerations(double t, const double* q, const double* qdot, const Vec6& Q, double* qddot,
-                                double* lambda) const {
+void PistonModel::accelerations(double t, const double* q, const double* qdot, const Vec6& Q,
+                                double* qddot, double* lambda) const {
   const double phi1 = q[2] - l_hc_ + (q[1] + l_hc_ * q[3]) * tan_tilt_;
   const double phi2 = q[5] - omega_ * t;
   double dphi[2] = {0.0, -omega_};
@@ -125,13 +126,16 @@ void PistonModel::accelerations(double t, const double* q, const double* qdot, c
     dphi[0] += phi_q_[0][i] * qdot[i];
     dphi[1] += phi_q_[1][i] * qdot[i];
   }
-  const double rhs_c[2] = {-2 * chi_ * dphi[0] - kappa_ * kappa_ * phi1, -2 * chi_ * dphi[1] - kappa_ * kappa_ * phi2};
+  const double rhs_c[2] = {-2 * chi_ * dphi[0] - kappa_ * kappa_ * phi1,
+                           -2 * chi_ * dphi[1] - kappa_ * kappa_ * phi2};
   double b[2] = {-rhs_c[0], -rhs_c[1]};
   for (int a = 0; a < 2; ++a) {
     for (int i = 0; i < 6; ++i) b[a] += phi_q_[a][i] * m_inv_[i] * Q[i];
   }
-  const double lam[2] = {s_inv_[0][0] * b[0] + s_inv_[0][1] * b[1], s_inv_[1][0] * b[0] + s_inv_[1][1] * b[1]};
-  for (int i = 0; i < 6; ++i) qddot[i] = m_inv_[i] * (Q[i] - phi_q_[0][i] * lam[0] - phi_q_[1][i] * lam[1]);
+  const double lam[2] = {s_inv_[0][0] * b[0] + s_inv_[0][1] * b[1],
+                         s_inv_[1][0] * b[0] + s_inv_[1][1] * b[1]};
+  for (int i = 0; i < 6; ++i)
+    qddot[i] = m_inv_[i] * (Q[i] - phi_q_[0][i] * lam[0] - phi_q_[1][i] * lam[1]);
   if (lambda) {
     lambda[0] = lam[0];
     lambda[1] = lam[1];
@@ -160,7 +164,8 @@ const PistonSnapshot& PistonModel::evaluate(double t, const double* y) {
   snap_.shaft_angle = q[5];
   snap_.q = q;
   snap_.qdot = qdot;
-  for (int i = 0; i < 6; ++i) snap_.qdot[static_cast<std::size_t>(i)] = qdot[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 6; ++i)
+    snap_.qdot[static_cast<std::size_t>(i)] = qdot[static_cast<std::size_t>(i)];
   snap_.film = s;
   snap_.loads = loads;
   // −Φ_qᵀλ is the reaction on the piston: its z part is −λ_1.
@@ -169,7 +174,8 @@ const PistonSnapshot& PistonModel::evaluate(double t, const double* y) {
   snap_.constraint_residual = std::abs(q[2] - l_hc_ + (q[1] + l_hc_ * q[3]) * tan_tilt_);
   snap_.quasistatic_residual = 0.0;
   // Keep the accelerations for rhs().
-  for (int i = 0; i < 6; ++i) qs_accel_[static_cast<std::size_t>(i)] = qddot[i] - n.qddot[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 6; ++i)
+    qs_accel_[static_cast<std::size_t>(i)] = qddot[i] - n.qddot[static_cast<std::size_t>(i)];
   return snap_;
 }
 
@@ -194,8 +200,9 @@ void PistonModel::jacobian(double t, const double* y, double* jac) {
   const PistonSnapshot base = snap_;
   const auto& d = film_.velocity_derivatives();
   auto dq_of = [](const film::LoadDerivative& l) {
-    return Vec6{l.force_x + l.friction_force_x, l.force_y + l.friction_force_y, l.friction_force_axial,
-                l.moment_x + l.friction_moment_x, l.moment_y + l.friction_moment_y, 0.0};
+    return Vec6{l.force_x + l.friction_force_x,   l.force_y + l.friction_force_y,
+                l.friction_force_axial,           l.moment_x + l.friction_moment_x,
+                l.moment_y + l.friction_moment_y, 0.0};
   };
   const double sp = std::sin(base.q[5]);
   const double cp = std::cos(base.q[5]);
@@ -206,16 +213,18 @@ void PistonModel::jacobian(double t, const double* y, double* jac) {
   dq_dqdot[3] = dq_of(d[film::kTiltXRate]);
   dq_dqdot[4] = dq_of(d[film::kTiltYRate]);
   for (int i = 0; i < 6; ++i) {
-    dq_dqdot[5][static_cast<std::size_t>(i)] = -pitch_radius_ * cp * dq_dqdot[0][static_cast<std::size_t>(i)] +
-                                               pitch_radius_ * sp * dq_dqdot[1][static_cast<std::size_t>(i)];
+    dq_dqdot[5][static_cast<std::size_t>(i)] =
+        -pitch_radius_ * cp * dq_dqdot[0][static_cast<std::size_t>(i)] +
+        pitch_radius_ * sp * dq_dqdot[1][static_cast<std::size_t>(i)];
   }
   // Position columns by forward differences of film solves.
   const Vec6 q0 = base.q;
   const Vec6 qd0 = base.qdot;
   const Vec6 Q0 = generalised_forces(base.loads, base.film.chamber_pressure);
   const double c = case_.bore.clearance;
-  const double steps[6] = {1e-4 * c, 1e-4 * c, 1e-4 * c, 1e-4 * c / case_.piston.length,
-                           1e-4 * c / case_.piston.length, 1e-7};
+  const double steps[6] = {
+      1e-4 * c, 1e-4 * c, 1e-4 * c, 1e-4 * c / case_.piston.length, 1e-4 * c / case_.piston.length,
+      1e-7};
   std::array<Vec6, 6> dq_dq{};
   for (int j = 0; j < 6; ++j) {
     Vec6 q = q0;
@@ -234,7 +243,9 @@ void PistonModel::jacobian(double t, const double* y, double* jac) {
     double b[2];
     for (int a = 0; a < 2; ++a) {
       b[a] = factor * phi_q_[a][static_cast<std::size_t>(j)];  // −∂c/∂(q_j or q̇_j)
-      for (int i = 0; i < 6; ++i) b[a] += phi_q_[a][static_cast<std::size_t>(i)] * m_inv_[static_cast<std::size_t>(i)] * dQ[static_cast<std::size_t>(i)];
+      for (int i = 0; i < 6; ++i)
+        b[a] += phi_q_[a][static_cast<std::size_t>(i)] * m_inv_[static_cast<std::size_t>(i)] *
+                dQ[static_cast<std::size_t>(i)];
     }
     const double lam0 = s_inv_[0][0] * b[0] + s_inv_[0][1] * b[1];
     const double lam1 = s_inv_[1][0] * b[0] + s_inv_[1][1] * b[1];
@@ -256,7 +267,8 @@ std::array<double, 4> PistonModel::micro_position(double t, const double* y) con
   if (quasistatic_) return {y[0], y[1], y[2], y[3]};
   const double phi = omega_ * t + y[5];
   const Nominal n = nominal(t, pitch_radius_, omega_, tan_tilt_, l_hc_);
-  return {n.q[0] + y[0] - pitch_radius_ * std::sin(phi), n.q[1] + y[1] - pitch_radius_ * std::cos(phi), y[3], y[4]};
+  return {n.q[0] + y[0] - pitch_radius_ * std::sin(phi),
+          n.q[1] + y[1] - pitch_radius_ * std::cos(phi), y[3], y[4]};
 }
 
 std::array<double, 4> PistonModel::micro_velocity(double, const double* y) const {
@@ -286,10 +298,12 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
   s.tilt_x = e[2];
   s.tilt_y = e[3];
   Eigen::Vector4d v(qs_velocity_[0], qs_velocity_[1], qs_velocity_[2], qs_velocity_[3]);
-  const double force_scale = s.chamber_pressure * area_ + mass_ * omega_ * omega_ * pitch_radius_ + 1.0;
+  const double force_scale =
+      s.chamber_pressure * area_ + mass_ * omega_ * omega_ * pitch_radius_ + 1.0;
   auto residual = [&](const Vec6& Q, double& lambda1) {
     lambda1 = Q[2] - mass_ * n.qddot[2];
-    return Eigen::Vector4d(Q[0] - mass_ * n.qddot[0], Q[1] - lambda1 * tan_tilt_ - mass_ * n.qddot[1],
+    return Eigen::Vector4d(Q[0] - mass_ * n.qddot[0],
+                           Q[1] - lambda1 * tan_tilt_ - mass_ * n.qddot[1],
                            Q[3] - lambda1 * l_hc_ * tan_tilt_, Q[4]);
   };
   double lambda1 = 0.0;
@@ -311,12 +325,13 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
     if (r_norm < 1e-9 * force_scale && iter > 0) break;
     const auto& d = film_.velocity_derivatives();
     auto dq_of = [](const film::LoadDerivative& l) {
-      return Vec6{l.force_x + l.friction_force_x, l.force_y + l.friction_force_y, l.friction_force_axial,
-                  l.moment_x + l.friction_moment_x, l.moment_y + l.friction_moment_y, 0.0};
+      return Vec6{l.force_x + l.friction_force_x,   l.force_y + l.friction_force_y,
+                  l.friction_force_axial,           l.moment_x + l.friction_moment_x,
+                  l.moment_y + l.friction_moment_y, 0.0};
     };
     const Vec6 dv = dq_of(d[film::kAxialVelocity]);
-    Vec6 cols[4] = {dq_of(d[film::kEccXRate]), dq_of(d[film::kEccYRate]), dq_of(d[film::kTiltXRate]),
-                    dq_of(d[film::kTiltYRate])};
+    Vec6 cols[4] = {dq_of(d[film::kEccXRate]), dq_of(d[film::kEccYRate]),
+                    dq_of(d[film::kTiltXRate]), dq_of(d[film::kTiltYRate])};
     for (int i = 0; i < 6; ++i) {
       cols[1][static_cast<std::size_t>(i)] += -tan_tilt_ * dv[static_cast<std::size_t>(i)];
       cols[2][static_cast<std::size_t>(i)] += -l_hc_ * tan_tilt_ * dv[static_cast<std::size_t>(i)];
@@ -328,13 +343,15 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
     }
     const Eigen::Vector4d step = jr.partialPivLu().solve(r);
     if (!step.allFinite()) {
-      throw SolverError(fmt::format("quasistatic force balance is singular at shaft angle {:.2f} deg",
-                                    phi * 180 / std::numbers::pi));
+      throw SolverError(
+          fmt::format("quasistatic force balance is singular at shaft angle {:.2f} deg",
+                      phi * 180 / std::numbers::pi));
     }
     v -= step;
     if (iter == kQuasistaticMaxIterations - 1) {
-      throw SolverError(fmt::format("quasistatic force balance did not converge at shaft angle {:.2f} deg",
-                                    phi * 180 / std::numbers::pi));
+      throw SolverError(
+          fmt::format("quasistatic force balance did not converge at shaft angle {:.2f} deg",
+                      phi * 180 / std::numbers::pi));
     }
   }
   for (int i = 0; i < 4; ++i) qs_velocity_[static_cast<std::size_t>(i)] = v[i];

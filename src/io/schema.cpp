@@ -416,8 +416,9 @@ std::vector<Field> build_schema() {
            "c for eccentricities, c/L_p for tilts, ω c and ω c/L_p for their rates."},
       open(0.0, 0.1), [](auto& c) -> auto& { return c.dynamics.absolute_tolerance; }));
   f.push_back(quantity(
-      Spec{"dynamics.min_step", P::kDefaulted, "\"1e-7 s\"",
-           "Minimum integrator step (the paper's MEBDF value, Table 2)."},
+      Spec{"dynamics.min_step", P::kDefaulted, "\"0 s\"",
+           "Minimum integrator step; 0 lets CVODE choose. The paper's MEBDF used 1e-7 s (Table 2), "
+           "but CVODE needs smaller steps in the transient from the concentric start."},
       u::kTime, "s", closed(0.0, 1e-3), [](auto& c) -> auto& { return c.dynamics.min_step; }));
   f.push_back(integer(
       Spec{"dynamics.max_order", P::kDefaulted, "5",

@@ -20,7 +20,9 @@ Simulation::Simulation(const io::Case& c) : case_(c), film_(c), model_(c, film_)
 RunResult Simulation::run(const std::function<void(const Progress&)>& on_progress) {
   RunResult result;
   const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   const int n = model_.state_size();
   const double omega = model_.omega();
   const double period = kTwoPi / omega;
@@ -68,7 +70,9 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
         current.push_back(model_.evaluate(t, y.data()));
         current.back().shaft_angle = k * case_.output.sample_interval;
         const auto v = model_.micro_velocity(t, y.data());
-        for (int i = 0; i < 4; ++i) vmax[static_cast<std::size_t>(i)] = std::max(vmax[static_cast<std::size_t>(i)], std::abs(v[static_cast<std::size_t>(i)]));
+        for (int i = 0; i < 4; ++i)
+          vmax[static_cast<std::size_t>(i)] =
+              std::max(vmax[static_cast<std::size_t>(i)], std::abs(v[static_cast<std::size_t>(i)]));
         if (on_progress) {
           progress.revolution = rev;
           progress.shaft_angle_deg = k * case_.output.sample_interval * 180.0 / std::numbers::pi;
@@ -87,14 +91,18 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       double change = 0.0;
       for (int i = 0; i < 4; ++i) {
         const double s = i < 2 ? c : c / l_gap;
-        change = std::max(change, std::abs(p1[static_cast<std::size_t>(i)] - p0[static_cast<std::size_t>(i)]) / s);
+        change = std::max(
+            change,
+            std::abs(p1[static_cast<std::size_t>(i)] - p0[static_cast<std::size_t>(i)]) / s);
       }
       if (!model_.quasistatic()) {
         const auto v0 = model_.micro_velocity(t0, y_start.data());
         const auto v1 = model_.micro_velocity(rev * period, y.data());
         for (int i = 0; i < 4; ++i) {
           const double s = std::max(vmax[static_cast<std::size_t>(i)], 1e-30);
-          change = std::max(change, std::abs(v1[static_cast<std::size_t>(i)] - v0[static_cast<std::size_t>(i)]) / s);
+          change = std::max(
+              change,
+              std::abs(v1[static_cast<std::size_t>(i)] - v0[static_cast<std::size_t>(i)]) / s);
         }
       }
       result.history.push_back({rev, change, elapsed()});
@@ -107,9 +115,10 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
     }
     if (result.status.empty()) {
       result.status = "not periodic";
-      result.failure = fmt::format("the motion did not become periodic to ε = {} within {} revolutions (last change {:.3g})",
-                                   case_.periodic.tolerance, case_.periodic.max_revolutions,
-                                   result.history.empty() ? 0.0 : result.history.back().change);
+      result.failure = fmt::format(
+          "the motion did not become periodic to ε = {} within {} revolutions (last change {:.3g})",
+          case_.periodic.tolerance, case_.periodic.max_revolutions,
+          result.history.empty() ? 0.0 : result.history.back().change);
     }
   } catch (const std::exception& e) {
     result.status = "failed";

@@ -19,7 +19,7 @@ struct Progress {
   int max_revolutions = 0;
   double shaft_angle_deg = 0;  // within the revolution
   double elapsed_s = 0;
-  double last_change = -1;     // periodic-convergence measure of the last revolution
+  double last_change = -1;  // periodic-convergence measure of the last revolution
 };
 
 struct ConvergenceEntry {
@@ -29,7 +29,7 @@ struct ConvergenceEntry {
 };
 
 struct RunResult {
-  std::string status;  // "converged", "not periodic", "failed"
+  std::string status;   // "converged", "not periodic", "failed"
   std::string failure;  // why it stopped, if it did
   int revolutions = 0;
   std::vector<dynamics::PistonSnapshot> samples;  // of the last (converged) revolution

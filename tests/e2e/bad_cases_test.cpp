@@ -163,8 +163,7 @@ std::vector<BadCase> catalogue() {
        {"output.snapshot_angles[0]: 400 deg is out of range"}},
       {"GravityWithTwoComponents",
        [](auto& b, const P&) {
-         return edit(b, "min_step = \"1e-7 s\"",
-                     "min_step = \"1e-7 s\"\ngravity = [\"0 m/s^2\", \"-9.81 m/s^2\"]");
+         return edit(b, "[dynamics]\n", "[dynamics]\ngravity = [\"0 m/s^2\", \"-9.81 m/s^2\"]\n");
        },
        "",
        {"dynamics.gravity: expected 3 components (x, y, z), got 2"}},
