@@ -28,13 +28,20 @@ pg_test_suite(pg_verification_tests verification
   verification/fem_mms_test.cpp
   verification/film_verification_test.cpp
   verification/stiff_integrator_test.cpp
+  verification/pump_simulation_test.cpp
 )
-target_link_libraries(pg_verification_tests PRIVATE pg_film pg_dynamics)
+target_link_libraries(pg_verification_tests PRIVATE pg_film pg_dynamics pg_sim)
+
+pg_test_suite(pg_regression_tests regression
+  regression/baseline_regression_test.cpp
+)
+target_link_libraries(pg_regression_tests PRIVATE pg_sim nlohmann_json::nlohmann_json)
 
 pg_test_suite(pg_e2e_tests e2e
   e2e/cli_test.cpp
   e2e/bad_cases_test.cpp
   e2e/film_cli_test.cpp
+  e2e/run_cli_test.cpp
 )
 add_dependencies(pg_e2e_tests pistongap)
 target_link_libraries(pg_e2e_tests PRIVATE nlohmann_json::nlohmann_json)

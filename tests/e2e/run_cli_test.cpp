@@ -1,0 +1,116 @@
+// `pistongap run` end to end on the baseline at a coarse mesh: outputs, their columns,
+// partial results on failure, and bad input.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "e2e/run_cli.hpp"
+
+using pg::testing::baseline_case;
+using pg::testing::read_file;
+using pg::testing::run_cli;
+using pg::testing::scratch_dir;
+
+namespace {
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+// A coarse mesh keeps the e2e runs to seconds; the physics is checked in verification/.
+const std::string kCoarse =
+    " --set film.elements_circumferential=12 --set film.elements_axial=8 --quiet";
+
+int count_lines(const std::string& s) {
+  return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+}  // namespace
+
+TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
+  const auto dir = scratch_dir("run-out");
+  const auto out = dir / "baseline";
+  const auto r = run_cli("run " + q(baseline_case()) + kCoarse +
+                             " --set 'dynamics.model=\"quasistatic\"' --out " + q(out),
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_file(out / "timeseries.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "shaft_angle [deg],time [s],gap_length [m],outer_edge [m],inner_edge "
+            "[m],axial_velocity [m/s],"
+            "chamber_pressure [Pa],ecc_x_com [m],ecc_y_com [m],ecc_x_outer [m],ecc_y_outer "
+            "[m],ecc_x_inner [m],"
+            "ecc_y_inner [m],tilt_x [rad],tilt_y [rad],moft [m],moft_theta [rad],moft_zeta "
+            "[m],force_x [N],"
+            "force_y [N],moment_x [N m],moment_y [N m],friction_axial_viscous "
+            "[N],friction_axial_contact [N],"
+            "power_loss_viscous [W],power_loss_contact [W],leakage_couette "
+            "[m^3/s],leakage_poiseuille [m^3/s],"
+            "leakage_total [m^3/s],contact_force [N],cavitated_fraction [1],swash_reaction [N],"
+            "constraint_residual [m]");
+  EXPECT_EQ(count_lines(csv), 1 + 720);  // one row per 0.5° of the converged revolution
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(s["status"], "converged");
+  EXPECT_GE(s["revolutions"].get<int>(), 2);
+  EXPECT_LT(s["periodic_convergence"]["history"].back()["change"].get<double>(), 0.01);
+  for (const char* k :
+       {"moft", "force_y", "leakage_total", "power_loss_contact", "swash_reaction"}) {
+    EXPECT_TRUE(s["statistics"].contains(k)) << k;
+    EXPECT_LE(s["statistics"][k]["min"].get<double>(), s["statistics"][k]["mean"].get<double>())
+        << k;
+    EXPECT_LE(s["statistics"][k]["mean"].get<double>(), s["statistics"][k]["max"].get<double>())
+        << k;
+  }
+  EXPECT_TRUE(s["mixed_lubrication_intervals_deg"].is_array());
+  for (const char* k : {"steps", "rhs_evaluations", "jacobian_evaluations", "film_solves",
+                        "steps_per_revolution"}) {
+    EXPECT_TRUE(s["solver"].contains(k)) << k;
+  }
+  EXPECT_GT(s["solver"]["film_solves"].get<long>(), 0);
+  EXPECT_GT(s["wall_time_s"].get<double>(), 0.0);
+  EXPECT_EQ(s["pistongap"]["version"], "0.1.0");
+  for (const char* f : {"case.resolved.toml", "command.txt", "snapshots/film_0deg.csv",
+                        "snapshots/film_90deg_unwrapped.vtu", "snapshots/film_270deg_wrapped.vtu",
+                        "snapshots/film_min_moft.csv", "snapshots/film_unwrapped.pvd"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  }
+  // The resolved case reproduces the run's inputs, overrides included.
+  const std::string resolved = read_file(out / "case.resolved.toml");
+  EXPECT_NE(resolved.find("model = \"quasistatic\""), std::string::npos);
+  EXPECT_NE(resolved.find("elements_circumferential = 12"), std::string::npos);
+}
+
+TEST(RunCli, NotPeriodicKeepsResultsAndExitsNonZero) {
+  const auto dir = scratch_dir("run-notperiodic");
+  const auto out = dir / "o";
+  const auto r = run_cli(
+      "run " + q(baseline_case()) + kCoarse +
+          " --set 'dynamics.model=\"quasistatic\"' --set periodic.max_revolutions=1 --out " +
+          q(out),
+      dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("not periodic"), std::string::npos) << r.err;
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(s["status"], "not periodic");
+  EXPECT_NE(s["failure"].get<std::string>().find("within 1 revolutions"), std::string::npos);
+  EXPECT_EQ(count_lines(read_file(out / "timeseries.csv")), 1 + 720);
+}
+
+TEST(RunCli, FailureMidwayKeepsWhatWasComputedAndSaysWhere) {
+  const auto dir = scratch_dir("run-fail");
+  const auto out = dir / "o";
+  // The paper's MEBDF minimum step is too large for CVODE's start from the concentric pose.
+  const auto r = run_cli(
+      "run " + q(baseline_case()) + kCoarse + " --set dynamics.min_step=\"1e-7 s\" --out " + q(out),
+      dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("failed"), std::string::npos) << r.err;
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(s["status"], "failed");
+  EXPECT_NE(s["failure"].get<std::string>().find("shaft angle"), std::string::npos) << s["failure"];
+  EXPECT_GE(count_lines(read_file(out / "timeseries.csv")), 2);  // the samples it had
+}
+
+TEST(RunCli, BadInputWritesNothing) {
+  const auto dir = scratch_dir("run-bad");
+  const auto r = run_cli(
+      "run " + q(baseline_case()) + " --set bore.clearance=\"-1 um\" --out " + q(dir / "o"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("bore.clearance"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
+}

@@ -1,0 +1,74 @@
+// A shortened baseline (16 × 10 mesh, quasistatic model) against golden values.
+// Regenerate deliberately after a physics change: PG_UPDATE_GOLDEN=1 ctest -L regression,
+// and say why in the commit.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "io/loader.hpp"
+#include "sim/simulation.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+// Golden values come from the same deterministic code path on this machine kind; 1e-6
+// relative admits libm/optimiser rounding differences and catches any behaviour change
+// (a 0.1 % physics change is 1000 times larger).
+constexpr double kGoldenRelTol = 1e-6;
+
+nlohmann::ordered_json measure() {
+  const auto c = pg::io::load_case(pg::testing::baseline_case(),
+                                   {"film.elements_circumferential=16", "film.elements_axial=10",
+                                    "dynamics.model=\"quasistatic\""})
+                     .value;
+  pg::sim::Simulation sim(c);
+  const auto r = sim.run();
+  nlohmann::ordered_json j;
+  j["status"] = r.status;
+  j["revolutions"] = r.revolutions;
+  double power = 0, leak = 0, contact = 0, moft_min = 1e300, fy_min = 1e300;
+  int k_moft = 0;
+  for (std::size_t k = 0; k < r.samples.size(); ++k) {
+    const auto& s = r.samples[k];
+    power += s.loads.power_loss_viscous + s.loads.power_loss_contact;
+    leak += s.loads.leakage_outer_couette + s.loads.leakage_outer_poiseuille;
+    contact += s.loads.contact_force;
+    if (s.loads.moft < moft_min) {
+      moft_min = s.loads.moft;
+      k_moft = static_cast<int>(k);
+    }
+    fy_min = std::min(fy_min, s.loads.force_y);
+  }
+  const double n = static_cast<double>(r.samples.size());
+  j["mean_friction_power_W"] = power / n;
+  j["mean_leakage_m3_s"] = leak / n;
+  j["mean_contact_force_N"] = contact / n;
+  j["min_moft_m"] = moft_min;
+  j["min_moft_sample"] = k_moft;
+  j["min_force_y_N"] = fy_min;
+  j["ecc_y_at_90deg_m"] = r.samples.at(180).film.ecc_y;
+  j["tilt_x_at_90deg_rad"] = r.samples.at(180).film.tilt_x;
+  return j;
+}
+
+}  // namespace
+
+TEST(BaselineRegression, ShortenedBaselineMatchesGoldenValues) {
+  const auto path = pg::testing::source_dir() / "tests" / "data" / "golden_baseline_coarse.json";
+  const auto now = measure();
+  if (std::getenv("PG_UPDATE_GOLDEN") != nullptr) {
+    std::ofstream(path) << now.dump(2) << "\n";
+    GTEST_SKIP() << "golden values rewritten: " << path;
+  }
+  const auto golden = nlohmann::json::parse(pg::testing::read_file(path));
+  EXPECT_EQ(now["status"], golden["status"]);
+  EXPECT_EQ(now["revolutions"], golden["revolutions"]);
+  EXPECT_EQ(now["min_moft_sample"], golden["min_moft_sample"]);
+  for (const char* k : {"mean_friction_power_W", "mean_leakage_m3_s", "mean_contact_force_N",
+                        "min_moft_m", "min_force_y_N", "ecc_y_at_90deg_m", "tilt_x_at_90deg_rad"}) {
+    const double g = golden[k].get<double>();
+    EXPECT_NEAR(now[k].get<double>(), g, kGoldenRelTol * std::abs(g)) << k;
+  }
+}
