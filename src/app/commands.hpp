@@ -46,6 +46,10 @@ struct RunOptions {
 /// `pistongap run`: revolutions until periodic; time series, summary, snapshots.
 int run_simulation(const RunOptions& options);
 
+/// `pistongap bench`: times one whole run of a case (no files) and prints steps and film
+/// solves per revolution, time per film solve and per revolution.
+int run_bench(const RunOptions& options);
+
 /// `pistongap case-reference`: print docs/case-reference.md.
 int run_case_reference();
 

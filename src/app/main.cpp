@@ -46,6 +46,11 @@ int run(int argc, char** argv) {
   run_cmd->add_option("--out", run.out_dir, "Result folder (default results/<case name>)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress output");
 
+  pg::app::RunOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "Time a whole run of a case (no files written)");
+  bench_cmd->add_option("case", bench.case_path, "Case file (TOML)")->required();
+  bench_cmd->add_option("--set", bench.overrides, "Override a case key: --set KEY=VALUE (repeatable)");
+
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
 
   try {
@@ -61,6 +66,7 @@ int run(int argc, char** argv) {
       for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
       return pg::app::run_simulation(run);
     }
+    if (bench_cmd->parsed()) return pg::app::run_bench(bench);
     if (film_cmd->parsed()) {
       for (int i = 0; i < argc; ++i) film.command_line += (i ? " " : "") + std::string(argv[i]);
       return pg::app::run_film(film);

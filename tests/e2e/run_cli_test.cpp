@@ -114,3 +114,16 @@ TEST(RunCli, BadInputWritesNothing) {
   EXPECT_NE(r.err.find("bore.clearance"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
 }
+
+TEST(BenchCli, PrintsPerRevolutionCounts) {
+  const auto dir = scratch_dir("bench");
+  const auto r = run_cli("bench " + q(baseline_case()) +
+                             " --set film.elements_circumferential=12 --set film.elements_axial=8"
+                             " --set 'dynamics.model=\"quasistatic\"'",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* k : {"steps per revolution", "film solves per revolution", "time per film solve",
+                        "time per revolution", "converged"}) {
+    EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
+  }
+}
