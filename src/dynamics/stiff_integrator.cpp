@@ -7,6 +7,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 
 #include <fmt/format.h>
@@ -77,10 +78,17 @@ struct StiffIntegrator::Impl {
 };
 
 namespace {
+// CVodeGetReturnFlagName returns a malloc'd string that the caller frees.
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : fmt::format("flag {}", flag);
+  std::free(name);
+  return out;
+}
+
 void check(int flag, const char* call) {
   if (flag < 0) {
-    throw SolverError(
-        fmt::format("integrator set-up: {} failed with {}", call, CVodeGetReturnFlagName(flag)));
+    throw SolverError(fmt::format("integrator set-up: {} failed with {}", call, flag_name(flag)));
   }
 }
 }  // namespace
@@ -141,7 +149,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   if (flag < 0) {
     sunrealtype t_fail = t_reached;
     CVodeGetCurrentTime(m.cvode, &t_fail);
-    std::string reason = CVodeGetReturnFlagName(flag);
+    std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
     throw SolverError(fmt::format("integration failed at {}: {}", describe_time(t_fail), reason));
