@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -11,8 +12,11 @@
 namespace pg::dynamics {
 
 namespace {
-constexpr int kQuasistaticMaxIterations = 8;
-}
+constexpr int kQuasistaticMaxIterations = 40;
+// Force-balance residual accepted, relative to the largest load scale (p_DC A_p + m ω² R):
+// 1e-8 of ~3 kN is 30 µN, far below every reported load's resolution.
+constexpr double kQuasistaticTolerance = 1e-8;
+}  // namespace
 
 // The dynamic state is the deviation from the nominal motion, y = (q − q_nom(t),
 // q̇ − q̇_nom(t)) with q_nom = (R sin ωt, R cos ωt, l_hc − R tanγ cos ωt, 0, 0, ωt): the
@@ -308,6 +312,13 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
   };
   double lambda1 = 0.0;
   Eigen::Vector4d r;
+  // The residual is affine in v only while the cavitated set stays the same; across a
+  // change of the set Newton can overshoot and cycle, so a step that does not reduce the
+  // residual is halved (backtracking from the last accepted point).
+  Eigen::Vector4d v_accepted = v;
+  Eigen::Vector4d step_accepted = Eigen::Vector4d::Zero();
+  double r_accepted = std::numeric_limits<double>::infinity();
+  double damping = 1.0;
   for (int iter = 0; iter < kQuasistaticMaxIterations; ++iter) {
     s.ecc_x_rate = v[0];
     s.ecc_y_rate = v[1];
@@ -322,7 +333,12 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
     const double r_norm = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2]) / length_scale,
                                     std::abs(r[3]) / length_scale});
     snap_.loads = loads;
-    if (r_norm < 1e-9 * force_scale && iter > 0) break;
+    if (r_norm < kQuasistaticTolerance * force_scale && iter > 0) break;
+    if (iter > 0 && r_norm >= r_accepted && damping > 1.0 / 64) {
+      damping *= 0.5;
+      v = v_accepted - damping * step_accepted;
+      continue;
+    }
     const auto& d = film_.velocity_derivatives();
     auto dq_of = [](const film::LoadDerivative& l) {
       return Vec6{l.force_x + l.friction_force_x,   l.force_y + l.friction_force_y,
@@ -347,6 +363,10 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
           fmt::format("quasistatic force balance is singular at shaft angle {:.2f} deg",
                       phi * 180 / std::numbers::pi));
     }
+    v_accepted = v;
+    step_accepted = step;
+    r_accepted = r_norm;
+    damping = 1.0;
     v -= step;
     if (iter == kQuasistaticMaxIterations - 1) {
       throw SolverError(
