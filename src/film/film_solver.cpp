@@ -150,64 +150,82 @@ void FilmSolver::place_rows(const FilmState& s) {
   fem_.set_band(lo, hi, s.case_pressure, s.chamber_pressure);
 }
 
-// MODEL.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
-//   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
-//   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
-void FilmSolver::assemble_inputs(const FilmState& s) {
+template <class OnTriangle, class OnPoint>
+void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) const {
   const int nt = fem_.n_theta();
   const auto& y = fem_.row_y();
-  const double u = s.sliding_velocity;
-  const double v = s.axial_velocity;
-  const double inv12mu = 1.0 / (12.0 * viscosity_);
-  auto& inputs = fem_.inputs();
   for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
     const double y0 = y[static_cast<std::size_t>(j)];
     const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
-    const double w = fem_.dx() * dy / 6.0;  // area/3 per quadrature point
     for (int i = 0; i < nt; ++i) {
       for (int k = 0; k < 2; ++k) {
-        const int t = 2 * (j * nt + i) + k;
-        fem::TriangleInput& in = inputs[static_cast<std::size_t>(t)];
-        in = {};
+        TriangleView tri;
+        tri.t = 2 * (j * nt + i) + k;
+        tri.kind = k;
+        tri.nodes = fem_.triangle_nodes(tri.t);
+        tri.grad = fem::PeriodicStripFem::gradients(k, fem_.dx(), dy);
+        tri.w = fem_.dx() * dy / 6.0;
+        on_triangle(tri);
         for (int q = 0; q < 3; ++q) {
           const auto tq = static_cast<std::size_t>((i * 2 + k) * 3 + q);
-          const double st = sin_q_[tq];
-          const double ct = cos_q_[tq];
-          const double zeta =
-              y0 + eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
-          const double ex = s.ecc_x + zeta * s.tilt_y;
-          const double ey = s.ecc_y - zeta * s.tilt_x;
-          const double h = clearance_ - ex * st - ey * ct;
-          const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
-                              (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
-          const double dhdx = (-ex * ct + ey * st) / radius_;
-          const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
-          const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
-          h_q_[qi] = h;
-          const double hf = std::max(h, h_floor_);
-          double phi_x = 1.0;
-          double phi_y = 1.0;
-          double phi_c = 1.0;
-          double dphis = 0.0;
-          if (!smooth_) {
-            const tribology::Factors fac = factors_.at(hf / sigma_);
-            phi_x = fac.phi_x;
-            phi_y = fac.phi_y;
-            phi_c = fac.phi_c;
-            dphis = variance_diff_ * fac.dphi_s;
-          }
-          phi_c_q_[qi] = phi_c;
-          dphis_q_[qi] = dphis;
-          const double h3 = hf * hf * hf * inv12mu;
-          in.kx += w * phi_x * h3;
-          in.ky += w * phi_y * h3;
-          const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
-                             dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
-          for (int a = 0; a < 3; ++a) in.f[static_cast<std::size_t>(a)] -= w * bary_[q][a] * psi;
+          PointView pt;
+          pt.q = q;
+          pt.qi = static_cast<std::size_t>(tri.t) * 3 + static_cast<std::size_t>(q);
+          pt.sin_t = sin_q_[tq];
+          pt.cos_t = cos_q_[tq];
+          pt.zeta = y0 + eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
+          on_point(tri, pt);
         }
       }
     }
   }
+}
+
+// MODEL.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
+//   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
+//   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
+void FilmSolver::assemble_inputs(const FilmState& s) {
+  const double u = s.sliding_velocity;
+  const double v = s.axial_velocity;
+  const double inv12mu = 1.0 / (12.0 * viscosity_);
+  auto& inputs = fem_.inputs();
+  for_each_point([&](const TriangleView& tri) { inputs[static_cast<std::size_t>(tri.t)] = {}; },
+                 [&](const TriangleView& tri, const PointView& pt) {
+                   fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
+                   const double st = pt.sin_t;
+                   const double ct = pt.cos_t;
+                   const double zeta = pt.zeta;
+                   const double ex = s.ecc_x + zeta * s.tilt_y;
+                   const double ey = s.ecc_y - zeta * s.tilt_x;
+                   const double h = clearance_ - ex * st - ey * ct;
+                   const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
+                                       (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
+                   const double dhdx = (-ex * ct + ey * st) / radius_;
+                   const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+                   h_q_[pt.qi] = h;
+                   const double hf = std::max(h, h_floor_);
+                   double phi_x = 1.0;
+                   double phi_y = 1.0;
+                   double phi_c = 1.0;
+                   double dphis = 0.0;
+                   if (!smooth_) {
+                     const tribology::Factors fac = factors_.at(hf / sigma_);
+                     phi_x = fac.phi_x;
+                     phi_y = fac.phi_y;
+                     phi_c = fac.phi_c;
+                     dphis = variance_diff_ * fac.dphi_s;
+                   }
+                   phi_c_q_[pt.qi] = phi_c;
+                   dphis_q_[pt.qi] = dphis;
+                   const double h3 = hf * hf * hf * inv12mu;
+                   in.kx += tri.w * phi_x * h3;
+                   in.ky += tri.w * phi_y * h3;
+                   const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
+                                      dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
+                   for (int k = 0; k < 3; ++k) {
+                     in.f[static_cast<std::size_t>(k)] -= tri.w * bary_[pt.q][k] * psi;
+                   }
+                 });
 }
 
 const FilmLoads& FilmSolver::solve(const FilmState& s) {
@@ -242,8 +260,6 @@ const FilmLoads& FilmSolver::solve(const FilmState& s) {
 // MODEL.md §6.
 void FilmSolver::compute_loads(const FilmState& s) {
   FilmLoads L;
-  const int nt = fem_.n_theta();
-  const auto& y = fem_.row_y();
   const auto& p = fem_.pressure();
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
@@ -266,90 +282,80 @@ void FilmSolver::compute_loads(const FilmState& s) {
   double area = 0.0;
   double contact_area = 0.0;
   double cavitated_area = 0.0;
-  for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
-    const double y0 = y[static_cast<std::size_t>(j)];
-    const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
-    const double w = fem_.dx() * dy / 6.0;
-    for (int i = 0; i < nt; ++i) {
-      for (int k = 0; k < 2; ++k) {
-        const int t = 2 * (j * nt + i) + k;
-        const auto nodes = fem_.triangle_nodes(t);
-        const auto g = fem::PeriodicStripFem::gradients(k, fem_.dx(), dy);
-        double pa[3];
-        double dpdx = 0.0;
-        double dpdy = 0.0;
-        for (int a = 0; a < 3; ++a) {
-          pa[a] = p[nodes[static_cast<std::size_t>(a)]];
-          dpdx += pa[a] * g[0][static_cast<std::size_t>(a)];
-          dpdy += pa[a] * g[1][static_cast<std::size_t>(a)];
-          const auto status = fem_.status(nodes[static_cast<std::size_t>(a)]);
-          if (status == fem::NodeStatus::kCavitated ||
-              (clip_mode &&
-               clipped_[static_cast<std::size_t>(nodes[static_cast<std::size_t>(a)])])) {
-            cavitated_area += w;  // lumped: a third of the triangle per vertex
-          }
-        }
-        for (int q = 0; q < 3; ++q) {
-          const auto tq = static_cast<std::size_t>((i * 2 + k) * 3 + q);
-          const double st = sin_q_[tq];
-          const double ct = cos_q_[tq];
-          const double zeta =
-              y0 + eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
-          const double h = h_q_[static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q)];
-          const double pq = bary_[q][0] * pa[0] + bary_[q][1] * pa[1] + bary_[q][2] * pa[2];
-          const double pc = tribology::asperity_pressure(h, sigma_, ke, f52_form);
-          const double total = pq + pc;
-          // Normal load: dF = −(p + p_c) n dA, n = (sin θ, cos θ, 0).
-          L.force_x -= w * total * st;
-          L.force_y -= w * total * ct;
-          L.moment_x += w * total * zeta * ct;
-          L.moment_y -= w * total * zeta * st;
-          L.contact_force_x -= w * pc * st;
-          L.contact_force_y -= w * pc * ct;
-          L.contact_moment_x += w * pc * zeta * ct;
-          L.contact_moment_y -= w * pc * zeta * st;
-          // Viscous shear on the piston (Patir–Cheng 1979). Below H = 0.5, outside the
-          // fits, the Couette stress is held at its H = 0.5 value (docs/theory.md).
-          const double hf = std::max(h, h_floor_);
-          double couette = 1.0;  // (Φf − φfs)
-          double fp = 1.0;       // Φfp
-          double h_couette = hf;
-          if (!smooth_) {
-            const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
-            const tribology::Factors fac = factors_.at(H);
-            couette = fac.phi_f - variance_diff_ * fac.phi_fs;
-            fp = fac.phi_fp;
-            h_couette = H * sigma_;
-          }
-          const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
-          shear_p_q_[qi] = fp * 0.5 * hf;
-          shear_v_q_[qi] = viscosity_ * couette / h_couette;
-          pc_q_[qi] = pc;
-          const double tau_x = viscosity_ * u / h_couette * couette - fp * 0.5 * hf * dpdx;
-          const double tau_y = -viscosity_ * v / h_couette * couette - fp * 0.5 * hf * dpdy;
-          const double tc = mu_f * pc;
-          const double tc_x = tc * cdir_x;
-          const double tc_y = tc * cdir_y;
-          const double sx = tau_x + tc_x;
-          const double sy = tau_y + tc_y;
-          // Circumferential t(θ) = (cos θ, −sin θ, 0); axial ẑ.
-          L.friction_force_x += w * sx * ct;
-          L.friction_force_y -= w * sx * st;
-          L.friction_axial_viscous += w * tau_y;
-          L.friction_axial_contact += w * tc_y;
-          // r × dF with r = ζ ẑ + R n: (τ_x ζ sin θ + τ_y R cos θ, τ_x ζ cos θ − τ_y R sin θ).
-          L.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
-          L.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
-          // P_f = −∫ τ·V_rel dA, V_rel = (−u, v_p).
-          L.power_loss_viscous += w * (tau_x * u - tau_y * v);
-          L.power_loss_contact += w * (tc_x * u - tc_y * v);
-          L.contact_force += w * pc;
-          area += w;
-          if (pc > 0) contact_area += w;
-        }
+  double pa[3] = {0, 0, 0};
+  double dpdx = 0.0;
+  double dpdy = 0.0;
+  auto on_triangle = [&](const TriangleView& tri) {
+    dpdx = 0.0;
+    dpdy = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const int node = tri.nodes[static_cast<std::size_t>(a)];
+      pa[a] = p[node];
+      dpdx += pa[a] * tri.grad[0][static_cast<std::size_t>(a)];
+      dpdy += pa[a] * tri.grad[1][static_cast<std::size_t>(a)];
+      if (fem_.status(node) == fem::NodeStatus::kCavitated ||
+          (clip_mode && clipped_[static_cast<std::size_t>(node)])) {
+        cavitated_area += tri.w;  // lumped: a third of the triangle per vertex
       }
     }
-  }
+  };
+  auto on_point = [&](const TriangleView& tri, const PointView& pt) {
+    const double w = tri.w;
+    const double st = pt.sin_t;
+    const double ct = pt.cos_t;
+    const double zeta = pt.zeta;
+    const double h = h_q_[pt.qi];
+    const double pq = bary_[pt.q][0] * pa[0] + bary_[pt.q][1] * pa[1] + bary_[pt.q][2] * pa[2];
+    const double pc = tribology::asperity_pressure(h, sigma_, ke, f52_form);
+    const double total = pq + pc;
+    // Normal load: dF = −(p + p_c) n dA, n = (sin θ, cos θ, 0).
+    L.force_x -= w * total * st;
+    L.force_y -= w * total * ct;
+    L.moment_x += w * total * zeta * ct;
+    L.moment_y -= w * total * zeta * st;
+    L.contact_force_x -= w * pc * st;
+    L.contact_force_y -= w * pc * ct;
+    L.contact_moment_x += w * pc * zeta * ct;
+    L.contact_moment_y -= w * pc * zeta * st;
+    // Viscous shear on the piston (Patir–Cheng 1979). Below H = 0.5, outside the fits, the
+    // Couette stress is held at its H = 0.5 value (docs/theory.md).
+    const double hf = std::max(h, h_floor_);
+    double couette = 1.0;  // (Φf − φfs)
+    double fp = 1.0;       // Φfp
+    double h_couette = hf;
+    if (!smooth_) {
+      const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
+      const tribology::Factors fac = factors_.at(H);
+      couette = fac.phi_f - variance_diff_ * fac.phi_fs;
+      fp = fac.phi_fp;
+      h_couette = H * sigma_;
+    }
+    shear_p_q_[pt.qi] = fp * 0.5 * hf;
+    shear_v_q_[pt.qi] = viscosity_ * couette / h_couette;
+    pc_q_[pt.qi] = pc;
+    const double tau_x = viscosity_ * u / h_couette * couette - fp * 0.5 * hf * dpdx;
+    const double tau_y = -viscosity_ * v / h_couette * couette - fp * 0.5 * hf * dpdy;
+    const double tc = mu_f * pc;
+    const double tc_x = tc * cdir_x;
+    const double tc_y = tc * cdir_y;
+    const double sx = tau_x + tc_x;
+    const double sy = tau_y + tc_y;
+    // Circumferential t(θ) = (cos θ, −sin θ, 0); axial ẑ.
+    L.friction_force_x += w * sx * ct;
+    L.friction_force_y -= w * sx * st;
+    L.friction_axial_viscous += w * tau_y;
+    L.friction_axial_contact += w * tc_y;
+    // r × dF with r = ζ ẑ + R n: (τ_x ζ sin θ + τ_y R cos θ, τ_x ζ cos θ − τ_y R sin θ).
+    L.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
+    L.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
+    // P_f = −∫ τ·V_rel dA, V_rel = (−u, v_p).
+    L.power_loss_viscous += w * (tau_x * u - tau_y * v);
+    L.power_loss_contact += w * (tc_x * u - tc_y * v);
+    L.contact_force += w * pc;
+    area += w;
+    if (pc > 0) contact_area += w;
+  };
+  for_each_point(on_triangle, on_point);
   L.friction_force_axial = L.friction_axial_viscous + L.friction_axial_contact;
   L.contact_area_fraction = area > 0 ? contact_area / area : 0.0;
   L.cavitated_area_fraction = area > 0 ? cavitated_area / area : 0.0;
@@ -402,8 +408,6 @@ void FilmSolver::compute_loads(const FilmState& s) {
 
 const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivatives() {
   const FilmState& s = last_state_;
-  const int nt = fem_.n_theta();
-  const auto& y = fem_.row_y();
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
   const double speed = std::hypot(u, v);
@@ -413,48 +417,33 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
   for (int k = 0; k < kNumVelocities; ++k) {
     // Element loads of ∂ψ/∂(velocity k); ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
     dsource_.setZero();
-    for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
-      const double y0 = y[static_cast<std::size_t>(j)];
-      const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
-      const double w = fem_.dx() * dy / 6.0;
-      for (int i = 0; i < nt; ++i) {
-        for (int kind = 0; kind < 2; ++kind) {
-          const int t = 2 * (j * nt + i) + kind;
-          const auto nodes = fem_.triangle_nodes(t);
-          for (int q = 0; q < 3; ++q) {
-            const auto tq = static_cast<std::size_t>((i * 2 + kind) * 3 + q);
-            const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
-            const double st = sin_q_[tq];
-            const double ct = cos_q_[tq];
-            const double zeta =
-                y0 + eta_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(q)] * dy;
-            const double pc = phi_c_q_[qi];
-            double dpsi = 0.0;
-            switch (k) {
-              case kEccXRate:
-                dpsi = -pc * st;
-                break;
-              case kEccYRate:
-                dpsi = -pc * ct;
-                break;
-              case kTiltXRate:
-                dpsi = pc * zeta * ct;
-                break;
-              case kTiltYRate:
-                dpsi = -pc * zeta * st;
-                break;
-              default: {
-                const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
-                dpsi = (-0.5 * pc + 0.5 * dphis_q_[qi]) * dhdy;
-              }
-            }
-            for (int a = 0; a < 3; ++a) {
-              dsource_[nodes[static_cast<std::size_t>(a)]] -= w * bary_[q][a] * dpsi;
-            }
-          }
-        }
-      }
-    }
+    for_each_point([](const TriangleView&) {},
+                   [&](const TriangleView& tri, const PointView& pt) {
+                     const double pc = phi_c_q_[pt.qi];
+                     double dpsi = 0.0;
+                     switch (k) {
+                       case kEccXRate:
+                         dpsi = -pc * pt.sin_t;
+                         break;
+                       case kEccYRate:
+                         dpsi = -pc * pt.cos_t;
+                         break;
+                       case kTiltXRate:
+                         dpsi = pc * pt.zeta * pt.cos_t;
+                         break;
+                       case kTiltYRate:
+                         dpsi = -pc * pt.zeta * pt.sin_t;
+                         break;
+                       default: {
+                         const double dhdy = -s.tilt_y * pt.sin_t + s.tilt_x * pt.cos_t;
+                         dpsi = (-0.5 * pc + 0.5 * dphis_q_[pt.qi]) * dhdy;
+                       }
+                     }
+                     for (int a = 0; a < 3; ++a) {
+                       dsource_[tri.nodes[static_cast<std::size_t>(a)]] -=
+                           tri.w * bary_[pt.q][a] * dpsi;
+                     }
+                   });
     fem_.solve_sensitivity(dsource_, dpressure_);
     if (clip_mode) {
       for (int n = 0; n < fem_.num_nodes(); ++n) {
@@ -462,54 +451,45 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
       }
     }
     LoadDerivative d;
-    for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
-      const double y0 = y[static_cast<std::size_t>(j)];
-      const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
-      const double w = fem_.dx() * dy / 6.0;
-      for (int i = 0; i < nt; ++i) {
-        for (int kind = 0; kind < 2; ++kind) {
-          const int t = 2 * (j * nt + i) + kind;
-          const auto nodes = fem_.triangle_nodes(t);
-          const auto g = fem::PeriodicStripFem::gradients(kind, fem_.dx(), dy);
-          double pa[3];
-          double dpdx = 0.0;
-          double dpdy = 0.0;
-          for (int a = 0; a < 3; ++a) {
-            pa[a] = dpressure_[nodes[static_cast<std::size_t>(a)]];
-            dpdx += pa[a] * g[0][static_cast<std::size_t>(a)];
-            dpdy += pa[a] * g[1][static_cast<std::size_t>(a)];
-          }
-          for (int q = 0; q < 3; ++q) {
-            const auto tq = static_cast<std::size_t>((i * 2 + kind) * 3 + q);
-            const std::size_t qi = static_cast<std::size_t>(t) * 3 + static_cast<std::size_t>(q);
-            const double st = sin_q_[tq];
-            const double ct = cos_q_[tq];
-            const double zeta =
-                y0 + eta_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(q)] * dy;
-            const double pq = bary_[q][0] * pa[0] + bary_[q][1] * pa[1] + bary_[q][2] * pa[2];
-            d.force_x -= w * pq * st;
-            d.force_y -= w * pq * ct;
-            d.moment_x += w * pq * zeta * ct;
-            d.moment_y -= w * pq * zeta * st;
-            double sx = -shear_p_q_[qi] * dpdx;
-            double sy = -shear_p_q_[qi] * dpdy;
-            if (k == kAxialVelocity) {
-              sy -= shear_v_q_[qi];  // τ_y ∋ −μ v_p (Φf − φfs)/h_c
-              if (vector_friction && speed > 0) {
-                const double inv3 = 1.0 / (speed * speed * speed);
-                sx += mu_f * pc_q_[qi] * (-u * v * inv3);
-                sy += mu_f * pc_q_[qi] * (-u * u * inv3);
-              }
-            }
-            d.friction_force_x += w * sx * ct;
-            d.friction_force_y -= w * sx * st;
-            d.friction_force_axial += w * sy;
-            d.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
-            d.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
-          }
+    double pa[3] = {0, 0, 0};
+    double dpdx = 0.0;
+    double dpdy = 0.0;
+    auto on_triangle = [&](const TriangleView& tri) {
+      dpdx = 0.0;
+      dpdy = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        pa[a] = dpressure_[tri.nodes[static_cast<std::size_t>(a)]];
+        dpdx += pa[a] * tri.grad[0][static_cast<std::size_t>(a)];
+        dpdy += pa[a] * tri.grad[1][static_cast<std::size_t>(a)];
+      }
+    };
+    auto on_point = [&](const TriangleView& tri, const PointView& pt) {
+      const double w = tri.w;
+      const double st = pt.sin_t;
+      const double ct = pt.cos_t;
+      const double zeta = pt.zeta;
+      const double pq = bary_[pt.q][0] * pa[0] + bary_[pt.q][1] * pa[1] + bary_[pt.q][2] * pa[2];
+      d.force_x -= w * pq * st;
+      d.force_y -= w * pq * ct;
+      d.moment_x += w * pq * zeta * ct;
+      d.moment_y -= w * pq * zeta * st;
+      double sx = -shear_p_q_[pt.qi] * dpdx;
+      double sy = -shear_p_q_[pt.qi] * dpdy;
+      if (k == kAxialVelocity) {
+        sy -= shear_v_q_[pt.qi];  // τ_y ∋ −μ v_p (Φf − φfs)/h_c
+        if (vector_friction && speed > 0) {
+          const double inv3 = 1.0 / (speed * speed * speed);
+          sx += mu_f * pc_q_[pt.qi] * (-u * v * inv3);
+          sy += mu_f * pc_q_[pt.qi] * (-u * u * inv3);
         }
       }
-    }
+      d.friction_force_x += w * sx * ct;
+      d.friction_force_y -= w * sx * st;
+      d.friction_force_axial += w * sy;
+      d.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
+      d.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
+    };
+    for_each_point(on_triangle, on_point);
     derivatives_[static_cast<std::size_t>(k)] = d;
   }
   return derivatives_;

@@ -112,6 +112,22 @@ class FilmSolver {
   int mesh_rows() const { return fem_.n_rows(); }
 
  private:
+  // One triangle of the active band and one of its quadrature points (MODEL.md §9).
+  struct TriangleView {
+    int t = 0;     // triangle index
+    int kind = 0;  // 0 or 1 (fem::PeriodicStripFem::triangle_nodes)
+    std::array<int, 3> nodes{};
+    std::array<std::array<double, 3>, 2> grad{};  // ∂N_a/∂x, ∂N_a/∂y
+    double w = 0;                                 // quadrature weight: area / 3
+  };
+  struct PointView {
+    int q = 0;           // point within the triangle (barycentric bary_[q])
+    std::size_t qi = 0;  // global point index, for the per-point workspace arrays
+    double sin_t = 0, cos_t = 0, zeta = 0;
+  };
+  template <class OnTriangle, class OnPoint>
+  void for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) const;
+
   void place_rows(const FilmState& s);
   void assemble_inputs(const FilmState& s);
   void compute_loads(const FilmState& s);
