@@ -70,8 +70,8 @@ TEST(PumpSimulation, DynamicAndQuasistaticModelsAgree) {
 
 TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
   const Means a = run({});
-  // Half the defaults (1e-4, 1e-3).
-  const Means b = run({"dynamics.relative_tolerance=5e-5", "dynamics.absolute_tolerance=5e-4"});
+  // Half the defaults (1e-6, 1e-5).
+  const Means b = run({"dynamics.relative_tolerance=5e-7", "dynamics.absolute_tolerance=5e-6"});
   ASSERT_EQ(b.result.status, "converged");
   constexpr double kToleranceSensitivity = 0.005;  // the 0.5 %
   EXPECT_LT(rel(a.friction_power, b.friction_power), kToleranceSensitivity);
