@@ -49,7 +49,8 @@ int run(int argc, char** argv) {
   pg::app::RunOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "Time a whole run of a case (no files written)");
   bench_cmd->add_option("case", bench.case_path, "Case file (TOML)")->required();
-  bench_cmd->add_option("--set", bench.overrides, "Override a case key: --set KEY=VALUE (repeatable)");
+  bench_cmd->add_option("--set", bench.overrides,
+                        "Override a case key: --set KEY=VALUE (repeatable)");
 
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
 

@@ -328,20 +328,24 @@ int run_bench(const RunOptions& options) {
   const io::Case& c = loaded.value;
   fmt::print("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
              c.dynamics.model == io::DynamicsModel::kDynamic ? "dynamic" : "quasistatic",
-             c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped", c.film.elements_circumferential,
-             c.film.elements_axial);
+             c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped",
+             c.film.elements_circumferential, c.film.elements_axial);
   sim::Simulation simulation(c);
   const sim::RunResult r = simulation.run();
   const double revs = std::max(r.revolutions, 1);
   fmt::print("  status                     {} after {} revolutions\n", r.status, r.revolutions);
   fmt::print("  wall time                  {:.2f} s\n", r.wall_time_s);
   fmt::print("  time per revolution        {:.3f} s\n", r.wall_time_s / revs);
-  fmt::print("  steps per revolution       {:.0f}\n", static_cast<double>(r.integrator.steps) / revs);
-  fmt::print("  RHS per revolution         {:.0f}\n", static_cast<double>(r.integrator.rhs_evaluations) / revs);
-  fmt::print("  Jacobians per revolution   {:.1f}\n", static_cast<double>(r.integrator.jacobian_evaluations) / revs);
+  fmt::print("  steps per revolution       {:.0f}\n",
+             static_cast<double>(r.integrator.steps) / revs);
+  fmt::print("  RHS per revolution         {:.0f}\n",
+             static_cast<double>(r.integrator.rhs_evaluations) / revs);
+  fmt::print("  Jacobians per revolution   {:.1f}\n",
+             static_cast<double>(r.integrator.jacobian_evaluations) / revs);
   fmt::print("  film solves per revolution {:.0f}\n", static_cast<double>(r.film_solves) / revs);
-  fmt::print("  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
-             r.film_solves > 0 ? 1e3 * r.wall_time_s / static_cast<double>(r.film_solves) : 0.0);
+  fmt::print(
+      "  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
+      r.film_solves > 0 ? 1e3 * r.wall_time_s / static_cast<double>(r.film_solves) : 0.0);
   if (r.status != "converged") {
     fmt::print(stderr, "error: {}\n", r.failure);
     return kExitFailure;

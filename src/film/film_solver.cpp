@@ -30,6 +30,26 @@ int rows_for_case(const io::Case& c) {
   return body + 1;
 }
 
+// A nodal field on one triangle: its vertex values and its (constant) P1 gradient.
+struct TriangleField {
+  double v[3] = {0, 0, 0};
+  double dx = 0.0;
+  double dy = 0.0;
+  template <class Tri>
+  void gather(const Eigen::VectorXd& field, const Tri& tri) {
+    dx = 0.0;
+    dy = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      v[a] = field[tri.nodes[static_cast<std::size_t>(a)]];
+      dx += v[a] * tri.grad[0][static_cast<std::size_t>(a)];
+      dy += v[a] * tri.grad[1][static_cast<std::size_t>(a)];
+    }
+  }
+  double at(const std::array<double, 3>& bary) const {
+    return bary[0] * v[0] + bary[1] * v[1] + bary[2] * v[2];
+  }
+};
+
 }  // namespace
 
 FilmSolver::FilmSolver(const io::Case& c)
@@ -282,17 +302,11 @@ void FilmSolver::compute_loads(const FilmState& s) {
   double area = 0.0;
   double contact_area = 0.0;
   double cavitated_area = 0.0;
-  double pa[3] = {0, 0, 0};
-  double dpdx = 0.0;
-  double dpdy = 0.0;
+  TriangleField pf;
   auto on_triangle = [&](const TriangleView& tri) {
-    dpdx = 0.0;
-    dpdy = 0.0;
+    pf.gather(p, tri);
     for (int a = 0; a < 3; ++a) {
       const int node = tri.nodes[static_cast<std::size_t>(a)];
-      pa[a] = p[node];
-      dpdx += pa[a] * tri.grad[0][static_cast<std::size_t>(a)];
-      dpdy += pa[a] * tri.grad[1][static_cast<std::size_t>(a)];
       if (fem_.status(node) == fem::NodeStatus::kCavitated ||
           (clip_mode && clipped_[static_cast<std::size_t>(node)])) {
         cavitated_area += tri.w;  // lumped: a third of the triangle per vertex
@@ -305,7 +319,9 @@ void FilmSolver::compute_loads(const FilmState& s) {
     const double ct = pt.cos_t;
     const double zeta = pt.zeta;
     const double h = h_q_[pt.qi];
-    const double pq = bary_[pt.q][0] * pa[0] + bary_[pt.q][1] * pa[1] + bary_[pt.q][2] * pa[2];
+    const double pq = pf.at(bary_[static_cast<std::size_t>(pt.q)]);
+    const double dpdx = pf.dx;
+    const double dpdy = pf.dy;
     const double pc = tribology::asperity_pressure(h, sigma_, ke, f52_form);
     const double total = pq + pc;
     // Normal load: dF = −(p + p_c) n dA, n = (sin θ, cos θ, 0).
@@ -451,24 +467,16 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
       }
     }
     LoadDerivative d;
-    double pa[3] = {0, 0, 0};
-    double dpdx = 0.0;
-    double dpdy = 0.0;
-    auto on_triangle = [&](const TriangleView& tri) {
-      dpdx = 0.0;
-      dpdy = 0.0;
-      for (int a = 0; a < 3; ++a) {
-        pa[a] = dpressure_[tri.nodes[static_cast<std::size_t>(a)]];
-        dpdx += pa[a] * tri.grad[0][static_cast<std::size_t>(a)];
-        dpdy += pa[a] * tri.grad[1][static_cast<std::size_t>(a)];
-      }
-    };
+    TriangleField dpf;
+    auto on_triangle = [&](const TriangleView& tri) { dpf.gather(dpressure_, tri); };
     auto on_point = [&](const TriangleView& tri, const PointView& pt) {
       const double w = tri.w;
       const double st = pt.sin_t;
       const double ct = pt.cos_t;
       const double zeta = pt.zeta;
-      const double pq = bary_[pt.q][0] * pa[0] + bary_[pt.q][1] * pa[1] + bary_[pt.q][2] * pa[2];
+      const double pq = dpf.at(bary_[static_cast<std::size_t>(pt.q)]);
+      const double dpdx = dpf.dx;
+      const double dpdy = dpf.dy;
       d.force_x -= w * pq * st;
       d.force_y -= w * pq * ct;
       d.moment_x += w * pq * zeta * ct;
