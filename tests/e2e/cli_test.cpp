@@ -4,12 +4,11 @@
 #include "e2e/run_cli.hpp"
 
 using pg::testing::baseline_case;
+using pg::testing::quoted;
 using pg::testing::run_cli;
 using pg::testing::scratch_dir;
 
-namespace {
-std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
-}  // namespace
+namespace {}  // namespace
 
 TEST(Cli, CheckBaselinePrintsDerivedQuantities) {
   const auto dir = scratch_dir("cli-check");

@@ -6,20 +6,20 @@
 #include "e2e/run_cli.hpp"
 
 using pg::testing::baseline_case;
+using pg::testing::quoted;
 using pg::testing::read_file;
 using pg::testing::run_cli;
 using pg::testing::scratch_dir;
 
 namespace {
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 const std::filesystem::path kPose = pg::testing::source_dir() / "cases" / "example_pose.toml";
 }  // namespace
 
 TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
   const auto dir = scratch_dir("film-out");
   const auto out = dir / "result";
-  const auto r = run_cli("film " + q(baseline_case()) + " " + q(kPose) + " --out " + q(out) +
-                             " --json " + q(dir / "r.json"),
+  const auto r = run_cli("film " + quoted(baseline_case()) + " " + quoted(kPose) + " --out " +
+                             quoted(out) + " --json " + quoted(dir / "r.json"),
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"results.json", "fields.csv", "film_unwrapped.vtu", "film_wrapped.vtu",
@@ -94,9 +94,9 @@ TEST(FilmCli, PoseOverridesAndCaseOverrides) {
       "[pose]\nshaft_angle = \"90 deg\"\nouter_edge = \"-10 mm\"\ninner_edge = \"20 mm\"\n"
       "axial_velocity = \"0 m/s\"\nsliding_velocity = \"0 m/s\"\nchamber_pressure = \"10 MPa\"\n");
   const auto r = run_cli(
-      "film " + q(baseline_case()) + " " + q(dir / "pose.toml") +
+      "film " + quoted(baseline_case()) + " " + quoted(dir / "pose.toml") +
           " --set 'surfaces.piston_roughness=\"0 um\"' --set surfaces.bore_roughness=\"0 um\"" +
-          " --json " + q(dir / "r.json"),
+          " --json " + quoted(dir / "r.json"),
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "r.json"));
@@ -125,14 +125,16 @@ TEST(FilmCli, BadPoseFilesAreRejected) {
   };
   for (const auto& b : bad) {
     pg::testing::write_file(dir / "pose.toml", b.text);
-    const auto r = run_cli(
-        "film " + q(baseline_case()) + " " + q(dir / "pose.toml") + " --out " + q(dir / "o"), dir);
+    const auto r = run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "pose.toml") +
+                               " --out " + quoted(dir / "o"),
+                           dir);
     EXPECT_EQ(r.exit_code, 3) << b.text << r.err;
     EXPECT_NE(r.err.find(b.expected), std::string::npos)
         << "expected: " << b.expected << "\ngot: " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "o")) << "no results may be written for bad input";
   }
-  const auto missing = run_cli("film " + q(baseline_case()) + " " + q(dir / "none.toml"), dir);
+  const auto missing =
+      run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "none.toml"), dir);
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_NE(missing.err.find("cannot open pose file"), std::string::npos);
 }

@@ -11,6 +11,9 @@
 
 namespace pg::testing {
 
+/// A path quoted for the shell command line of run_cli.
+inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
 struct CliResult {
   int exit_code = -1;
   std::string out;

@@ -7,12 +7,12 @@
 #include "e2e/run_cli.hpp"
 
 using pg::testing::baseline_case;
+using pg::testing::quoted;
 using pg::testing::read_file;
 using pg::testing::run_cli;
 using pg::testing::scratch_dir;
 
 namespace {
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 // A coarse mesh keeps the e2e runs to seconds; the physics is checked in verification/.
 const std::string kCoarse =
     " --set film.elements_circumferential=12 --set film.elements_axial=8 --quiet";
@@ -25,8 +25,8 @@ int count_lines(const std::string& s) {
 TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
   const auto dir = scratch_dir("run-out");
   const auto out = dir / "baseline";
-  const auto r = run_cli("run " + q(baseline_case()) + kCoarse +
-                             " --set 'dynamics.model=\"quasistatic\"' --out " + q(out),
+  const auto r = run_cli("run " + quoted(baseline_case()) + kCoarse +
+                             " --set 'dynamics.model=\"quasistatic\"' --out " + quoted(out),
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(out / "timeseries.csv");
@@ -79,9 +79,9 @@ TEST(RunCli, NotPeriodicKeepsResultsAndExitsNonZero) {
   const auto dir = scratch_dir("run-notperiodic");
   const auto out = dir / "o";
   const auto r = run_cli(
-      "run " + q(baseline_case()) + kCoarse +
+      "run " + quoted(baseline_case()) + kCoarse +
           " --set 'dynamics.model=\"quasistatic\"' --set periodic.max_revolutions=1 --out " +
-          q(out),
+          quoted(out),
       dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("not periodic"), std::string::npos) << r.err;
@@ -95,9 +95,9 @@ TEST(RunCli, FailureMidwayKeepsWhatWasComputedAndSaysWhere) {
   const auto dir = scratch_dir("run-fail");
   const auto out = dir / "o";
   // The paper's MEBDF minimum step is too large for CVODE's start from the concentric pose.
-  const auto r = run_cli(
-      "run " + q(baseline_case()) + kCoarse + " --set dynamics.min_step=\"1e-7 s\" --out " + q(out),
-      dir);
+  const auto r = run_cli("run " + quoted(baseline_case()) + kCoarse +
+                             " --set dynamics.min_step=\"1e-7 s\" --out " + quoted(out),
+                         dir);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("failed"), std::string::npos) << r.err;
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
@@ -108,8 +108,9 @@ TEST(RunCli, FailureMidwayKeepsWhatWasComputedAndSaysWhere) {
 
 TEST(RunCli, BadInputWritesNothing) {
   const auto dir = scratch_dir("run-bad");
-  const auto r = run_cli(
-      "run " + q(baseline_case()) + " --set bore.clearance=\"-1 um\" --out " + q(dir / "o"), dir);
+  const auto r = run_cli("run " + quoted(baseline_case()) +
+                             " --set bore.clearance=\"-1 um\" --out " + quoted(dir / "o"),
+                         dir);
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("bore.clearance"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "o"));
@@ -117,7 +118,7 @@ TEST(RunCli, BadInputWritesNothing) {
 
 TEST(BenchCli, PrintsPerRevolutionCounts) {
   const auto dir = scratch_dir("bench");
-  const auto r = run_cli("bench " + q(baseline_case()) +
+  const auto r = run_cli("bench " + quoted(baseline_case()) +
                              " --set film.elements_circumferential=12 --set film.elements_axial=8"
                              " --set 'dynamics.model=\"quasistatic\"'",
                          dir);

@@ -15,18 +15,9 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::array<double, 9> components(const film::FilmLoads& l) {
-  return {l.force_x,
-          l.force_y,
-          l.moment_x,
-          l.moment_y,
-          l.friction_force_x,
-          l.friction_force_y,
-          l.friction_force_axial,
-          l.friction_moment_x,
-          l.friction_moment_y};
-}
-std::array<double, 9> components(const film::LoadDerivative& l) {
+// The nine loads that enter the generalised forces; FilmLoads and LoadDerivative share names.
+template <class Loads>
+std::array<double, 9> components(const Loads& l) {
   return {l.force_x,
           l.force_y,
           l.moment_x,
