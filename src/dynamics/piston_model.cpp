@@ -319,6 +319,30 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
   Eigen::Vector4d step_accepted = Eigen::Vector4d::Zero();
   double r_accepted = std::numeric_limits<double>::infinity();
   double damping = 1.0;
+  // ∂r/∂v from the film's velocity sensitivities at its last solve.
+  auto velocity_jacobian = [&] {
+    const auto& d = film_.velocity_derivatives();
+    auto dq_of = [](const film::LoadDerivative& l) {
+      return Vec6{l.force_x + l.friction_force_x,   l.force_y + l.friction_force_y,
+                  l.friction_force_axial,           l.moment_x + l.friction_moment_x,
+                  l.moment_y + l.friction_moment_y, 0.0};
+    };
+    const Vec6 dv = dq_of(d[film::kAxialVelocity]);
+    Vec6 cols[4] = {dq_of(d[film::kEccXRate]), dq_of(d[film::kEccYRate]),
+                    dq_of(d[film::kTiltXRate]), dq_of(d[film::kTiltYRate])};
+    for (int i = 0; i < 6; ++i) {
+      cols[1][static_cast<std::size_t>(i)] += -tan_tilt_ * dv[static_cast<std::size_t>(i)];
+      cols[2][static_cast<std::size_t>(i)] += -l_hc_ * tan_tilt_ * dv[static_cast<std::size_t>(i)];
+    }
+    Eigen::Matrix4d j;
+    for (int k = 0; k < 4; ++k) {
+      const Vec6& dq = cols[k];
+      j.col(k) << dq[0], dq[1] - dq[2] * tan_tilt_, dq[3] - dq[2] * l_hc_ * tan_tilt_, dq[4];
+    }
+    return j;
+  };
+  Eigen::Matrix4d jr = Eigen::Matrix4d::Zero();
+  long jacobian_factorization = -1;  // the factorisation jr was computed with
   for (int iter = 0; iter < kQuasistaticMaxIterations; ++iter) {
     s.ecc_x_rate = v[0];
     s.ecc_y_rate = v[1];
@@ -339,23 +363,12 @@ void PistonModel::quasistatic_solve(double t, const double* e) {
       v = v_accepted - damping * step_accepted;
       continue;
     }
-    const auto& d = film_.velocity_derivatives();
-    auto dq_of = [](const film::LoadDerivative& l) {
-      return Vec6{l.force_x + l.friction_force_x,   l.force_y + l.friction_force_y,
-                  l.friction_force_axial,           l.moment_x + l.friction_moment_x,
-                  l.moment_y + l.friction_moment_y, 0.0};
-    };
-    const Vec6 dv = dq_of(d[film::kAxialVelocity]);
-    Vec6 cols[4] = {dq_of(d[film::kEccXRate]), dq_of(d[film::kEccYRate]),
-                    dq_of(d[film::kTiltXRate]), dq_of(d[film::kTiltYRate])};
-    for (int i = 0; i < 6; ++i) {
-      cols[1][static_cast<std::size_t>(i)] += -tan_tilt_ * dv[static_cast<std::size_t>(i)];
-      cols[2][static_cast<std::size_t>(i)] += -l_hc_ * tan_tilt_ * dv[static_cast<std::size_t>(i)];
-    }
-    Eigen::Matrix4d jr;
-    for (int k = 0; k < 4; ++k) {
-      const Vec6& dq = cols[k];
-      jr.col(k) << dq[0], dq[1] - dq[2] * tan_tilt_, dq[3] - dq[2] * l_hc_ * tan_tilt_, dq[4];
+    // Chord Newton: the Jacobian is recomputed only when the active set (and so the
+    // factorisation) changed; at a fixed set the residual is affine in v and the Jacobian
+    // exact up to the contact-friction direction's dependence on v_p.
+    if (film_.fem().total_factorizations() != jacobian_factorization) {
+      jr = velocity_jacobian();
+      jacobian_factorization = film_.fem().total_factorizations();
     }
     const Eigen::Vector4d step = jr.partialPivLu().solve(r);
     if (!step.allFinite()) {

@@ -16,6 +16,17 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
         "FEM strip needs ≥ 3 elements around and ≥ 2 node rows, got {} × {}", n_theta, n_rows));
   }
   const int n = num_nodes();
+  // Triangle t = 2 (j n_theta + i) + k: k = 0: (i,j), (i+1,j), (i+1,j+1); k = 1: (i,j),
+  // (i+1,j+1), (i,j+1).
+  triangle_nodes_.resize(static_cast<std::size_t>(num_triangles()));
+  for (int t = 0; t < num_triangles(); ++t) {
+    const int q = t / 2;
+    const int i = q % n_theta_;
+    const int j = q / n_theta_;
+    triangle_nodes_[static_cast<std::size_t>(t)] =
+        t % 2 == 0 ? std::array<int, 3>{node(i, j), node(i + 1, j), node(i + 1, j + 1)}
+                   : std::array<int, 3>{node(i, j), node(i + 1, j + 1), node(i, j + 1)};
+  }
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(static_cast<std::size_t>(num_triangles()) * 9);
   for (int t = 0; t < num_triangles(); ++t) {
@@ -88,14 +99,6 @@ PeriodicStripFem::BandSystem& PeriodicStripFem::band_system(int interior_rows) {
   return b;
 }
 
-std::array<int, 3> PeriodicStripFem::triangle_nodes(int t) const {
-  const int q = t / 2;
-  const int i = q % n_theta_;
-  const int j = q / n_theta_;
-  if (t % 2 == 0) return {node(i, j), node(i + 1, j), node(i + 1, j + 1)};
-  return {node(i, j), node(i + 1, j + 1), node(i, j + 1)};
-}
-
 std::array<std::array<double, 3>, 2> PeriodicStripFem::gradients(int k, double dx, double dy) {
   if (k == 0) return {{{-1.0 / dx, 1.0 / dx, 0.0}, {0.0, -1.0 / dy, 1.0 / dy}}};
   return {{{0.0, 1.0 / dx, -1.0 / dx}, {-1.0 / dy, 0.0, 1.0 / dy}}};
@@ -155,8 +158,9 @@ void PeriodicStripFem::assemble() {
   }
 }
 
-void PeriodicStripFem::apply_constraints() {
+bool PeriodicStripFem::apply_constraints() {
   BandSystem& b = *band_;
+  bool changed = !b.factorized;
   const int offset = (row_lo_ + 1) * n_theta_;
   const int n_local = static_cast<int>(b.f.size());
   const double* kv = k_full_.valuePtr();
@@ -172,8 +176,13 @@ void PeriodicStripFem::apply_constraints() {
     for (int k = b_outer[cl]; k < b_outer[cl + 1]; ++k) {
       const int r = b_rows[k] + offset;
       const bool r_free = status_[static_cast<std::size_t>(r)] == NodeStatus::kFree;
-      bv[k] = (r_free && c_free) ? kv[base + b.rel_pos[static_cast<std::size_t>(k)]]
-                                 : (r == c ? 1.0 : 0.0);
+      const double value = (r_free && c_free) ? kv[base + b.rel_pos[static_cast<std::size_t>(k)]]
+                                              : (r == c ? 1.0 : 0.0);
+      // Exact comparison on purpose: the factorisation is reused only for an identical matrix.
+      if (bv[k] != value) {
+        bv[k] = value;
+        changed = true;
+      }
     }
     if (!c_free) {
       b.f[cl] = bc_value_[c];
@@ -187,21 +196,27 @@ void PeriodicStripFem::apply_constraints() {
     }
     b.f[cl] = rhs;
   }
+  return changed;
 }
 
-void PeriodicStripFem::factorize_and_solve() {
+void PeriodicStripFem::factorize_and_solve(bool refactorize) {
   BandSystem& b = *band_;
-  b.ldlt.factorize(b.k);
-  ++stats_.factorizations;
-  // The Reynolds matrix is symmetric positive definite; LDLᵀ also factorises indefinite
-  // matrices, so a non-positive pivot is checked for explicitly.
-  bool positive = b.ldlt.info() == Eigen::Success;
-  const auto& pivots = b.ldlt.vectorD();
-  for (Eigen::Index i = 0; positive && i < pivots.size(); ++i) positive = pivots[i] > 0.0;
-  if (!positive) {
-    throw SolverError(
-        "Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite; "
-        "a non-positive film coefficient?)");
+  if (refactorize) {
+    b.factorized = false;
+    b.ldlt.factorize(b.k);
+    ++stats_.factorizations;
+    ++total_factorizations_;
+    // The Reynolds matrix is symmetric positive definite; LDLᵀ also factorises indefinite
+    // matrices, so a non-positive pivot is checked for explicitly.
+    bool positive = b.ldlt.info() == Eigen::Success;
+    const auto& pivots = b.ldlt.vectorD();
+    for (Eigen::Index i = 0; positive && i < pivots.size(); ++i) positive = pivots[i] > 0.0;
+    if (!positive) {
+      throw SolverError(
+          "Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite; "
+          "a non-positive film coefficient?)");
+    }
+    b.factorized = true;
   }
   b.p = b.ldlt.solve(b.f);
   if (b.ldlt.info() != Eigen::Success || !b.p.allFinite()) {
@@ -219,8 +234,7 @@ void PeriodicStripFem::factorize_and_solve() {
 void PeriodicStripFem::solve_linear() {
   stats_ = {};
   clear_cavitation();
-  apply_constraints();
-  factorize_and_solve();
+  factorize_and_solve(apply_constraints());
 }
 
 void PeriodicStripFem::solve_complementarity(double p_cav, int max_iterations) {
@@ -229,8 +243,7 @@ void PeriodicStripFem::solve_complementarity(double p_cav, int max_iterations) {
     if (status_[i] == NodeStatus::kCavitated) bc_value_[static_cast<Eigen::Index>(i)] = p_cav;
   }
   for (int iter = 1; iter <= max_iterations; ++iter) {
-    apply_constraints();
-    factorize_and_solve();
+    factorize_and_solve(apply_constraints());
     stats_.active_set_iterations = iter;
     // Scales for the round-off tolerances of the set update.
     double p_scale = 0.0;

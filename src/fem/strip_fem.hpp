@@ -32,7 +32,7 @@ enum class NodeStatus : std::uint8_t { kFree, kDirichlet, kInactive, kCavitated 
 
 /// Statistics of the last solve.
 struct SolveStats {
-  int factorizations = 0;
+  int factorizations = 0;  // numeric factorisations (a solve whose matrix is unchanged reuses one)
   int active_set_iterations = 0;
   int cavitated_nodes = 0;
 };
@@ -51,7 +51,9 @@ class PeriodicStripFem {
 
   /// Triangle t = 2 (j n_theta + i) + k lies in band j (between rows j and j+1), quad
   /// column i; k = 0: vertices (i,j), (i+1,j), (i+1,j+1); k = 1: (i,j), (i+1,j+1), (i,j+1).
-  std::array<int, 3> triangle_nodes(int t) const;
+  const std::array<int, 3>& triangle_nodes(int t) const {
+    return triangle_nodes_[static_cast<std::size_t>(t)];
+  }
   static int triangle_band(int t, int n_theta) { return (t / 2) / n_theta; }
 
   /// Gradients of the three barycentric functions of triangle kind k (0 or 1) for a quad
@@ -108,6 +110,10 @@ class PeriodicStripFem {
   const Eigen::SparseMatrix<double>& constrained_matrix() const { return band_->k; }
   const Eigen::VectorXd& constrained_rhs() const { return band_->f; }
 
+  /// Numeric factorisations since construction: a changed count means a changed matrix
+  /// (a new geometry or a new active set), so sensitivities must be recomputed.
+  long total_factorizations() const { return total_factorizations_; }
+
   /// Number of distinct band heights analysed so far (symbolic factorisations).
   int symbolic_factorizations() const { return symbolic_count_; }
 
@@ -119,22 +125,27 @@ class PeriodicStripFem {
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
     Eigen::VectorXd f;
     Eigen::VectorXd p;
-    Eigen::VectorXd s;   // sensitivity right-hand side
-    Eigen::VectorXd ds;  // sensitivity solution
+    Eigen::VectorXd s;        // sensitivity right-hand side
+    Eigen::VectorXd ds;       // sensitivity solution
+    bool factorized = false;  // ldlt holds the factorisation of the current values of k
   };
   BandSystem& band_system(int interior_rows);
-  void apply_constraints();
-  void factorize_and_solve();
+  // Writes the constrained band matrix and right-hand side; returns whether any matrix
+  // value changed since the last factorisation (if not, the factorisation is reused).
+  bool apply_constraints();
+  void factorize_and_solve(bool refactorize);
 
   int n_theta_;
   int n_rows_;
   double dx_;
   Eigen::SparseMatrix<double> k_full_;  // unconstrained stiffness, full symmetric pattern
   std::vector<int> value_index_;        // 9 per triangle: position of (a,b) in the values
+  std::vector<std::array<int, 3>> triangle_nodes_;  // vertices of each triangle
   Eigen::VectorXd f_full_;
   std::vector<std::unique_ptr<BandSystem>> bands_;  // by number of interior rows
   BandSystem* band_ = nullptr;
   int symbolic_count_ = 0;
+  long total_factorizations_ = 0;
   Eigen::VectorXd p_;
   Eigen::VectorXd bc_value_;  // value of constrained nodes
   std::vector<NodeStatus> status_;

@@ -113,8 +113,8 @@ FilmSolver::FilmSolver(const io::Case& c)
   shear_p_q_.assign(n_points, 0.0);
   shear_v_q_.assign(n_points, 0.0);
   pc_q_.assign(n_points, 0.0);
-  dsource_ = Eigen::VectorXd::Zero(fem_.num_nodes());
-  dpressure_ = Eigen::VectorXd::Zero(fem_.num_nodes());
+  for (auto& d : dsource_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
+  for (auto& d : dpressure_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
 }
 
@@ -204,11 +204,36 @@ void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) co
 // MODEL.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
 //   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
 //   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
-void FilmSolver::assemble_inputs(const FilmState& s) {
+void FilmSolver::assemble_inputs(const FilmState& s, bool same_geometry) {
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
   const double inv12mu = 1.0 / (12.0 * viscosity_);
   auto& inputs = fem_.inputs();
+  if (same_geometry) {
+    // Only the velocities changed: h, the flow factors and the element stiffness are those
+    // of the last solve; only the element loads are rebuilt.
+    for_each_point([&](const TriangleView& tri) { inputs[static_cast<std::size_t>(tri.t)].f = {}; },
+                   [&](const TriangleView& tri, const PointView& pt) {
+                     fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
+                     const double st = pt.sin_t;
+                     const double ct = pt.cos_t;
+                     const double zeta = pt.zeta;
+                     const double ex = s.ecc_x + zeta * s.tilt_y;
+                     const double ey = s.ecc_y - zeta * s.tilt_x;
+                     const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
+                                         (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
+                     const double dhdx = (-ex * ct + ey * st) / radius_;
+                     const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+                     const double phi_c = phi_c_q_[pt.qi];
+                     const double dphis = dphis_q_[pt.qi];
+                     const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
+                                        dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
+                     for (int k = 0; k < 3; ++k) {
+                       in.f[static_cast<std::size_t>(k)] -= tri.w * bary_[pt.q][k] * psi;
+                     }
+                   });
+    return;
+  }
   for_each_point([&](const TriangleView& tri) { inputs[static_cast<std::size_t>(tri.t)] = {}; },
                  [&](const TriangleView& tri, const PointView& pt) {
                    fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
@@ -250,8 +275,18 @@ void FilmSolver::assemble_inputs(const FilmState& s) {
 
 const FilmLoads& FilmSolver::solve(const FilmState& s) {
   ++solve_count_;
+  // A state that differs from the last solved one only in its velocities has the same
+  // mesh, film thickness and stiffness matrix (MODEL.md §8: the loads are affine in the
+  // velocities); the per-point factors are then reused and the FEM reuses its factorisation.
+  const bool same_geometry = geometry_valid_ && s.outer_edge == last_state_.outer_edge &&
+                             s.inner_edge == last_state_.inner_edge &&
+                             s.ecc_x == last_state_.ecc_x && s.ecc_y == last_state_.ecc_y &&
+                             s.tilt_x == last_state_.tilt_x && s.tilt_y == last_state_.tilt_y &&
+                             s.case_pressure == last_state_.case_pressure &&
+                             s.chamber_pressure == last_state_.chamber_pressure;
+  geometry_valid_ = false;  // until this solve has completed
   place_rows(s);
-  assemble_inputs(s);
+  assemble_inputs(s, same_geometry);
   fem_.assemble();
   const double p_cav = case_.film.cavitation_pressure;
   switch (case_.film.cavitation) {
@@ -273,12 +308,13 @@ const FilmLoads& FilmSolver::solve(const FilmState& s) {
       break;
   }
   last_state_ = s;
-  compute_loads(s);
+  compute_loads(s, same_geometry);
+  geometry_valid_ = true;
   return loads_;
 }
 
 // MODEL.md §6.
-void FilmSolver::compute_loads(const FilmState& s) {
+void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
   FilmLoads L;
   const auto& p = fem_.pressure();
   const double u = s.sliding_velocity;
@@ -322,7 +358,8 @@ void FilmSolver::compute_loads(const FilmState& s) {
     const double pq = pf.at(bary_[static_cast<std::size_t>(pt.q)]);
     const double dpdx = pf.dx;
     const double dpdy = pf.dy;
-    const double pc = tribology::asperity_pressure(h, sigma_, ke, f52_form);
+    const double pc =
+        same_geometry ? pc_q_[pt.qi] : tribology::asperity_pressure(h, sigma_, ke, f52_form);
     const double total = pq + pc;
     // Normal load: dF = −(p + p_c) n dA, n = (sin θ, cos θ, 0).
     L.force_x -= w * total * st;
@@ -335,22 +372,24 @@ void FilmSolver::compute_loads(const FilmState& s) {
     L.contact_moment_y -= w * pc * zeta * st;
     // Viscous shear on the piston (Patir–Cheng 1979). Below H = 0.5, outside the fits, the
     // Couette stress is held at its H = 0.5 value (docs/theory.md).
-    const double hf = std::max(h, h_floor_);
-    double couette = 1.0;  // (Φf − φfs)
-    double fp = 1.0;       // Φfp
-    double h_couette = hf;
-    if (!smooth_) {
-      const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
-      const tribology::Factors fac = factors_.at(H);
-      couette = fac.phi_f - variance_diff_ * fac.phi_fs;
-      fp = fac.phi_fp;
-      h_couette = H * sigma_;
+    if (!same_geometry) {
+      const double hf = std::max(h, h_floor_);
+      double couette = 1.0;  // (Φf − φfs)
+      double fp = 1.0;       // Φfp
+      double h_couette = hf;
+      if (!smooth_) {
+        const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
+        const tribology::Factors fac = factors_.at(H);
+        couette = fac.phi_f - variance_diff_ * fac.phi_fs;
+        fp = fac.phi_fp;
+        h_couette = H * sigma_;
+      }
+      shear_p_q_[pt.qi] = fp * 0.5 * hf;                     // Φfp h_f / 2
+      shear_v_q_[pt.qi] = viscosity_ * couette / h_couette;  // μ (Φf − φfs)/h_c
+      pc_q_[pt.qi] = pc;
     }
-    shear_p_q_[pt.qi] = fp * 0.5 * hf;
-    shear_v_q_[pt.qi] = viscosity_ * couette / h_couette;
-    pc_q_[pt.qi] = pc;
-    const double tau_x = viscosity_ * u / h_couette * couette - fp * 0.5 * hf * dpdx;
-    const double tau_y = -viscosity_ * v / h_couette * couette - fp * 0.5 * hf * dpdy;
+    const double tau_x = shear_v_q_[pt.qi] * u - shear_p_q_[pt.qi] * dpdx;
+    const double tau_y = -shear_v_q_[pt.qi] * v - shear_p_q_[pt.qi] * dpdy;
     const double tc = mu_f * pc;
     const double tc_x = tc * cdir_x;
     const double tc_y = tc * cdir_y;
@@ -430,59 +469,53 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
   const bool vector_friction = case_.surfaces.contact_friction == io::ContactFriction::kVector;
   const double mu_f = case_.surfaces.friction_coefficient;
   const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  // Element loads of ∂ψ/∂(velocity k) for all k in one pass;
+  // ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
+  for (auto& d : dsource_) d.setZero();
+  for_each_point([](const TriangleView&) {},
+                 [&](const TriangleView& tri, const PointView& pt) {
+                   const double pc = phi_c_q_[pt.qi];
+                   const double dhdy = -s.tilt_y * pt.sin_t + s.tilt_x * pt.cos_t;
+                   const double dpsi[kNumVelocities] = {
+                       -pc * pt.sin_t, -pc * pt.cos_t, pc * pt.zeta * pt.cos_t,
+                       -pc * pt.zeta * pt.sin_t, (-0.5 * pc + 0.5 * dphis_q_[pt.qi]) * dhdy};
+                   for (int a = 0; a < 3; ++a) {
+                     const int node = tri.nodes[static_cast<std::size_t>(a)];
+                     const double wb = tri.w * bary_[pt.q][a];
+                     for (int k = 0; k < kNumVelocities; ++k)
+                       dsource_[static_cast<std::size_t>(k)][node] -= wb * dpsi[k];
+                   }
+                 });
   for (int k = 0; k < kNumVelocities; ++k) {
-    // Element loads of ∂ψ/∂(velocity k); ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
-    dsource_.setZero();
-    for_each_point([](const TriangleView&) {},
-                   [&](const TriangleView& tri, const PointView& pt) {
-                     const double pc = phi_c_q_[pt.qi];
-                     double dpsi = 0.0;
-                     switch (k) {
-                       case kEccXRate:
-                         dpsi = -pc * pt.sin_t;
-                         break;
-                       case kEccYRate:
-                         dpsi = -pc * pt.cos_t;
-                         break;
-                       case kTiltXRate:
-                         dpsi = pc * pt.zeta * pt.cos_t;
-                         break;
-                       case kTiltYRate:
-                         dpsi = -pc * pt.zeta * pt.sin_t;
-                         break;
-                       default: {
-                         const double dhdy = -s.tilt_y * pt.sin_t + s.tilt_x * pt.cos_t;
-                         dpsi = (-0.5 * pc + 0.5 * dphis_q_[pt.qi]) * dhdy;
-                       }
-                     }
-                     for (int a = 0; a < 3; ++a) {
-                       dsource_[tri.nodes[static_cast<std::size_t>(a)]] -=
-                           tri.w * bary_[pt.q][a] * dpsi;
-                     }
-                   });
-    fem_.solve_sensitivity(dsource_, dpressure_);
+    auto& dp = dpressure_[static_cast<std::size_t>(k)];
+    fem_.solve_sensitivity(dsource_[static_cast<std::size_t>(k)], dp);
     if (clip_mode) {
       for (int n = 0; n < fem_.num_nodes(); ++n) {
-        if (clipped_[static_cast<std::size_t>(n)]) dpressure_[n] = 0.0;
+        if (clipped_[static_cast<std::size_t>(n)]) dp[n] = 0.0;
       }
     }
-    LoadDerivative d;
-    TriangleField dpf;
-    auto on_triangle = [&](const TriangleView& tri) { dpf.gather(dpressure_, tri); };
-    auto on_point = [&](const TriangleView& tri, const PointView& pt) {
-      const double w = tri.w;
-      const double st = pt.sin_t;
-      const double ct = pt.cos_t;
-      const double zeta = pt.zeta;
-      const double pq = dpf.at(bary_[static_cast<std::size_t>(pt.q)]);
-      const double dpdx = dpf.dx;
-      const double dpdy = dpf.dy;
-      d.force_x -= w * pq * st;
-      d.force_y -= w * pq * ct;
-      d.moment_x += w * pq * zeta * ct;
-      d.moment_y -= w * pq * zeta * st;
-      double sx = -shear_p_q_[pt.qi] * dpdx;
-      double sy = -shear_p_q_[pt.qi] * dpdy;
+  }
+  std::array<LoadDerivative, kNumVelocities> d{};
+  std::array<TriangleField, kNumVelocities> dpf;
+  auto on_triangle = [&](const TriangleView& tri) {
+    for (int k = 0; k < kNumVelocities; ++k)
+      dpf[static_cast<std::size_t>(k)].gather(dpressure_[static_cast<std::size_t>(k)], tri);
+  };
+  auto on_point = [&](const TriangleView& tri, const PointView& pt) {
+    const double w = tri.w;
+    const double st = pt.sin_t;
+    const double ct = pt.cos_t;
+    const double zeta = pt.zeta;
+    for (int k = 0; k < kNumVelocities; ++k) {
+      const TriangleField& f = dpf[static_cast<std::size_t>(k)];
+      LoadDerivative& dk = d[static_cast<std::size_t>(k)];
+      const double pq = f.at(bary_[static_cast<std::size_t>(pt.q)]);
+      dk.force_x -= w * pq * st;
+      dk.force_y -= w * pq * ct;
+      dk.moment_x += w * pq * zeta * ct;
+      dk.moment_y -= w * pq * zeta * st;
+      double sx = -shear_p_q_[pt.qi] * f.dx;
+      double sy = -shear_p_q_[pt.qi] * f.dy;
       if (k == kAxialVelocity) {
         sy -= shear_v_q_[pt.qi];  // τ_y ∋ −μ v_p (Φf − φfs)/h_c
         if (vector_friction && speed > 0) {
@@ -491,15 +524,15 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
           sy += mu_f * pc_q_[pt.qi] * (-u * u * inv3);
         }
       }
-      d.friction_force_x += w * sx * ct;
-      d.friction_force_y -= w * sx * st;
-      d.friction_force_axial += w * sy;
-      d.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
-      d.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
-    };
-    for_each_point(on_triangle, on_point);
-    derivatives_[static_cast<std::size_t>(k)] = d;
-  }
+      dk.friction_force_x += w * sx * ct;
+      dk.friction_force_y -= w * sx * st;
+      dk.friction_force_axial += w * sy;
+      dk.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
+      dk.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
+    }
+  };
+  for_each_point(on_triangle, on_point);
+  derivatives_ = d;
   return derivatives_;
 }
 

@@ -129,8 +129,9 @@ class FilmSolver {
   void for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) const;
 
   void place_rows(const FilmState& s);
-  void assemble_inputs(const FilmState& s);
-  void compute_loads(const FilmState& s);
+  // same_geometry: only the velocities differ from the last solve (per-point caches valid).
+  void assemble_inputs(const FilmState& s, bool same_geometry);
+  void compute_loads(const FilmState& s, bool same_geometry);
   double film_thickness(const FilmState& s, double sin_t, double cos_t, double zeta) const;
 
   // Description (immutable after construction).
@@ -158,12 +159,13 @@ class FilmSolver {
   std::vector<double> shear_p_q_;  // Φfp h_f / 2: shear per unit pressure gradient
   std::vector<double> shear_v_q_;  // μ (Φf − φfs)/h_c: Couette shear per unit velocity
   std::vector<double> pc_q_;       // asperity pressure
-  Eigen::VectorXd dsource_;        // sensitivity right-hand side (nodes)
-  Eigen::VectorXd dpressure_;      // sensitivity of the nodal pressure
+  std::array<Eigen::VectorXd, kNumVelocities> dsource_;    // sensitivity right-hand sides
+  std::array<Eigen::VectorXd, kNumVelocities> dpressure_;  // sensitivities of the pressure
   std::array<LoadDerivative, kNumVelocities> derivatives_{};
   std::vector<char> clipped_;  // clip mode: node was clipped
   FilmLoads loads_;
   FilmState last_state_;
+  bool geometry_valid_ = false;  // the per-point caches hold last_state_'s geometry
   long solve_count_ = 0;
 };
 

@@ -98,6 +98,7 @@ struct DynamicsSpec {
   double relative_tolerance = 0;
   double absolute_tolerance = 0;  // relative to the clearance scale, see docs
   double min_step = 0;            // [s]
+  double max_step = 0;            // [rad] of shaft angle; 0: unbounded
   int max_order = 0;
   std::array<double, 3> gravity{};  // [m/s^2] in the world frame
 };

@@ -421,6 +421,14 @@ std::vector<Field> build_schema() {
            "Minimum integrator step; 0 lets CVODE choose. The paper's MEBDF used 1e-7 s (Table 2), "
            "but CVODE needs smaller steps in the transient from the concentric start."},
       u::kTime, "s", closed(0.0, 1e-3), [](auto& c) -> auto& { return c.dynamics.min_step; }));
+  f.push_back(quantity(
+      Spec{"dynamics.max_step", P::kDefaulted, "\"5 deg\"",
+           "Largest integrator step, as shaft angle. Samples are interpolated from the BDF "
+           "polynomial (CVODE dense output), so steps are not tied to output.sample_interval; "
+           "the bound only keeps the integrator from stepping over a chamber-pressure ramp in "
+           "one step. 0 deg: unbounded."},
+      u::kAngle, "deg", closed(0.0, 90.0 * kDeg),
+      [](auto& c) -> auto& { return c.dynamics.max_step; }));
   f.push_back(integer(
       Spec{"dynamics.max_order", P::kDefaulted, "5",
            "Maximum BDF order. SUNDIALS CVODE's BDF stops at 5; the paper's MEBDF "

@@ -36,7 +36,9 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   for (double s : scale) opts.absolute_tolerance.push_back(case_.dynamics.absolute_tolerance * s);
   opts.min_step = case_.dynamics.min_step;
   opts.max_order = case_.dynamics.max_order;
-  opts.max_step = dt;  // never step over a sample (the chamber ramps last 20 samples)
+  // Samples come from CVODE's interpolation (CV_NORMAL), so the step is bounded only by
+  // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
+  opts.max_step = case_.dynamics.max_step / omega;
   dynamics::StiffIntegrator::Jacobian jac;
   if (!model_.quasistatic()) {
     jac = [this](double t, const double* y, const double*, double* j) { model_.jacobian(t, y, j); };
@@ -53,26 +55,41 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   std::vector<double> y_start(static_cast<std::size_t>(n));
   model_.initial_state(0.0, y.data());
   integ.reset(0.0, y.data());
-  result.samples.reserve(static_cast<std::size_t>(samples));
-  std::vector<dynamics::PistonSnapshot> current;
-  current.reserve(static_cast<std::size_t>(samples));
+  // The states at the sample times of the current revolution. The film is evaluated at
+  // them (one force balance or film solve each) only for the revolution that is kept:
+  // the converged one, the last one, or the one that failed.
+  std::vector<double> states(static_cast<std::size_t>(n) * static_cast<std::size_t>(samples));
+  int stored = 0;
+  double t_rev = 0.0;
+  auto evaluate_samples = [&] {
+    result.samples.clear();
+    result.samples.reserve(static_cast<std::size_t>(stored));
+    for (int k = 0; k < stored; ++k) {
+      result.samples.push_back(
+          model_.evaluate(t_rev + k * dt, states.data() + static_cast<std::size_t>(k * n)));
+      result.samples.back().shaft_angle = k * case_.output.sample_interval;
+    }
+  };
   Progress progress;
   progress.max_revolutions = case_.periodic.max_revolutions;
   try {
     for (int rev = 1; rev <= case_.periodic.max_revolutions; ++rev) {
       const double t0 = (rev - 1) * period;
+      t_rev = t0;
       y_start = y;
-      current.clear();
+      stored = 0;
       std::array<double, 4> vmax{};
       for (int k = 0; k < samples; ++k) {
         const double t = t0 + k * dt;
         if (k > 0) integ.advance_to(t, y.data());
-        current.push_back(model_.evaluate(t, y.data()));
-        current.back().shaft_angle = k * case_.output.sample_interval;
-        const auto v = model_.micro_velocity(t, y.data());
-        for (int i = 0; i < 4; ++i)
-          vmax[static_cast<std::size_t>(i)] =
-              std::max(vmax[static_cast<std::size_t>(i)], std::abs(v[static_cast<std::size_t>(i)]));
+        std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k * n));
+        stored = k + 1;
+        if (!model_.quasistatic()) {
+          const auto v = model_.micro_velocity(t, y.data());
+          for (int i = 0; i < 4; ++i)
+            vmax[static_cast<std::size_t>(i)] = std::max(vmax[static_cast<std::size_t>(i)],
+                                                         std::abs(v[static_cast<std::size_t>(i)]));
+        }
         if (on_progress) {
           progress.revolution = rev;
           progress.shaft_angle_deg = k * case_.output.sample_interval * 180.0 / std::numbers::pi;
@@ -85,7 +102,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       // Periodic convergence (MODEL.md §8): eccentricities relative to c, tilts relative to
       // c/L_gap, velocities relative to their revolution maximum.
       const double c = case_.bore.clearance;
-      const double l_gap = current.front().loads.gap_length;
+      const double l_gap = model_.kinematics().edges(0.0).length;
       const auto p0 = model_.micro_position(t0, y_start.data());
       const auto p1 = model_.micro_position(rev * period, y.data());
       double change = 0.0;
@@ -107,12 +124,12 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       }
       result.history.push_back({rev, change, elapsed()});
       progress.last_change = change;
-      result.samples = current;
       if (change < case_.periodic.tolerance && rev > 1) {
         result.status = "converged";
         break;
       }
     }
+    evaluate_samples();
     if (result.status.empty()) {
       result.status = "not periodic";
       result.failure = fmt::format(
@@ -123,7 +140,13 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   } catch (const std::exception& e) {
     result.status = "failed";
     result.failure = e.what();
-    result.samples = current;  // what this revolution computed before the failure
+    // Keep what this revolution computed before the failure: the samples whose film
+    // evaluation succeeds, up to the first that does not.
+    try {
+      evaluate_samples();
+    } catch (const std::exception&) {
+      // result.samples holds the samples evaluated before the one that failed.
+    }
   }
   result.integrator = integ.stats();
   result.film_solves = film_.solve_count();

@@ -101,3 +101,43 @@ TEST(FilmVelocityJacobian, MatchesFiniteDifferencesForClipAndSmooth) {
        "surfaces.bore_roughness=\"0 um\""},
       90, true);
 }
+
+// A second solve that changes only the velocities reuses the per-point factors and the
+// factorisation (when the cavitated set is unchanged); its loads must equal those of a
+// fresh solver that computes everything from scratch. 1e-10 relative: the two paths do
+// the same arithmetic except for the order of a few products.
+TEST(FilmVelocityOnlyResolve, ReusesTheFactorisationAndMatchesAFreshSolve) {
+  const auto c = pg::io::load_case(pg::testing::baseline_case(),
+                                   {"film.elements_circumferential=24", "film.elements_axial=12"})
+                     .value;
+  film::FilmSolver warm(c);
+  film::FilmState s = warm.nominal_state(60.0 * kDeg);
+  s.ecc_x = 2e-6;
+  s.ecc_y = -6e-6;
+  s.tilt_x = 1e-4;
+  s.tilt_y = -3e-5;
+  s.ecc_x_rate = 1e-4;
+  s.tilt_x_rate = 4e-3;
+  warm.solve(s);
+  const long factorizations = warm.fem().total_factorizations();
+  // A small change of the rates: the same cavitated set, so no new factorisation.
+  s.ecc_x_rate *= 1.01;
+  s.tilt_y_rate = 1e-5;
+  const film::FilmLoads again = warm.solve(s);
+  EXPECT_EQ(warm.fem().total_factorizations(), factorizations);
+  film::FilmSolver fresh(c);
+  const film::FilmLoads ref = fresh.solve(s);
+  const auto a = components(again);
+  const auto r = components(ref);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i], r[i], 1e-10 * (std::abs(r[i]) + 1e-3)) << "component " << i;
+  }
+  EXPECT_NEAR(again.power_loss_viscous, ref.power_loss_viscous,
+              1e-10 * std::abs(ref.power_loss_viscous));
+  EXPECT_NEAR(again.leakage_outer_poiseuille, ref.leakage_outer_poiseuille,
+              1e-10 * std::abs(ref.leakage_outer_poiseuille));
+  // A change of geometry must refactorise.
+  s.ecc_y = -6.1e-6;
+  warm.solve(s);
+  EXPECT_GT(warm.fem().total_factorizations(), factorizations);
+}
