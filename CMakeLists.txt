@@ -29,6 +29,13 @@ execute_process(COMMAND git describe --always --dirty --abbrev=12
 if(NOT PISTONGAP_GIT_COMMIT)
   set(PISTONGAP_GIT_COMMIT "unknown")
 endif()
+# The plotting package (python/pistongap_plot): found in the source tree by a build, in
+# share/pistongap/python after `cmake --install`.
+include(GNUInstallDirs)
+set(PISTONGAP_PYTHON_DIR ${CMAKE_SOURCE_DIR}/python)
+set(PISTONGAP_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/pistongap/python)
+install(DIRECTORY python/pistongap_plot DESTINATION ${CMAKE_INSTALL_DATADIR}/pistongap/python
+        PATTERN "__pycache__" EXCLUDE)
 configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/pistongap/version.hpp @ONLY)
 
 add_subdirectory(src/core)

@@ -42,6 +42,7 @@ pg_test_suite(pg_e2e_tests e2e
   e2e/bad_cases_test.cpp
   e2e/film_cli_test.cpp
   e2e/run_cli_test.cpp
+  e2e/plot_cli_test.cpp
 )
 add_dependencies(pg_e2e_tests pistongap)
 target_link_libraries(pg_e2e_tests PRIVATE nlohmann_json::nlohmann_json)

@@ -50,6 +50,16 @@ int run_simulation(const RunOptions& options);
 /// solves per revolution, time per film solve and per revolution.
 int run_bench(const RunOptions& options);
 
+struct PlotOptions {
+  std::string folder;  // a run folder (pistongap run) or a sweep folder
+  bool quiet = false;
+};
+
+/// `pistongap plot`: figures (PNG + SVG) and report.md/report.html of a result folder, by
+/// the plotting package through /usr/bin/python3 (PISTONGAP_PYTHON overrides). Checks the
+/// folder first; exit code 3 for a missing or malformed folder.
+int run_plot(const PlotOptions& options);
+
 /// `pistongap case-reference`: print docs/case-reference.md.
 int run_case_reference();
 

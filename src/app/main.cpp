@@ -52,6 +52,12 @@ int run(int argc, char** argv) {
   bench_cmd->add_option("--set", bench.overrides,
                         "Override a case key: --set KEY=VALUE (repeatable)");
 
+  pg::app::PlotOptions plot;
+  auto* plot_cmd = app.add_subcommand(
+      "plot", "Figures (PNG, SVG) and report.md/report.html of a run or sweep folder");
+  plot_cmd->add_option("folder", plot.folder, "Result folder")->required();
+  plot_cmd->add_flag("--quiet", plot.quiet, "Do not list the files written");
+
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
 
   try {
@@ -68,6 +74,7 @@ int run(int argc, char** argv) {
       return pg::app::run_simulation(run);
     }
     if (bench_cmd->parsed()) return pg::app::run_bench(bench);
+    if (plot_cmd->parsed()) return pg::app::run_plot(plot);
     if (film_cmd->parsed()) {
       for (int i = 0; i < argc; ++i) film.command_line += (i ? " " : "") + std::string(argv[i]);
       return pg::app::run_film(film);

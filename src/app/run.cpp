@@ -204,6 +204,21 @@ int run_simulation(const RunOptions& options) {
   summary["pistongap"] = {{"version", kVersion}, {"commit", kGitCommit}};
   summary["command"] = options.command_line;
   summary["case"] = options.case_path;
+  summary["case_name"] = c.name;
+  summary["case_description"] = c.description;
+  // The few case values the plots and reports need, in SI (the full case is in
+  // case.resolved.toml).
+  summary["case_si"] = {
+      {"clearance_m", c.bore.clearance},
+      {"piston_radius_m", c.piston.radius},
+      {"piston_length_m", c.piston.length},
+      {"cylinder_length_m", c.bore.cylinder_length},
+      {"tilt_rad", c.pump.tilt},
+      {"shaft_speed_rad_s", c.pump.shaft_speed},
+      {"high_pressure_pa", c.chamber.high_pressure},
+      {"model", c.dynamics.model == io::DynamicsModel::kDynamic ? "dynamic" : "quasistatic"},
+      {"elements_circumferential", c.film.elements_circumferential},
+      {"elements_axial", c.film.elements_axial}};
   summary["status"] = r.status;
   summary["failure"] = r.failure;
   summary["revolutions"] = r.revolutions;
@@ -271,8 +286,10 @@ int run_simulation(const RunOptions& options) {
       if (r.samples[k].loads.moft < r.samples[kmin].loads.moft) kmin = k;
     }
     wanted.emplace_back("min_moft", kmin);
-    std::string pvd =
+    const std::string pvd_head =
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+    std::string pvd = pvd_head;
+    std::string pvd_wrapped = pvd_head;
     for (const auto& [label, k] : wanted) {
       simulation.film().solve(r.samples[k].film);
       const film::FilmFields fields = simulation.film().fields();
@@ -284,13 +301,17 @@ int run_simulation(const RunOptions& options) {
       if (label != "min_moft") {
         pvd += fmt::format("<DataSet timestep=\"{:g}\" file=\"{}_unwrapped.vtu\"/>\n",
                            r.samples[k].shaft_angle * kRadToDeg, stem);
+        pvd_wrapped += fmt::format("<DataSet timestep=\"{:g}\" file=\"{}_wrapped.vtu\"/>\n",
+                                   r.samples[k].shaft_angle * kRadToDeg, stem);
       }
       snaps.push_back({{"label", label},
                        {"shaft_angle_deg", r.samples[k].shaft_angle * kRadToDeg},
                        {"files", stem + "*"}});
     }
     pvd += "</Collection>\n</VTKFile>\n";
+    pvd_wrapped += "</Collection>\n</VTKFile>\n";
     io::write_text_atomically(dir / "snapshots" / "film_unwrapped.pvd", pvd);
+    io::write_text_atomically(dir / "snapshots" / "film_wrapped.pvd", pvd_wrapped);
   }
   summary["snapshots"] = snaps;
   io::write_text_atomically(dir / "summary.json", summary.dump(2) + "\n");

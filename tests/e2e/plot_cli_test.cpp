@@ -1,0 +1,188 @@
+// `pistongap plot` end to end on a short coarse run: every figure as a valid PNG of
+// sensible size and an SVG whose text holds its title and units; the report; the VTU/PVD
+// fields parse (XML) and hold the documented arrays; bad folders give clear errors.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdint>
+#include <fstream>
+
+#include "e2e/run_cli.hpp"
+
+using pg::testing::baseline_case;
+using pg::testing::quoted;
+using pg::testing::read_file;
+using pg::testing::run_cli;
+using pg::testing::scratch_dir;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Figure {
+  const char* stem;
+  const char* title;                 // the figure's title text (paper figure number)
+  std::array<const char*, 2> units;  // unit strings its axis labels must carry
+};
+
+constexpr Figure kFigures[] = {
+    {"fig07_chamber_pressure", "Chamber pressure (paper Fig. 7)", {"[MPa]", "[deg]"}},
+    {"fig08a_gap_length",
+     "Gap length and piston axial velocity (paper Fig. 8a)",
+     {"[mm]", "[m/s]"}},
+    {"fig08b_eccentricity_tilt",
+     "Piston eccentricity and tilt (paper Fig. 8b)",
+     {"[µm]", "[mrad]"}},
+    {"fig08c_trajectories", "(paper Fig. 8c)", {"[µm]", "[deg]"}},
+    {"fig09_forces_moments",
+     "Film forces and moments on the piston (paper Fig. 9)",
+     {"[N]", "[N m]"}},
+    {"fig10_pressure_maps",
+     "Film pressure on the unwrapped gap (paper Fig. 10)",
+     {"[MPa]", "[mm]"}},
+    {"fig11_moft_friction_power_leakage",
+     "MOFT, friction, friction power and leakage (paper Fig. 11)",
+     {"[W]", "[mL/min]"}},
+    {"fig12_min_moft_maps", "(paper Fig. 12)", {"[µm]", "[MPa]"}},
+};
+
+std::uint32_t big_endian(const std::string& s, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(s[at + i]);
+  return v;
+}
+
+void check_pngs(const fs::path& run_, const std::string& plot_out_) {
+  for (const auto& f : kFigures) {
+    const auto png = run_ / "figures" / (std::string(f.stem) + ".png");
+    ASSERT_TRUE(fs::exists(png)) << png;
+    const std::string bytes = read_file(png);
+    // PNG signature, then the IHDR chunk with width and height.
+    ASSERT_GT(bytes.size(), 24u) << png;
+    EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << png;
+    EXPECT_EQ(bytes.substr(12, 4), "IHDR") << png;
+    const auto w = big_endian(bytes, 16);
+    const auto h = big_endian(bytes, 20);
+    // Sensible: readable on a screen and in a report (≥ 400 px), not runaway (≤ 4000 px);
+    // a blank canvas compresses to a few kB, a drawn figure is well above 15 kB.
+    EXPECT_GE(w, 400u) << png;
+    EXPECT_LE(w, 4000u) << png;
+    EXPECT_GE(h, 250u) << png;
+    EXPECT_LE(h, 4000u) << png;
+    EXPECT_GT(bytes.size(), 15000u) << png;
+    EXPECT_NE(plot_out_.find(png.filename().string()), std::string::npos) << "not listed";
+  }
+}
+
+void check_svgs(const fs::path& run_) {
+  for (const auto& f : kFigures) {
+    const auto svg = run_ / "figures" / (std::string(f.stem) + ".svg");
+    const std::string text = read_file(svg);
+    ASSERT_FALSE(text.empty()) << svg;
+    EXPECT_NE(text.find("<svg"), std::string::npos) << svg;
+    EXPECT_NE(text.find(f.title), std::string::npos) << svg << ": title " << f.title;
+    for (const char* u : f.units) EXPECT_NE(text.find(u), std::string::npos) << svg << ": " << u;
+  }
+  // Every shaft-angle figure marks both strokes.
+  const std::string fig11 = read_file(run_ / "figures" / "fig11_moft_friction_power_leakage.svg");
+  EXPECT_NE(fig11.find("pumping stroke"), std::string::npos);
+  EXPECT_NE(fig11.find("suction stroke"), std::string::npos);
+}
+
+void check_report(const fs::path& run_) {
+  const std::string md = read_file(run_ / "report.md");
+  const std::string html = read_file(run_ / "report.html");
+  for (const char* s : {"Key results", "mean friction power", "Solver statistics", "film_solves",
+                        "Periodic convergence", "mixed lubrication"}) {
+    EXPECT_NE(md.find(s), std::string::npos) << s;
+    EXPECT_NE(html.find(s), std::string::npos) << s;
+  }
+  for (const auto& f : kFigures) {
+    EXPECT_NE(md.find(std::string("figures/") + f.stem + ".png"), std::string::npos) << f.stem;
+    EXPECT_NE(html.find(std::string("figures/") + f.stem + ".png"), std::string::npos) << f.stem;
+  }
+}
+
+void check_fields(const fs::path& run_) {
+  const std::string cmd = "/usr/bin/python3 '" + std::string(PG_SOURCE_DIR) +
+                          "/tests/e2e/check_vtk.py' " + quoted(run_) + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+}  // namespace
+
+// One test, so that the short run and its plots are made once (ctest runs each test in a
+// process of its own).
+TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
+  const auto dir = scratch_dir("plot-cli");
+  const auto run = dir / "run";
+  const auto r = run_cli("run " + quoted(baseline_case()) +
+                             " --set film.elements_circumferential=12 --set "
+                             "film.elements_axial=8 --set 'dynamics.model=\"quasistatic\"' "
+                             "--quiet --out " +
+                             quoted(run),
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto p = run_cli("plot " + quoted(run), dir);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  {
+    SCOPED_TRACE("PNG files");
+    check_pngs(run, p.out);
+  }
+  {
+    SCOPED_TRACE("SVG text");
+    check_svgs(run);
+  }
+  {
+    SCOPED_TRACE("report");
+    check_report(run);
+  }
+  {
+    SCOPED_TRACE("VTU/PVD");
+    check_fields(run);
+  }
+  {
+    SCOPED_TRACE("a corrupted row of a real time series");
+    const auto bad = dir / "corrupted";
+    fs::create_directories(bad);
+    fs::copy_file(run / "summary.json", bad / "summary.json");
+    std::string csv = read_file(run / "timeseries.csv");
+    std::size_t at = 0;
+    for (int line = 1; line < 5; ++line) at = csv.find('\n', at) + 1;  // start of line 5
+    csv.insert(at, "x");
+    pg::testing::write_file(bad / "timeseries.csv", csv);
+    const auto e = run_cli("plot " + quoted(bad), dir);
+    EXPECT_EQ(e.exit_code, 3);
+    EXPECT_NE(e.err.find("timeseries.csv: line 5"), std::string::npos) << e.err;
+    EXPECT_FALSE(fs::exists(bad / "figures"));
+  }
+}
+
+TEST(PlotCliErrors, MissingOrMalformedFoldersAreClearErrors) {
+  const auto dir = scratch_dir("plot-errors");
+  // No such folder.
+  auto r = run_cli("plot " + quoted(dir / "nope"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("no such folder"), std::string::npos) << r.err;
+  // A folder that is not a result folder.
+  fs::create_directories(dir / "empty");
+  r = run_cli("plot " + quoted(dir / "empty"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("neither a run folder"), std::string::npos) << r.err;
+  // A malformed time series: the message names the file and the line; nothing is written.
+  const auto bad = dir / "bad";
+  fs::create_directories(bad);
+  std::ofstream(bad / "summary.json") << R"({"status": "converged"})";
+  std::ofstream(bad / "timeseries.csv") << "shaft_angle [deg],moft [m]\n0,1e-6\n0.5,oops\n";
+  r = run_cli("plot " + quoted(bad), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("timeseries.csv"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing column"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(bad / "figures"));
+  EXPECT_FALSE(fs::exists(bad / "report.md"));
+  // Malformed JSON names the file.
+  std::ofstream(bad / "summary.json") << "{\"status\": ";
+  r = run_cli("plot " + quoted(bad), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("summary.json: malformed JSON"), std::string::npos) << r.err;
+}
