@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libsundials-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

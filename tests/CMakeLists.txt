@@ -22,6 +22,7 @@ pg_test_suite(pg_unit_tests unit
   unit/chamber_pressure_test.cpp
   unit/strip_fem_test.cpp
   unit/film_velocity_jacobian_test.cpp
+  unit/sweep_test.cpp
 )
 
 pg_test_suite(pg_verification_tests verification
@@ -43,6 +44,7 @@ pg_test_suite(pg_e2e_tests e2e
   e2e/film_cli_test.cpp
   e2e/run_cli_test.cpp
   e2e/plot_cli_test.cpp
+  e2e/sweep_cli_test.cpp
 )
 add_dependencies(pg_e2e_tests pistongap)
 target_link_libraries(pg_e2e_tests PRIVATE nlohmann_json::nlohmann_json)

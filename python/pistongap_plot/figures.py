@@ -46,7 +46,7 @@ def fig08a_gap_length(run, out):
     ax2.set_ylabel("axial velocity v_p [m/s]", color="C1")
     ax2.grid(False)
     lines = ax.get_lines() + ax2.get_lines()
-    ax.legend(lines, [l.get_label() for l in lines], loc="lower right")
+    ax.legend(lines, [l.get_label() for l in lines], loc="upper left")
     ax.set_title(_title(run, "Gap length and piston axial velocity (paper Fig. 8a)"), pad=14)
     style.stroke_labels(ax, spans)
     return style.save(fig, out, "fig08a_gap_length")

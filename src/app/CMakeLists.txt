@@ -4,9 +4,14 @@ add_library(pg_app STATIC
   film.cpp
   field_output.cpp
   plot.cpp
+  sweep.cpp
   run.cpp
 )
-target_link_libraries(pg_app PUBLIC pg_sim pg_film pg_io pg_pump pg_tribology PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pg_app PUBLIC pg_sim pg_study pg_film pg_io pg_pump pg_tribology PRIVATE nlohmann_json::nlohmann_json)
+if(PISTONGAP_WITH_MPI)
+  target_link_libraries(pg_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(pg_app PRIVATE PISTONGAP_WITH_MPI)
+endif()
 pg_target_defaults(pg_app)
 
 add_executable(pistongap main.cpp)

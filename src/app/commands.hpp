@@ -60,6 +60,20 @@ struct PlotOptions {
 /// folder first; exit code 3 for a missing or malformed folder.
 int run_plot(const PlotOptions& options);
 
+struct SweepOptions {
+  std::string sweep_path;
+  std::vector<std::string> overrides;  // --set, applied to every case
+  std::string out_dir;                 // "" = results/<sweep name>
+  int jobs = 0;  // local workers (0: the core count); per rank under MPI (0: 1)
+  bool resume = false;
+  bool quiet = false;
+};
+
+/// `pistongap sweep`: every case of a sweep file as its own run folder, in parallel locally
+/// or over MPI ranks; index.csv/index.json; --resume after a kill. Exit 0 when every case
+/// converged, 1 when some did not (recorded with their reason), 3 for a bad sweep file.
+int run_sweep(const SweepOptions& options);
+
 /// `pistongap case-reference`: print docs/case-reference.md.
 int run_case_reference();
 

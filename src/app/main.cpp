@@ -58,6 +58,20 @@ int run(int argc, char** argv) {
   plot_cmd->add_option("folder", plot.folder, "Result folder")->required();
   plot_cmd->add_flag("--quiet", plot.quiet, "Do not list the files written");
 
+  pg::app::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "Run a design study (sweep file) locally in parallel or under mpirun");
+  sweep_cmd->add_option("sweep", sweep.sweep_path, "Sweep file (TOML)")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "Sweep folder (default results/<sweep name>)");
+  sweep_cmd->add_option("--set", sweep.overrides,
+                        "Override a case key in every case: --set KEY=VALUE (repeatable)");
+  sweep_cmd
+      ->add_option("-j,--jobs", sweep.jobs,
+                   "Cases run at once (default: the core count; per rank under MPI: 1)")
+      ->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_flag("--resume", sweep.resume, "Continue a sweep folder, skipping finished cases");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress output");
+
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
 
   try {
@@ -75,6 +89,7 @@ int run(int argc, char** argv) {
     }
     if (bench_cmd->parsed()) return pg::app::run_bench(bench);
     if (plot_cmd->parsed()) return pg::app::run_plot(plot);
+    if (sweep_cmd->parsed()) return pg::app::run_sweep(sweep);
     if (film_cmd->parsed()) {
       for (int i = 0; i < argc; ++i) film.command_line += (i ? " " : "") + std::string(argv[i]);
       return pg::app::run_film(film);

@@ -116,8 +116,9 @@ std::vector<std::pair<double, double>> mixed_intervals(const std::vector<Snapsho
   if (runs.size() > 1 && n > 0 && samples.front().loads.contact_force > 0 &&
       samples.back().loads.contact_force > 0 &&
       std::abs(samples.back().shaft_angle * kRadToDeg + step_deg - 360.0) < 1e-6) {
-    runs.front().first = runs.back().first - 360.0;  // wraps through 0°
-    runs.pop_back();
+    // One run through 0°: it starts in [0°, 360°) and ends past 360°.
+    runs.back().second = runs.front().second + 360.0;
+    runs.erase(runs.begin());
   }
   return runs;
 }

@@ -1,0 +1,171 @@
+"""Comparison figures of a sweep folder (pistongap sweep): the cases overlaid against shaft
+angle (paper Figs. 13–17), the mixed-lubrication intervals per case (Fig. 15), and bar charts
+of the revolution means against the swept parameter."""
+
+import json
+import os
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from . import report, rundata, style
+from .errors import PlotInputError
+
+
+def _label(row, keys):
+    short = {"cylinder_length_ratio": "α_L", "pump.tilt": "γ"}
+    return ", ".join(f"{short.get(k, k)} = {row[k]}" for k in keys)
+
+
+def load_sweep(folder):
+    path = os.path.join(folder, "index.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            index = json.load(f)
+    except json.JSONDecodeError as e:
+        raise PlotInputError(f"{path}: malformed JSON at line {e.lineno}: {e.msg}") from None
+    if "rows" not in index or "sweep" not in index:
+        raise PlotInputError(f"{path}: not a pistongap sweep index (no 'rows' or 'sweep')")
+    keys = [p["key"] for p in index["sweep"].get("parameters", [])]
+    cases = []
+    for row in index["rows"]:
+        if row.get("status") != "converged":
+            continue
+        run = rundata.load_run(os.path.join(folder, row.get("folder", "cases/" + row["id"])))
+        cases.append((row, run))
+    if not cases:
+        raise PlotInputError(f"{path}: no converged case to plot")
+    return index, keys, cases
+
+
+def _overlay(cases, keys, panels, title, stem, out):
+    fig, axes = plt.subplots(len(panels), 1, figsize=(6.8, 2.3 * len(panels) + 0.6),
+                             sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    first = cases[0][1].columns
+    spans = style.strokes(first["shaft_angle"], first["axial_velocity"])
+    colors = plt.cm.viridis(np.linspace(0, 0.9, len(cases)))
+    for i, (ax, (ylabel, fn)) in enumerate(zip(axes, panels)):
+        style.angle_axis(ax, spans, label=i == len(panels) - 1)
+        for color, (row, run) in zip(colors, cases):
+            c = run.columns
+            ax.plot(c["shaft_angle"], fn(c), color=color, lw=1.2, label=_label(row, keys))
+        ax.set_ylabel(ylabel)
+    axes[0].legend(loc="best", fontsize=7)
+    style.stroke_labels(axes[0], spans)
+    axes[0].set_title(title, pad=14)
+    return style.save(fig, out, stem)
+
+
+def _mixed(cases, keys, name, out):
+    fig, ax = plt.subplots(figsize=(6.8, 0.5 * len(cases) + 1.4))
+    labels = []
+    for i, (row, _) in enumerate(cases):
+        for a, b in row.get("mixed_lubrication_intervals_deg", []):
+            for lo, hi in ((a, min(b, 360.0)), (0.0, b - 360.0)) if b > 360 else ((a, b),):
+                if hi > lo:
+                    ax.barh(i, hi - lo, left=lo, height=0.6, color="C3")
+            mid = (a + min(b, 360.0)) / 2
+            ax.text(mid, i, f"{a:g}°–{b:g}°", va="center", ha="center", fontsize=7,
+                    color="white")
+        labels.append(_label(row, keys))
+    ax.set_yticks(range(len(cases)))
+    ax.set_yticklabels(labels)
+    ax.set_xlim(0, 360)
+    ax.set_xticks(np.arange(0, 361, 45))
+    ax.set_xlabel("shaft angle φ [deg]")
+    ax.set_title(f"Mixed lubrication (asperity contact) per case (paper Fig. 15) — {name}")
+    ax.invert_yaxis()
+    return style.save(fig, out, "sweep_mixed_lubrication")
+
+
+def _means(cases, keys, name, out):
+    labels = [_label(r, keys) for r, _ in cases]
+    x = np.arange(len(cases))
+    st = [r["statistics"] for r, _ in cases]
+    fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.4), layout="constrained")
+    w = 0.38
+    ax = axes[0, 0]
+    ax.bar(x - w / 2, [s["power_loss_viscous_mean"] for s in st], w, label="viscous")
+    ax.bar(x + w / 2, [s["power_loss_contact_mean"] for s in st], w, label="contact")
+    ax.set_ylabel("mean friction power [W]")
+    ax.legend()
+    ax = axes[0, 1]
+    ax.bar(x - w / 2, [s["leakage_couette_mean"] * 6e7 for s in st], w, label="Couette")
+    ax.bar(x + w / 2, [s["leakage_poiseuille_mean"] * 6e7 for s in st], w, label="Poiseuille")
+    ax.set_ylabel("mean leakage [mL/min]")
+    ax.legend()
+    ax = axes[1, 0]
+    ax.bar(x, [s["moft_min"] * 1e6 for s in st], 0.6, color="C2")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_ylabel("minimum MOFT [µm]")
+    ax = axes[1, 1]
+    ax.bar(x - w / 2, [s["friction_axial_viscous_mean"] for s in st], w, label="viscous")
+    ax.bar(x + w / 2, [s["friction_axial_contact_mean"] for s in st], w, label="contact")
+    ax.set_ylabel("mean axial friction [N]")
+    ax.legend()
+    for a in axes.flat:
+        a.set_xticks(x)
+        a.set_xticklabels(labels, rotation=20, ha="right", fontsize=7)
+    fig.suptitle(f"Revolution means against the swept parameter — {name}")
+    return style.save(fig, out, "sweep_means")
+
+
+def plot_sweep(folder):
+    index, keys, cases = load_sweep(folder)
+    name = index["sweep"].get("name", os.path.basename(os.path.normpath(folder)))
+    out = os.path.join(folder, "figures")
+    written = []
+    written += _overlay(cases, keys, [("gap length [mm]", lambda c: c["gap_length"] * 1e3)],
+                        f"Gap length (paper Fig. 13b/c) — {name}", "sweep_gap_length", out)
+    written += _overlay(
+        cases, keys,
+        [("tilt θ_x [mrad]", lambda c: c["tilt_x"] * 1e3),
+         ("tilt θ_y [mrad]", lambda c: c["tilt_y"] * 1e3),
+         ("e_x at COM [µm]", lambda c: c["ecc_x_com"] * 1e6),
+         ("e_y at COM [µm]", lambda c: c["ecc_y_com"] * 1e6)],
+        f"Tilt and eccentricity (paper Figs. 14, 17) — {name}", "sweep_tilt_eccentricity", out)
+    written += _overlay(
+        cases, keys,
+        [("MOFT [µm]", lambda c: c["moft"] * 1e6),
+         ("axial friction [N]",
+          lambda c: c["friction_axial_viscous"] + c["friction_axial_contact"]),
+         ("friction power [W]", lambda c: c["power_loss_viscous"] + c["power_loss_contact"]),
+         ("leakage [mL/min]", lambda c: c["leakage_total"] * 6e7)],
+        f"MOFT, friction, friction power, leakage (paper Figs. 14, 17) — {name}",
+        "sweep_moft_friction_power_leakage", out)
+    written += _overlay(
+        cases, keys,
+        [("Poiseuille leakage [mL/min]", lambda c: c["leakage_poiseuille"] * 6e7),
+         ("Couette leakage [mL/min]", lambda c: c["leakage_couette"] * 6e7)],
+        f"Poiseuille and Couette leakage (paper Fig. 16) — {name}", "sweep_leakage", out)
+    written += _mixed(cases, keys, name, out)
+    written += _means(cases, keys, name, out)
+    written += _write_report(folder, index, keys, written)
+    return written
+
+
+def _write_report(folder, index, keys, written):
+    rows = []
+    for r in index["rows"]:
+        s = r.get("statistics", {})
+        fmt = lambda v, f=1.0: "" if v is None else f"{v * f:.4g}"  # noqa: E731
+        rows.append([r["id"]] + [r.get(k, "") for k in keys] + [
+            r["status"], fmt(s.get("moft_min"), 1e6), fmt(r.get("mean_friction_power_W")),
+            fmt(r.get("mean_leakage_m3_s"), 6e7),
+            ", ".join(f"{a:g}°–{b:g}°" for a, b in r.get("mixed_lubrication_intervals_deg", [])),
+            f"{r.get('wall_time_s', 0):.1f}", r.get("reason", "")])
+    header = ["case"] + keys + ["status", "min MOFT [µm]", "mean friction power [W]",
+                                "mean leakage [mL/min]", "mixed lubrication", "wall [s]",
+                                "reason"]
+    blocks = [("Cases", "table", (header, rows))]
+    for path in written:
+        if path.endswith(".png"):
+            stem = os.path.splitext(os.path.basename(path))[0]
+            blocks.append((stem.replace("_", " "), "figure", f"figures/{stem}.png"))
+    title = f"pistongap sweep report: {index['sweep'].get('name', '')}"
+    md = os.path.join(folder, "report.md")
+    htm = os.path.join(folder, "report.html")
+    report._write(md, report._markdown(title, blocks))
+    report._write(htm, report._html(title, blocks))
+    return [md, htm]

@@ -1,0 +1,410 @@
+#include "study/runner.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/fields.hpp"
+#include "io/loader.hpp"
+#include "pump/kinematics.hpp"
+
+namespace pg::study {
+
+namespace fs = std::filesystem;
+using ordered_json = nlohmann::ordered_json;
+
+namespace {
+
+// Index columns from each case's summary.json statistics: (column, statistic).
+const std::vector<std::pair<std::string, std::string>>& index_statistics() {
+  static const std::vector<std::pair<std::string, std::string>> cols = {
+      {"moft", "min"},
+      {"moft", "mean"},
+      {"moft", "max"},
+      {"tilt_x", "max"},
+      {"tilt_y", "min"},
+      {"ecc_y_com", "max"},
+      {"friction_axial_viscous", "mean"},
+      {"friction_axial_contact", "mean"},
+      {"power_loss_viscous", "mean"},
+      {"power_loss_contact", "mean"},
+      {"leakage_couette", "mean"},
+      {"leakage_poiseuille", "mean"},
+      {"leakage_total", "mean"},
+      {"contact_force", "mean"},
+      {"gap_length", "min"},
+      {"gap_length", "max"}};
+  return cols;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+ordered_json sweep_description(const Sweep& s) {
+  ordered_json j;
+  j["name"] = s.name;
+  j["description"] = s.description;
+  j["base_case"] = fs::absolute(s.base_case).lexically_normal().string();
+  j["combine"] = s.combine;
+  j["fixed_overrides"] = s.fixed;
+  ordered_json params = ordered_json::array();
+  for (const auto& p : s.parameters) params.push_back({{"key", p.key}, {"values", p.display}});
+  j["parameters"] = params;
+  ordered_json cases = ordered_json::array();
+  for (const auto& c : s.cases) {
+    ordered_json v = ordered_json::object();
+    for (const auto& [k, d] : c.values) v[k] = d;
+    cases.push_back({{"id", c.id}, {"values", v}});
+  }
+  j["cases"] = cases;
+  return j;
+}
+
+fs::path case_dir(const fs::path& out, const SweepCase& c) { return out / "cases" / c.id; }
+
+// The last "error:" line of a run log (the reason a child gave), else its last line.
+std::string reason_from_log(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last, error;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    last = line;
+    if (line.rfind("error:", 0) == 0)
+      error = line.substr(7);
+    else if (!error.empty() && line.rfind("  ", 0) == 0 &&
+             line.find("partial results") == std::string::npos)
+      error += " " + line.substr(line.find_first_not_of(' '));
+  }
+  return error.empty() ? last : error;
+}
+
+struct Child {
+  pid_t pid = -1;
+  const SweepCase* c = nullptr;
+  fs::path tmp;
+  std::vector<std::string> overrides;
+  std::chrono::steady_clock::time_point start;
+};
+
+void write_case_record(const fs::path& tmp, const Sweep& s, const SweepCase& c,
+                       const std::vector<std::string>& overrides, const std::string& status,
+                       const std::string& reason, int exit_code, double wall) {
+  ordered_json j;
+  j["id"] = c.id;
+  j["index"] = c.index;
+  ordered_json v = ordered_json::object();
+  for (const auto& [k, d] : c.values) v[k] = d;
+  j["values"] = v;
+  j["base_case"] = fs::absolute(s.base_case).lexically_normal().string();
+  j["overrides"] = overrides;
+  j["status"] = status;
+  j["reason"] = reason;
+  j["exit_code"] = exit_code;
+  j["wall_time_s"] = wall;
+  io::write_text_atomically(tmp / "sweep_case.json", j.dump(2) + "\n");
+}
+
+// Completes a case: its record, then the atomic rename of the temporary folder.
+void finish_case(const fs::path& tmp, const fs::path& final_dir) {
+  std::error_code ec;
+  fs::remove_all(final_dir, ec);  // a stale incomplete folder cannot exist; be safe anyway
+  fs::rename(tmp, final_dir);
+}
+
+pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::string>& overrides,
+            const fs::path& tmp) {
+  std::vector<std::string> args = {exe, "run", s.base_case.string()};
+  for (const auto& o : overrides) {
+    args.emplace_back("--set");
+    args.push_back(o);
+  }
+  args.emplace_back("--out");
+  args.push_back(tmp.string());
+  args.emplace_back("--quiet");
+  const std::string log = (tmp / "run.log").string();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw SolverError(fmt::format("sweep: fork failed: {}", std::strerror(errno)));
+  if (pid == 0) {
+    // The child dies with the sweep (a killed sweep loses only the cases in flight).
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    std::fprintf(stderr, "error: cannot run %s: %s\n", exe.c_str(), std::strerror(errno));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string status_of_run(const fs::path& tmp, int exit_code, std::string& reason) {
+  const fs::path summary = tmp / "summary.json";
+  if (exit_code == 3) {
+    reason = reason_from_log(tmp / "run.log");
+    return "invalid";
+  }
+  if (fs::exists(summary)) {
+    try {
+      const auto j = nlohmann::json::parse(read_text(summary));
+      reason = j.value("failure", "");
+      return j.value("status", "failed");
+    } catch (const std::exception&) {
+    }
+  }
+  reason = reason_from_log(tmp / "run.log");
+  if (reason.empty()) reason = fmt::format("the case process ended with code {}", exit_code);
+  return "failed";
+}
+
+}  // namespace
+
+void prepare_sweep_folder(const Sweep& s, const RunnerOptions& o) {
+  const fs::path desc = o.out_dir / "sweep.json";
+  const ordered_json mine = sweep_description(s);
+  if (fs::exists(desc)) {
+    if (!o.resume) {
+      throw InputError(fmt::format(
+          "--out: {} already holds a sweep; pass --resume to continue it, or choose another "
+          "folder",
+          o.out_dir.string()));
+    }
+    ordered_json theirs;
+    try {
+      theirs = ordered_json::parse(read_text(desc));
+    } catch (const std::exception& e) {
+      throw InputError(fmt::format("--resume: {} is malformed: {}", desc.string(), e.what()));
+    }
+    if (theirs["cases"] != mine["cases"] || theirs["base_case"] != mine["base_case"] ||
+        theirs["fixed_overrides"] != mine["fixed_overrides"]) {
+      throw InputError(fmt::format(
+          "--resume: the sweep in {} has different cases than {}; resume it with the same "
+          "sweep file, or choose another --out",
+          o.out_dir.string(), s.file.string()));
+    }
+  } else if (fs::exists(o.out_dir) && !fs::is_empty(o.out_dir)) {
+    throw InputError(
+        fmt::format("--out: {} exists and is not a sweep folder; choose a new or empty folder",
+                    o.out_dir.string()));
+  }
+  fs::create_directories(o.out_dir / "cases");
+  // Cases in flight when a previous sweep was killed: start them again.
+  for (const auto& e : fs::directory_iterator(o.out_dir / "cases")) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind('.', 0) == 0 && n.find(".tmp") != std::string::npos) fs::remove_all(e.path());
+  }
+  io::write_text_atomically(desc, mine.dump(2) + "\n");
+  fs::copy_file(s.file, o.out_dir / "sweep.toml", fs::copy_options::overwrite_existing);
+}
+
+SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
+  SweepTally tally;
+  std::vector<const SweepCase*> pending;
+  for (const auto& c : s.cases) {
+    if (c.index % o.ranks != o.rank) continue;
+    ++tally.total;
+    if (fs::exists(case_dir(o.out_dir, c) / "sweep_case.json")) {
+      ++tally.skipped;
+      continue;
+    }
+    pending.push_back(&c);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+  const std::string who = o.ranks > 1 ? fmt::format("[rank {}] ", o.rank) : "";
+  auto progress = [&](int running) {
+    if (o.quiet) return;
+    const double el = seconds(start, std::chrono::steady_clock::now());
+    const int finished = tally.done;
+    const int left = static_cast<int>(pending.size()) - finished;
+    std::string eta = "ETA: estimating";
+    if (finished > 0) {
+      const double per =
+          el * std::max(1, std::min(o.jobs, static_cast<int>(pending.size()))) / finished;
+      eta = fmt::format("ETA ~{:.0f} s",
+                        per * left / std::max(1, std::min(o.jobs, std::max(left, 1))));
+    }
+    fmt::print(stderr, "{}sweep {}: {}/{} done ({} skipped), {} failed, {} running, {:.0f} s, {}\n",
+               who, s.name, finished + tally.skipped, tally.total, tally.skipped, tally.failed,
+               running, el, eta);
+  };
+  std::vector<Child> running;
+  std::size_t next = 0;
+  const int jobs = std::max(1, o.jobs);
+  auto start_one = [&](const SweepCase& c) {
+    Child ch;
+    ch.c = &c;
+    ch.start = std::chrono::steady_clock::now();
+    ch.tmp = o.out_dir / "cases" / fmt::format(".{}.tmp-{}", c.id, ::getpid());
+    fs::remove_all(ch.tmp);
+    fs::create_directories(ch.tmp);
+    try {
+      ch.overrides = case_overrides(s, c);
+      const io::Case checked = io::load_case(s.base_case, ch.overrides).value;
+      pump::validate_geometry(checked);
+    } catch (const InputError& e) {
+      std::string reason = e.what();  // one line for the index: "…:\n  a\n  b" → "…: a; b"
+      for (std::size_t p = reason.find("\n  "); p != std::string::npos; p = reason.find("\n  "))
+        reason.replace(p, 3, p > 0 && reason[p - 1] == ':' ? " " : "; ");
+      write_case_record(ch.tmp, s, c, ch.overrides, "invalid", reason, 3, 0.0);
+      finish_case(ch.tmp, case_dir(o.out_dir, c));
+      ++tally.done;
+      ++tally.failed;
+      if (!o.quiet) fmt::print(stderr, "{}case {} invalid: {}\n", who, c.id, reason);
+      return;
+    }
+    ch.pid = spawn(o.executable, s, ch.overrides, ch.tmp);
+    running.push_back(std::move(ch));
+  };
+  progress(0);
+  while (next < pending.size() || !running.empty()) {
+    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
+      start_one(*pending[next++]);
+    }
+    if (running.empty()) continue;
+    int wstatus = 0;
+    const pid_t pid = ::waitpid(-1, &wstatus, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw SolverError(fmt::format("sweep: waitpid failed: {}", std::strerror(errno)));
+    }
+    auto it = std::find_if(running.begin(), running.end(),
+                           [pid](const Child& ch) { return ch.pid == pid; });
+    if (it == running.end()) continue;
+    const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
+    std::string reason;
+    const std::string status = status_of_run(it->tmp, code, reason);
+    const double wall = seconds(it->start, std::chrono::steady_clock::now());
+    write_case_record(it->tmp, s, *it->c, it->overrides, status, reason, code, wall);
+    finish_case(it->tmp, case_dir(o.out_dir, *it->c));
+    ++tally.done;
+    if (status != "converged") ++tally.failed;
+    if (!o.quiet && status != "converged") {
+      fmt::print(stderr, "{}case {} {}: {}\n", who, it->c->id, status, reason);
+    }
+    running.erase(it);
+    if (o.ranks == 1) write_index(s, o.out_dir);
+    progress(static_cast<int>(running.size()));
+  }
+  return tally;
+}
+
+SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
+  SweepTally tally;
+  ordered_json rows = ordered_json::array();
+  std::vector<std::string> header = {"id"};
+  for (const auto& p : s.parameters) header.push_back(p.key);
+  for (const char* h : {"status", "reason", "revolutions", "mean_leakage [m^3/s]",
+                        "mean_friction_power [W]", "mixed_lubrication_deg"})
+    header.emplace_back(h);
+  for (const auto& [col, stat] : index_statistics()) header.push_back(col + "_" + stat);
+  header.emplace_back("wall_time [s]");
+  std::string csv;
+  auto csv_cell = [](const std::string& v) {
+    if (v.find_first_of(",\"\n") == std::string::npos) return v;
+    std::string q = "\"";
+    for (char ch : v) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  };
+  for (std::size_t i = 0; i < header.size(); ++i) csv += (i ? "," : "") + csv_cell(header[i]);
+  csv += "\n";
+  for (const auto& c : s.cases) {
+    ++tally.total;
+    const fs::path dir = case_dir(out_dir, c);
+    if (!fs::exists(dir / "sweep_case.json")) continue;
+    ordered_json rec = ordered_json::object();
+    ordered_json sum = ordered_json::object();
+    try {
+      rec = ordered_json::parse(read_text(dir / "sweep_case.json"));
+      if (fs::exists(dir / "summary.json"))
+        sum = ordered_json::parse(read_text(dir / "summary.json"));
+    } catch (const std::exception& e) {
+      rec["status"] = "failed";
+      rec["reason"] = fmt::format("unreadable case record: {}", e.what());
+    }
+    ++tally.done;
+    const std::string status = rec.value("status", "failed");
+    if (status != "converged") ++tally.failed;
+    ordered_json row;
+    row["id"] = c.id;
+    for (const auto& [k, d] : c.values) row[k] = d;
+    row["status"] = status;
+    row["reason"] = rec.value("reason", "");
+    row["folder"] = "cases/" + c.id;
+    row["revolutions"] = sum.value("revolutions", 0);
+    row["mean_leakage_m3_s"] =
+        sum.contains("mean_leakage") ? sum["mean_leakage"]["value"] : ordered_json();
+    row["mean_friction_power_W"] =
+        sum.contains("mean_friction_power") ? sum["mean_friction_power"]["value"] : ordered_json();
+    row["mixed_lubrication_intervals_deg"] =
+        sum.value("mixed_lubrication_intervals_deg", ordered_json::array());
+    ordered_json stats = ordered_json::object();
+    if (sum.contains("statistics")) {
+      for (const auto& [col, stat] : index_statistics()) {
+        if (sum["statistics"].contains(col)) stats[col + "_" + stat] = sum["statistics"][col][stat];
+      }
+    }
+    row["statistics"] = stats;
+    row["wall_time_s"] = rec.value("wall_time_s", 0.0);
+    rows.push_back(row);
+    // CSV row.
+    std::vector<std::string> cells = {c.id};
+    for (const auto& [k, d] : c.values) cells.push_back(d);
+    auto num = [](const ordered_json& v) {
+      return v.is_number() ? fmt::format("{:.10g}", v.get<double>()) : std::string();
+    };
+    cells.push_back(status);
+    cells.push_back(row["reason"].get<std::string>());
+    cells.push_back(std::to_string(row["revolutions"].get<int>()));
+    cells.push_back(num(row["mean_leakage_m3_s"]));
+    cells.push_back(num(row["mean_friction_power_W"]));
+    std::string mixed;
+    for (const auto& iv : row["mixed_lubrication_intervals_deg"]) {
+      mixed += (mixed.empty() ? "" : ";") +
+               fmt::format("{:g}..{:g}", iv[0].get<double>(), iv[1].get<double>());
+    }
+    cells.push_back(mixed);
+    for (const auto& [col, stat] : index_statistics()) {
+      const std::string k = col + "_" + stat;
+      cells.push_back(stats.contains(k) ? num(stats[k]) : std::string());
+    }
+    cells.push_back(fmt::format("{:.2f}", row["wall_time_s"].get<double>()));
+    for (std::size_t i = 0; i < cells.size(); ++i) csv += (i ? "," : "") + csv_cell(cells[i]);
+    csv += "\n";
+  }
+  ordered_json index;
+  index["sweep"] = sweep_description(s);
+  index["cases_total"] = tally.total;
+  index["cases_done"] = tally.done;
+  index["cases_failed"] = tally.failed;
+  index["rows"] = rows;
+  io::write_text_atomically(out_dir / "index.json", index.dump(2) + "\n");
+  io::write_text_atomically(out_dir / "index.csv", csv);
+  return tally;
+}
+
+}  // namespace pg::study

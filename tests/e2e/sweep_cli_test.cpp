@@ -1,0 +1,215 @@
+// `pistongap sweep` end to end at a coarse mesh: a grid run locally with -j 2 and under
+// mpirun -np 2 gives identical index rows; a sweep killed with SIGKILL and resumed loses
+// nothing and duplicates nothing; an invalid case is recorded and the rest finish;
+// sweep-file errors name the key.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "e2e/run_cli.hpp"
+
+extern char** environ;
+
+using pg::testing::baseline_case;
+using pg::testing::quoted;
+using pg::testing::read_file;
+using pg::testing::run_cli;
+using pg::testing::scratch_dir;
+using pg::testing::write_file;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A coarse mesh and the quasistatic model keep a case to about a second.
+std::string sweep_text(const std::string& params, const std::string& extra = "") {
+  return "[sweep]\nname = \"e2e\"\nbase = '" + baseline_case().string() +
+         "'\nset = [\"film.elements_circumferential=12\", \"film.elements_axial=8\", "
+         "'dynamics.model=\"quasistatic\"'" +
+         extra + "]\n[parameters]\n" + params;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// The index rows without the last column (wall time, which differs between runs).
+std::vector<std::string> rows_without_wall_time(const fs::path& index_csv) {
+  std::vector<std::string> rows;
+  for (const auto& l : lines_of(read_file(index_csv))) rows.push_back(l.substr(0, l.rfind(',')));
+  return rows;
+}
+
+int completed_cases(const fs::path& out) {
+  int n = 0;
+  if (!fs::exists(out / "cases")) return 0;
+  for (const auto& e : fs::directory_iterator(out / "cases")) {
+    if (fs::exists(e.path() / "sweep_case.json")) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(SweepCli, LocalPoolAndMpiGiveIdenticalIndexRows) {
+  const auto dir = scratch_dir("sweep-mpi");
+  write_file(dir / "grid.toml", sweep_text("pump.tilt = ['10 deg', '14 deg']\n"
+                                           "cylinder_length_ratio = [0.0, 1.0]\n"));
+  const auto local = run_cli(
+      "sweep " + quoted(dir / "grid.toml") + " -j 2 --quiet --out " + quoted(dir / "local"), dir);
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  const std::string as_root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
+  const std::string cmd = "mpirun" + as_root + " --oversubscribe -np 2 '" + std::string(PG_BINARY) +
+                          "' sweep " + quoted(dir / "grid.toml") + " --quiet --out " +
+                          quoted(dir / "mpi") + " > " + quoted(dir / "mpi.log") + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "mpi.log");
+  const auto a = rows_without_wall_time(dir / "local" / "index.csv");
+  const auto b = rows_without_wall_time(dir / "mpi" / "index.csv");
+  ASSERT_EQ(a.size(), 5u);  // header + 4 cases
+  EXPECT_EQ(a, b);
+  // Each case folder is a complete run folder; no temporary folder is left.
+  for (const char* id : {"c000", "c001", "c002", "c003"}) {
+    for (const char* f :
+         {"summary.json", "timeseries.csv", "case.resolved.toml", "sweep_case.json"})
+      EXPECT_TRUE(fs::exists(dir / "mpi" / "cases" / id / f)) << id << "/" << f;
+  }
+  for (const auto& e : fs::directory_iterator(dir / "local" / "cases"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  const auto index = nlohmann::json::parse(read_file(dir / "local" / "index.json"));
+  ASSERT_EQ(index["rows"].size(), 4u);
+  EXPECT_EQ(index["rows"][3]["pump.tilt"], "14 deg");
+  EXPECT_EQ(index["rows"][3]["cylinder_length_ratio"], "1");
+  EXPECT_EQ(index["rows"][3]["status"], "converged");
+  EXPECT_TRUE(index["rows"][3]["statistics"].contains("moft_min"));
+  // Comparison plots of the sweep folder.
+  const auto p = run_cli("plot " + quoted(dir / "local"), dir);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const std::pair<const char*, const char*> figures[] = {
+      {"sweep_gap_length", "(paper Fig. 13b/c)"},
+      {"sweep_tilt_eccentricity", "(paper Figs. 14, 17)"},
+      {"sweep_moft_friction_power_leakage", "(paper Figs. 14, 17)"},
+      {"sweep_leakage", "(paper Fig. 16)"},
+      {"sweep_mixed_lubrication", "(paper Fig. 15)"},
+      {"sweep_means", "Revolution means against the swept parameter"}};
+  for (const auto& [stem, title] : figures) {
+    const std::string png = read_file(dir / "local" / "figures" / (std::string(stem) + ".png"));
+    EXPECT_GT(png.size(), 15000u) << stem;  // a drawn figure, not an empty canvas
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << stem;
+    const std::string svg = read_file(dir / "local" / "figures" / (std::string(stem) + ".svg"));
+    EXPECT_NE(svg.find(title), std::string::npos) << stem;
+    EXPECT_NE(svg.find("γ = 14 deg"), std::string::npos) << stem << ": case labels";
+  }
+  EXPECT_NE(read_file(dir / "local" / "report.md").find("| c003 |"), std::string::npos);
+}
+
+TEST(SweepCli, KilledWithSigkillThenResumedLosesAndDuplicatesNothing) {
+  const auto dir = scratch_dir("sweep-kill");
+  write_file(
+      dir / "six.toml",
+      sweep_text("bore.clearance = ['12 um', '13 um', '14 um', '15 um', '16 um', '17 um']\n"));
+  const auto out = dir / "out";
+  // Start the sweep as a child process of the test, so that it can be killed.
+  std::vector<std::string> args = {
+      PG_BINARY, "sweep", (dir / "six.toml").string(), "-j", "2", "--quiet", "--out", out.string()};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, PG_BINARY, nullptr, nullptr, argv.data(), environ), 0);
+  // Kill it as soon as the first case is complete: the others are in flight or pending.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (completed_cases(out) < 1 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const int before = completed_cases(out);
+  ASSERT_GE(before, 1);
+  ASSERT_LT(before, 6) << "the sweep finished before it was killed; the test proves nothing";
+  // Remember the completed cases, to check that resuming leaves them alone.
+  std::map<std::string, std::string> records;
+  for (const auto& e : fs::directory_iterator(out / "cases")) {
+    if (fs::exists(e.path() / "sweep_case.json"))
+      records[e.path().filename().string()] = read_file(e.path() / "sweep_case.json");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // children die with it
+  // Without --resume the folder is refused.
+  const auto refused = run_cli("sweep " + quoted(dir / "six.toml") + " --out " + quoted(out), dir);
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
+  const auto resumed =
+      run_cli("sweep " + quoted(dir / "six.toml") + " -j 2 --resume --out " + quoted(out), dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find(std::to_string(before) + " skipped"), std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(completed_cases(out), 6);
+  for (const auto& [id, text] : records)
+    EXPECT_EQ(read_file(out / "cases" / id / "sweep_case.json"), text) << id << " was rerun";
+  const auto index = nlohmann::json::parse(read_file(out / "index.json"));
+  ASSERT_EQ(index["rows"].size(), 6u);
+  std::set<std::string> ids;
+  for (const auto& r : index["rows"]) {
+    ids.insert(r["id"].get<std::string>());
+    EXPECT_EQ(r["status"], "converged") << r["id"];
+  }
+  EXPECT_EQ(ids.size(), 6u);  // each case once
+  for (const auto& e : fs::directory_iterator(out / "cases"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  EXPECT_EQ(lines_of(read_file(out / "index.csv")).size(), 7u);
+}
+
+TEST(SweepCli, AnInvalidCaseIsRecordedAndTheOthersFinish) {
+  const auto dir = scratch_dir("sweep-invalid");
+  write_file(dir / "s.toml", sweep_text("bore.clearance = ['15 um', '-5 um', '20 um']\n"));
+  const auto r =
+      run_cli("sweep " + quoted(dir / "s.toml") + " -j 2 --out " + quoted(dir / "out"), dir);
+  EXPECT_EQ(r.exit_code, 1);  // the sweep completes but says a case failed
+  EXPECT_NE(r.err.find("case c001 invalid"), std::string::npos) << r.err;
+  const auto index = nlohmann::json::parse(read_file(dir / "out" / "index.json"));
+  ASSERT_EQ(index["rows"].size(), 3u);
+  EXPECT_EQ(index["rows"][0]["status"], "converged");
+  EXPECT_EQ(index["rows"][1]["status"], "invalid");
+  EXPECT_NE(index["rows"][1]["reason"].get<std::string>().find("bore.clearance"), std::string::npos)
+      << index["rows"][1]["reason"];
+  EXPECT_EQ(index["rows"][2]["status"], "converged");
+}
+
+TEST(SweepCli, SweepFileErrorsNameTheKeyAndWriteNothing) {
+  const auto dir = scratch_dir("sweep-errors");
+  struct Bad {
+    const char* name;
+    std::string text;
+    const char* expect;
+  } bad[] = {
+      {"unknown", sweep_text("pump.tlit = ['10 deg']\n"), "parameters.pump.tlit"},
+      {"empty", sweep_text("pump.tilt = []\n"),
+       "parameters.pump.tilt: the list of values is empty"},
+      {"syntax", "[sweep\nbase = 1\n", "invalid sweep"},
+      {"nobase", "[sweep]\nname = 'x'\n[parameters]\npump.tilt = ['10 deg']\n", "sweep.base"},
+  };
+  for (const auto& b : bad) {
+    const auto file = dir / (std::string(b.name) + ".toml");
+    write_file(file, b.text);
+    const auto out = dir / (std::string("out-") + b.name);
+    const auto r = run_cli("sweep " + quoted(file) + " --out " + quoted(out), dir);
+    EXPECT_EQ(r.exit_code, 3) << b.name;
+    EXPECT_NE(r.err.find(b.expect), std::string::npos) << b.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << b.name;
+  }
+  const auto r = run_cli("sweep " + quoted(dir / "missing.toml"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+}
