@@ -141,11 +141,14 @@ pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::strin
   const std::string log = (tmp / "run.log").string();
   std::fflush(stdout);
   std::fflush(stderr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw SolverError(fmt::format("sweep: fork failed: {}", std::strerror(errno)));
   if (pid == 0) {
     // The child dies with the sweep (a killed sweep loses only the cases in flight).
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    // If the sweep died between fork() and prctl(), no signal will come: leave now.
+    if (::getppid() != parent) ::_exit(137);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
