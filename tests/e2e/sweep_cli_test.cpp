@@ -30,11 +30,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A coarse mesh and the quasistatic model keep a case to about a second.
+// These tests check the sweep machinery, not the physics: a coarse mesh, the quasistatic
+// model and 2° samples keep a case to a fraction of a second (seconds under ASan).
 std::string sweep_text(const std::string& params, const std::string& extra = "") {
   return "[sweep]\nname = \"e2e\"\nbase = '" + baseline_case().string() +
          "'\nset = [\"film.elements_circumferential=12\", \"film.elements_axial=8\", "
-         "'dynamics.model=\"quasistatic\"'" +
+         "'dynamics.model=\"quasistatic\"', 'output.sample_interval=\"2 deg\"'" +
          extra + "]\n[parameters]\n" + params;
 }
 
@@ -52,11 +53,14 @@ std::vector<std::string> rows_without_wall_time(const fs::path& index_csv) {
   return rows;
 }
 
+// Complete cases: renamed folders with their record (a temporary .<id>.tmp-<pid> folder
+// gets its record just before the rename and is still in flight).
 int completed_cases(const fs::path& out) {
   int n = 0;
-  if (!fs::exists(out / "cases")) return 0;
-  for (const auto& e : fs::directory_iterator(out / "cases")) {
-    if (fs::exists(e.path() / "sweep_case.json")) ++n;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out / "cases", ec)) {
+    if (e.path().filename().string().front() != '.' && fs::exists(e.path() / "sweep_case.json"))
+      ++n;
   }
   return n;
 }
@@ -65,15 +69,21 @@ int completed_cases(const fs::path& out) {
 
 TEST(SweepCli, LocalPoolAndMpiGiveIdenticalIndexRows) {
   const auto dir = scratch_dir("sweep-mpi");
-  write_file(dir / "grid.toml", sweep_text("pump.tilt = ['10 deg', '14 deg']\n"
-                                           "cylinder_length_ratio = [0.0, 1.0]\n"));
+  // Cases that become periodic in 2–3 revolutions (α_L = 0 would take 7).
+  write_file(dir / "grid.toml", sweep_text("pump.tilt = ['12 deg', '14 deg']\n"
+                                           "cylinder_length_ratio = [0.75, 1.0]\n"));
   const auto local = run_cli(
       "sweep " + quoted(dir / "grid.toml") + " -j 2 --quiet --out " + quoted(dir / "local"), dir);
   ASSERT_EQ(local.exit_code, 0) << local.err;
   const std::string as_root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
-  const std::string cmd = "mpirun" + as_root + " --oversubscribe -np 2 '" + std::string(PG_BINARY) +
-                          "' sweep " + quoted(dir / "grid.toml") + " --quiet --out " +
-                          quoted(dir / "mpi") + " > " + quoted(dir / "mpi.log") + " 2>&1";
+  // Under ASan, OpenMPI's own allocations (MPI_Init state never freed, MCA components
+  // unloaded before the leak check) are reported as leaks and fail the ranks: leak
+  // detection is off for the MPI-launched processes only; the local run above keeps it,
+  // and every other ASan check stays on.
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun" + as_root +
+                          " --oversubscribe -np 2 '" + std::string(PG_BINARY) + "' sweep " +
+                          quoted(dir / "grid.toml") + " --quiet --out " + quoted(dir / "mpi") +
+                          " > " + quoted(dir / "mpi.log") + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir / "mpi.log");
   const auto a = rows_without_wall_time(dir / "local" / "index.csv");
   const auto b = rows_without_wall_time(dir / "mpi" / "index.csv");
