@@ -209,68 +209,57 @@ void FilmSolver::assemble_inputs(const FilmState& s, bool same_geometry) {
   const double v = s.axial_velocity;
   const double inv12mu = 1.0 / (12.0 * viscosity_);
   auto& inputs = fem_.inputs();
-  if (same_geometry) {
-    // Only the velocities changed: h, the flow factors and the element stiffness are those
-    // of the last solve; only the element loads are rebuilt.
-    for_each_point([&](const TriangleView& tri) { inputs[static_cast<std::size_t>(tri.t)].f = {}; },
-                   [&](const TriangleView& tri, const PointView& pt) {
-                     fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
-                     const double st = pt.sin_t;
-                     const double ct = pt.cos_t;
-                     const double zeta = pt.zeta;
-                     const double ex = s.ecc_x + zeta * s.tilt_y;
-                     const double ey = s.ecc_y - zeta * s.tilt_x;
-                     const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
-                                         (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
-                     const double dhdx = (-ex * ct + ey * st) / radius_;
-                     const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
-                     const double phi_c = phi_c_q_[pt.qi];
-                     const double dphis = dphis_q_[pt.qi];
-                     const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
-                                        dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
-                     for (int k = 0; k < 3; ++k) {
-                       in.f[static_cast<std::size_t>(k)] -= tri.w * bary_[pt.q][k] * psi;
-                     }
-                   });
-    return;
-  }
-  for_each_point([&](const TriangleView& tri) { inputs[static_cast<std::size_t>(tri.t)] = {}; },
-                 [&](const TriangleView& tri, const PointView& pt) {
-                   fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
-                   const double st = pt.sin_t;
-                   const double ct = pt.cos_t;
-                   const double zeta = pt.zeta;
-                   const double ex = s.ecc_x + zeta * s.tilt_y;
-                   const double ey = s.ecc_y - zeta * s.tilt_x;
-                   const double h = clearance_ - ex * st - ey * ct;
-                   const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
-                                       (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
-                   const double dhdx = (-ex * ct + ey * st) / radius_;
-                   const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
-                   h_q_[pt.qi] = h;
-                   const double hf = std::max(h, h_floor_);
-                   double phi_x = 1.0;
-                   double phi_y = 1.0;
-                   double phi_c = 1.0;
-                   double dphis = 0.0;
-                   if (!smooth_) {
-                     const tribology::Factors fac = factors_.at(hf / sigma_);
-                     phi_x = fac.phi_x;
-                     phi_y = fac.phi_y;
-                     phi_c = fac.phi_c;
-                     dphis = variance_diff_ * fac.dphi_s;
-                   }
-                   phi_c_q_[pt.qi] = phi_c;
-                   dphis_q_[pt.qi] = dphis;
-                   const double h3 = hf * hf * hf * inv12mu;
-                   in.kx += tri.w * phi_x * h3;
-                   in.ky += tri.w * phi_y * h3;
-                   const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
-                                      dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
-                   for (int k = 0; k < 3; ++k) {
-                     in.f[static_cast<std::size_t>(k)] -= tri.w * bary_[pt.q][k] * psi;
-                   }
-                 });
+  // same_geometry: only the velocities changed, so h, the flow factors and the element
+  // stiffness are those of the last solve (cached per point); only the loads are rebuilt.
+  for_each_point(
+      [&](const TriangleView& tri) {
+        auto& in = inputs[static_cast<std::size_t>(tri.t)];
+        if (same_geometry) {
+          in.f = {};
+        } else {
+          in = {};
+        }
+      },
+      [&](const TriangleView& tri, const PointView& pt) {
+        fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
+        const double st = pt.sin_t;
+        const double ct = pt.cos_t;
+        const double zeta = pt.zeta;
+        const double ex = s.ecc_x + zeta * s.tilt_y;
+        const double ey = s.ecc_y - zeta * s.tilt_x;
+        const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
+                            (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
+        const double dhdx = (-ex * ct + ey * st) / radius_;
+        const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+        if (!same_geometry) {
+          const double h = clearance_ - ex * st - ey * ct;
+          h_q_[pt.qi] = h;
+          const double hf = std::max(h, h_floor_);
+          double phi_x = 1.0;
+          double phi_y = 1.0;
+          double phi_c = 1.0;
+          double dphis = 0.0;
+          if (!smooth_) {
+            const tribology::Factors fac = factors_.at(hf / sigma_);
+            phi_x = fac.phi_x;
+            phi_y = fac.phi_y;
+            phi_c = fac.phi_c;
+            dphis = variance_diff_ * fac.dphi_s;
+          }
+          phi_c_q_[pt.qi] = phi_c;
+          dphis_q_[pt.qi] = dphis;
+          const double h3 = hf * hf * hf * inv12mu;
+          in.kx += tri.w * phi_x * h3;
+          in.ky += tri.w * phi_y * h3;
+        }
+        const double phi_c = phi_c_q_[pt.qi];
+        const double dphis = dphis_q_[pt.qi];
+        const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
+                           dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
+        for (int k = 0; k < 3; ++k) {
+          in.f[static_cast<std::size_t>(k)] -= tri.w * bary_[pt.q][k] * psi;
+        }
+      });
 }
 
 const FilmLoads& FilmSolver::solve(const FilmState& s) {
