@@ -88,7 +88,6 @@ int run_sweep(const SweepOptions& options) {
   MPI_Init(nullptr, nullptr);
   MPI_Comm_rank(MPI_COMM_WORLD, &o.rank);
   MPI_Comm_size(MPI_COMM_WORLD, &o.ranks);
-  o.mpi = true;
   o.jobs = options.jobs > 0 ? options.jobs : 1;  // per rank
   int code = kExitOk;
   // Rank 0 prepares the folder; a failure there must stop every rank.
