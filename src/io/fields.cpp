@@ -1,12 +1,23 @@
 #include "io/fields.hpp"
 
 #include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "core/error.hpp"
 
 namespace pg::io {
+
+std::string read_text_file(const std::filesystem::path& file, const std::string& what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!std::filesystem::is_regular_file(file) || !in) {
+    throw InputError(fmt::format("cannot open {} file \"{}\"", what, file.string()));
+  }
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
 
 void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
   const auto tmp = std::filesystem::path(file.string() + ".tmp");

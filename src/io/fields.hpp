@@ -17,6 +17,9 @@ struct NamedArray {
 void write_vtu(const std::filesystem::path& file, const std::vector<double>& points,
                const std::vector<int>& triangles, const std::vector<NamedArray>& point_data);
 
+/// The whole content of a text file. Throws pg::InputError "cannot open <what> file …".
+std::string read_text_file(const std::filesystem::path& file, const std::string& what);
+
 /// Writes text to a file atomically (temporary file, then rename). Throws pg::SolverError.
 void write_text_atomically(const std::filesystem::path& file, const std::string& text);
 

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/fields.hpp"
 #include "io/schema.hpp"
 #include "io/toml_support.hpp"
 #include "tribology/flow_factors.hpp"
@@ -402,14 +403,9 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
 }
 
 LoadedCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
-  std::ifstream in(file, std::ios::binary);
-  if (!std::filesystem::is_regular_file(file) || !in) {
-    throw InputError(fmt::format("cannot open case file \"{}\"", file.string()));
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  const std::string text = read_text_file(file, "case");
   const auto base = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
-  return load_case_text(buffer.str(), file.string(), base, overrides);
+  return load_case_text(text, file.string(), base, overrides);
 }
 
 }  // namespace pg::io

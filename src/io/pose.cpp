@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "io/fields.hpp"
 #include "io/schema.hpp"
 #include "io/toml_support.hpp"
 
@@ -103,13 +104,7 @@ Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
 }
 
 Pose read_pose(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!std::filesystem::is_regular_file(file) || !in) {
-    throw InputError(fmt::format("cannot open pose file \"{}\"", file.string()));
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return read_pose_text(buffer.str(), file.string());
+  return read_pose_text(read_text_file(file, "pose"), file.string());
 }
 
 std::string pose_toml(const Pose& pose) {

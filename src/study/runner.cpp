@@ -13,7 +13,6 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -49,13 +48,6 @@ const std::vector<std::pair<std::string, std::string>>& index_statistics() {
       {"gap_length", "min"},
       {"gap_length", "max"}};
   return cols;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 ordered_json sweep_description(const Sweep& s) {
@@ -174,7 +166,7 @@ std::string status_of_run(const fs::path& tmp, int exit_code, std::string& reaso
   }
   if (fs::exists(summary)) {
     try {
-      const auto j = nlohmann::json::parse(read_text(summary));
+      const auto j = nlohmann::json::parse(io::read_text_file(summary, "sweep"));
       reason = j.value("failure", "");
       return j.value("status", "failed");
     } catch (const std::exception&) {
@@ -199,7 +191,7 @@ void prepare_sweep_folder(const Sweep& s, const RunnerOptions& o) {
     }
     ordered_json theirs;
     try {
-      theirs = ordered_json::parse(read_text(desc));
+      theirs = ordered_json::parse(io::read_text_file(desc, "sweep"));
     } catch (const std::exception& e) {
       throw InputError(fmt::format("--resume: {} is malformed: {}", desc.string(), e.what()));
     }
@@ -343,9 +335,9 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
     ordered_json rec = ordered_json::object();
     ordered_json sum = ordered_json::object();
     try {
-      rec = ordered_json::parse(read_text(dir / "sweep_case.json"));
+      rec = ordered_json::parse(io::read_text_file(dir / "sweep_case.json", "sweep"));
       if (fs::exists(dir / "summary.json"))
-        sum = ordered_json::parse(read_text(dir / "summary.json"));
+        sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "sweep"));
     } catch (const std::exception& e) {
       rec["status"] = "failed";
       rec["reason"] = fmt::format("unreadable case record: {}", e.what());
