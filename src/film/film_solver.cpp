@@ -163,8 +163,15 @@ void FilmSolver::place_rows(const FilmState& s) {
     y[static_cast<std::size_t>(lo)] = s.outer_edge;
     y[static_cast<std::size_t>(hi)] = s.inner_edge;
   } else {
-    const double step = (s.inner_edge - s.outer_edge) / (n_rows - 1);
-    for (int j = 0; j < n_rows; ++j) y[static_cast<std::size_t>(j)] = s.outer_edge + j * step;
+    // Rows mapped onto the gap, clustered towards both edges by β (film.edge_grading):
+    // ζ(s) = ζ_OLE + L ((1 − β) s + β (1 − cos πs)/2), s = j/N.
+    const double length = s.inner_edge - s.outer_edge;
+    const double beta = case_.film.edge_grading;
+    for (int j = 0; j < n_rows; ++j) {
+      const double u = static_cast<double>(j) / (n_rows - 1);
+      y[static_cast<std::size_t>(j)] =
+          s.outer_edge + length * ((1.0 - beta) * u + beta * 0.5 * (1.0 - std::cos(kPi * u)));
+    }
     y[static_cast<std::size_t>(n_rows - 1)] = s.inner_edge;
   }
   fem_.set_band(lo, hi, s.case_pressure, s.chamber_pressure);

@@ -89,6 +89,7 @@ struct FilmSpec {
   Cavitation cavitation = Cavitation::kReynolds;
   double cavitation_pressure = 0;  // [Pa], gauge
   double thickness_floor = 0;      // h_floor / c
+  double edge_grading = 0;         // β of the mapped rows' edge clustering, [0, 1)
 };
 
 struct DynamicsSpec {

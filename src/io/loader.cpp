@@ -353,6 +353,12 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
     }
   }
 
+  if (c.film.edge_grading > 0.0 && c.film.mesh != MeshMethod::kMapped) {
+    problems.add(src, "film.edge_grading",
+                 "clusters the rows of the mapped mesh only; set film.mesh = \"mapped\" or "
+                 "leave film.edge_grading at 0 (the snapped mesh's rows are fixed on the piston)");
+  }
+
   // Chamber pressure.
   const auto& ch = c.chamber;
   if (ch.model == ChamberModel::kProfile) {

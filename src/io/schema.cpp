@@ -389,6 +389,13 @@ std::vector<Field> build_schema() {
            "Floor h_floor/c on the film thickness in the Reynolds coefficients; "
            "asperity contact uses the true h (MODEL.md §2.2)."},
       open(0.0, 0.5), [](auto& c) -> auto& { return c.film.thickness_floor; }));
+  f.push_back(number(
+      Spec{"film.edge_grading", P::kDefaulted, "0",
+           "Clustering β of the mapped mesh's rows towards the two lubrication edges: "
+           "ζ(s) = ζ_OLE + L ((1 − β) s + β (1 − cos πs)/2), s = j/N; 0 is uniform, the "
+           "edge rows are (1 − β) times the uniform spacing (docs/theory.md). Only with "
+           "film.mesh = \"mapped\"."},
+      right_open(0.0, 1.0), [](auto& c) -> auto& { return c.film.edge_grading; }));
 
   // [dynamics]
   f.push_back(choice(

@@ -89,6 +89,14 @@ std::vector<BadCase> catalogue() {
        [](auto& b, const P&) { return edit(b, "elements_axial = 40", "elements_axial = 1"); },
        "",
        {"film.elements_axial: 1 is out of range: it must be ≥ 2 and ≤ 4000"}},
+      {"GradingOnSnappedMesh",
+       [](auto& b, const P&) { return edit(b, "mesh = \"mapped\"", "mesh = \"snapped\""); },
+       "",
+       {"film.edge_grading: clusters the rows of the mapped mesh only"}},
+      {"GradingOutOfRange",
+       [](auto& b, const P&) { return edit(b, "edge_grading = 0.8", "edge_grading = 1.0"); },
+       "",
+       {"film.edge_grading: 1 is out of range"}},
       {"UnknownChoice",
        [](auto& b, const P&) {
          return edit(b, "cavitation = \"reynolds\"", "cavitation = \"reynold\"");

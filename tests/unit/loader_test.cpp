@@ -37,7 +37,8 @@ TEST(Loader, BaselineInSI) {
   EXPECT_NEAR(c.surfaces.contact_modulus, 18.18e6, 0.01e6);
   EXPECT_FALSE(c.surfaces.contact_modulus_given);
   EXPECT_EQ(c.film.cavitation, io::Cavitation::kReynolds);
-  EXPECT_EQ(c.film.mesh, io::MeshMethod::kSnapped);
+  EXPECT_EQ(c.film.mesh, io::MeshMethod::kMapped);
+  EXPECT_DOUBLE_EQ(c.film.edge_grading, 0.8);
   EXPECT_EQ(c.film.elements_axial, 40);
   EXPECT_DOUBLE_EQ(c.dynamics.gravity[1], -9.81);
   ASSERT_TRUE(c.bore.block_position.has_value());

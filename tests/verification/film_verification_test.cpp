@@ -27,6 +27,7 @@ io::Case make_case(int n_theta, int n_axial, const std::string& cavitation = "no
   std::vector<std::string> o = {"surfaces.piston_roughness=0 um",
                                 "surfaces.bore_roughness=0 um",
                                 "film.mesh=\"mapped\"",
+                                "film.edge_grading=0",
                                 "film.cavitation=\"" + cavitation + "\"",
                                 "film.elements_circumferential=" + std::to_string(n_theta),
                                 "film.elements_axial=" + std::to_string(n_axial)};
@@ -244,6 +245,31 @@ TEST(FilmVerification, SqueezeFilmShortGap) {
   EXPECT_LT(order, 2.3);
 }
 
+// The same squeeze film on rows clustered towards the edges (film.edge_grading, the
+// baseline's mesh): a smooth mapping of a uniform grid, so still second order, and within
+// the short-gap model tolerance of the closed form.
+TEST(FilmVerification, SqueezeFilmShortGapGradedRows) {
+  const double L = 2e-3;
+  const double eps = 0.5;
+  const double edot = 1e-3;
+  const double w = kPi * mu * R * L * L * L * edot * (1 + 2 * eps * eps) /
+                   (c * c * c * std::pow(1 - eps * eps, 2.5));
+  double f[3];
+  int k = 0;
+  for (int n : {20, 40, 80}) {
+    film::FilmSolver solver(make_case(n, n / 2, "none", {"film.edge_grading=0.8"}));
+    film::FilmState s = gap(L);
+    s.ecc_y = eps * c;
+    s.ecc_y_rate = edot;
+    f[k++] = solver.solve(s).force_y;
+  }
+  const double order = observed_order(f[0], f[1], f[2]);
+  report("squeeze film, short gap, rows graded β = 0.8", -w, f[1], order);
+  EXPECT_NEAR(f[1], -w, 0.03 * w);
+  EXPECT_GT(order, 1.8);
+  EXPECT_LT(order, 2.3);
+}
+
 TEST(FilmVerification, TiltedPistonSideForce) {
   // Linearised solution (MODEL.md §12, derived in docs/verification.md): a tilt α with the
   // gap narrow on +y at the pressurised end gives F_y = π R³ (3αΔp/(cL)) [L − 2R tanh(L/2R)].
@@ -335,7 +361,7 @@ TEST(FilmVerification, SnappedAndMappedMeshesAgree) {
   // The baseline case (rough, Reynolds cavitation) at the example pose of the issue.
   auto loads = [](const std::string& mesh, int n) {
     const io::Case cs = io::load_case(pg::testing::baseline_case(),
-                                      {"film.mesh=\"" + mesh + "\"",
+                                      {"film.mesh=\"" + mesh + "\"", "film.edge_grading=0",
                                        "film.elements_circumferential=" + std::to_string(n),
                                        "film.elements_axial=" + std::to_string(n)})
                             .value;
