@@ -83,7 +83,11 @@ class PistonModel {
   // Workspace.
   PistonSnapshot snap_;
   std::array<double, 4> qs_velocity_{};  // quasistatic: last squeeze velocities (warm start)
-  Vec6 qs_accel_{};                      // dynamic: δq̈ of the last evaluation
+  // The two previous converged force balances (time, velocities), for a linear predictor.
+  std::array<double, 4> qs_prev_velocity_{};
+  double qs_time_ = -1.0;
+  double qs_prev_time_ = -1.0;
+  Vec6 qs_accel_{};  // dynamic: δq̈ of the last evaluation
 };
 
 }  // namespace pg::dynamics
