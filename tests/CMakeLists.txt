@@ -34,6 +34,13 @@ pg_test_suite(pg_verification_tests verification
 )
 target_link_libraries(pg_verification_tests PRIVATE pg_film pg_dynamics pg_sim)
 
+# The whole-run mesh study (about a minute in a release build): its own executable so that
+# the sanitizer job can leave it out by name (.ci/run).
+pg_test_suite(pg_mesh_convergence_tests verification
+  verification/pump_mesh_convergence_test.cpp
+)
+target_link_libraries(pg_mesh_convergence_tests PRIVATE pg_sim)
+
 pg_test_suite(pg_regression_tests regression
   regression/baseline_regression_test.cpp
 )

@@ -1,7 +1,7 @@
 // The pump simulation on the baseline case at a coarse mesh (MODEL.md §8): periodicity,
 // constraint residual, dynamic against quasistatic, integrator-tolerance sensitivity.
-// Coarse (16 × 10) so that the suite stays within CI time; the 40 × 40 / 80 × 80 mesh study
-// is a benchmark-sized run (docs/performance.md).
+// Coarse (16 × 10) so that the suite stays within CI time; the 20/40/80 mesh study is in
+// pump_mesh_convergence_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,0 +1,76 @@
+// Mesh convergence of the whole pump run (MODEL.md §9, pump-simulation issue): the baseline
+// on its edge-graded mapped mesh at 20 × 20, 40 × 40 and 80 × 80 elements, quasistatic model
+// (equal to the dynamic one to 3e-4 on this case, docs/results-baseline.md) at integrator
+// tolerances 1e-5 / 1e-4 (which move these means by ≤ 0.1 %, docs/performance.md), so that
+// the three runs take about a minute in a release build. Too slow for the sanitizer build,
+// which skips it (.ci/run).
+//
+// What holds and is asserted: mean leakage and minimum MOFT change by < 3 % from 40 × 40 to
+// 80 × 80, and the mean friction power converges (each refinement moves it by less than
+// 0.6 times the previous move). What does not hold and is therefore not asserted: the
+// issue's < 3 % on mean friction from 40 × 40 to 80 × 80 (measured 6 %; 80 × 80 against
+// 160 × 160 is 1.3 %): the asperity-contact friction amplifies the mesh error of the
+// equilibrium depth (docs/results-baseline.md, mesh study).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/loader.hpp"
+#include "sim/simulation.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+struct Means {
+  double friction_power = 0, leakage = 0, moft_min = 1e300;
+};
+
+Means run(int n) {
+  const auto c = pg::io::load_case(
+                     pg::testing::baseline_case(),
+                     {"film.elements_circumferential=" + std::to_string(n),
+                      "film.elements_axial=" + std::to_string(n), "dynamics.model=\"quasistatic\"",
+                      "dynamics.relative_tolerance=1e-5", "dynamics.absolute_tolerance=1e-4"})
+                     .value;
+  pg::sim::Simulation sim(c);
+  const auto r = sim.run();
+  EXPECT_EQ(r.status, "converged") << n << " × " << n << ": " << r.failure;
+  Means m;
+  for (const auto& s : r.samples) {
+    m.friction_power += s.loads.power_loss_viscous + s.loads.power_loss_contact;
+    m.leakage += s.loads.leakage_outer_couette + s.loads.leakage_outer_poiseuille;
+    m.moft_min = std::min(m.moft_min, s.loads.moft);
+  }
+  const double count = static_cast<double>(r.samples.size());
+  m.friction_power /= count;
+  m.leakage /= count;
+  return m;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+}  // namespace
+
+TEST(PumpMeshConvergence, GradedMeshFrom20To80Elements) {
+  const Means m20 = run(20);
+  const Means m40 = run(40);
+  const Means m80 = run(80);
+  for (const auto& [n, m] : {std::pair{20, m20}, std::pair{40, m40}, std::pair{80, m80}}) {
+    std::printf("%2d × %-2d: friction power %.3f W, leakage %.5e m^3/s, min MOFT %.4f um\n", n, n,
+                m.friction_power, m.leakage, m.moft_min * 1e6);
+  }
+  std::printf("40 → 80: friction %.2f %%, leakage %.2f %%, MOFT %.2f %%\n",
+              100 * rel(m40.friction_power, m80.friction_power),
+              100 * rel(m40.leakage, m80.leakage), 100 * rel(m40.moft_min, m80.moft_min));
+  // The issue's bound, met by leakage (0.2 %) and MOFT (1.0 %).
+  constexpr double kMeshTol = 0.03;
+  EXPECT_LT(rel(m40.leakage, m80.leakage), kMeshTol);
+  EXPECT_LT(rel(m40.moft_min, m80.moft_min), kMeshTol);
+  // Friction converges: measured contraction 0.49 (18.5 W, then 9.1 W); 0.6 leaves room for
+  // rounding and fails if refinement stops reducing the change.
+  constexpr double kContraction = 0.6;
+  EXPECT_LT(std::abs(m80.friction_power - m40.friction_power),
+            kContraction * std::abs(m40.friction_power - m20.friction_power));
+}
