@@ -30,6 +30,37 @@ struct StiffIntegrator::Impl {
   std::string last_message;    // CVODE's last error message
   long user_jacobians = 0;
   bool non_finite = false;
+  int max_restarts = 0;
+  IntegratorStats before_restarts;  // counters accumulated before the last reinitialisation
+
+  // CVODE's counters since the last (re)initialisation.
+  IntegratorStats counters() const {
+    IntegratorStats s;
+    long v = 0;
+    CVodeGetNumSteps(cvode, &s.steps);
+    CVodeGetNumRhsEvals(cvode, &s.rhs_evaluations);
+    CVodeGetNumJacEvals(cvode, &v);
+    s.jacobian_evaluations = v;
+    CVodeGetNumLinRhsEvals(cvode, &s.rhs_for_jacobian);
+    CVodeGetNumLinSolvSetups(cvode, &s.linear_setups);
+    CVodeGetNumErrTestFails(cvode, &s.error_test_failures);
+    CVodeGetNumNonlinSolvIters(cvode, &s.nonlinear_iterations);
+    CVodeGetNumNonlinSolvConvFails(cvode, &s.nonlinear_failures);
+    CVodeGetLastOrder(cvode, &s.last_order);
+    CVodeGetLastStep(cvode, &s.last_step);
+    return s;
+  }
+  void accumulate_counters() {
+    const IntegratorStats c = counters();
+    before_restarts.steps += c.steps;
+    before_restarts.rhs_evaluations += c.rhs_evaluations;
+    before_restarts.jacobian_evaluations += c.jacobian_evaluations;
+    before_restarts.rhs_for_jacobian += c.rhs_for_jacobian;
+    before_restarts.linear_setups += c.linear_setups;
+    before_restarts.error_test_failures += c.error_test_failures;
+    before_restarts.nonlinear_iterations += c.nonlinear_iterations;
+    before_restarts.nonlinear_failures += c.nonlinear_failures;
+  }
 
   ~Impl() {
     if (cvode) CVodeFree(&cvode);
@@ -128,6 +159,7 @@ StiffIntegrator::StiffIntegrator(int size, Rhs rhs, Jacobian jacobian,
   check(CVodeSetMaxNumSteps(m.cvode, options.max_steps), "CVodeSetMaxNumSteps");
   if (options.min_step > 0) check(CVodeSetMinStep(m.cvode, options.min_step), "CVodeSetMinStep");
   if (options.max_step > 0) check(CVodeSetMaxStep(m.cvode, options.max_step), "CVodeSetMaxStep");
+  m.max_restarts = options.max_restarts;
 }
 
 StiffIntegrator::~StiffIntegrator() = default;
@@ -135,6 +167,7 @@ StiffIntegrator::~StiffIntegrator() = default;
 void StiffIntegrator::reset(double t0, const double* y0) {
   Impl& m = *impl_;
   for (int i = 0; i < m.n; ++i) N_VGetArrayPointer(m.y)[i] = y0[i];
+  m.accumulate_counters();  // CVodeReInit zeroes CVODE's counters
   check(CVodeReInit(m.cvode, t0, m.y), "CVodeReInit");
   t_ = t0;
 }
@@ -144,15 +177,31 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   m.pending = nullptr;
   m.non_finite = false;
   sunrealtype t_reached = t_;
-  const int flag = CVode(m.cvode, t_out, m.y, &t_reached, CV_NORMAL);
-  if (m.pending) std::rethrow_exception(m.pending);
-  if (flag < 0) {
+  for (;;) {
+    const int flag = CVode(m.cvode, t_out, m.y, &t_reached, CV_NORMAL);
+    if (m.pending) std::rethrow_exception(m.pending);
+    if (flag >= 0) break;
     sunrealtype t_fail = t_reached;
     CVodeGetCurrentTime(m.cvode, &t_fail);
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
-    throw SolverError(fmt::format("integration failed at {}: {}", describe_time(t_fail), reason));
+    const bool restartable = flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE;
+    const auto restarts = static_cast<int>(m.before_restarts.restart_times.size());
+    if (!restartable || restarts >= m.max_restarts) {
+      if (restartable && m.max_restarts > 0) {
+        reason += fmt::format(" (after {} restart(s), the allowed maximum)", restarts);
+      }
+      throw SolverError(fmt::format("integration failed at {}: {}", describe_time(t_fail), reason));
+    }
+    // Restart from the last reached state: CVODE keeps y(t_cur) in its history array.
+    check(CVodeGetDky(m.cvode, t_fail, 0, m.y), "CVodeGetDky");
+    m.accumulate_counters();
+    check(CVodeReInit(m.cvode, t_fail, m.y), "CVodeReInit");
+    m.before_restarts.restart_times.push_back(t_fail);
+    m.before_restarts.restart_reasons.push_back(flag_name(flag));
+    m.last_message.clear();
+    m.non_finite = false;
   }
   t_ = t_reached;
   for (int i = 0; i < m.n; ++i) y[i] = N_VGetArrayPointer(m.y)[i];
@@ -160,19 +209,18 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
 
 IntegratorStats StiffIntegrator::stats() const {
   const Impl& m = *impl_;
-  IntegratorStats s;
-  long v = 0;
-  CVodeGetNumSteps(m.cvode, &s.steps);
-  CVodeGetNumRhsEvals(m.cvode, &s.rhs_evaluations);
-  CVodeGetNumJacEvals(m.cvode, &v);
-  s.jacobian_evaluations = v;
-  CVodeGetNumLinRhsEvals(m.cvode, &s.rhs_for_jacobian);
-  CVodeGetNumLinSolvSetups(m.cvode, &s.linear_setups);
-  CVodeGetNumErrTestFails(m.cvode, &s.error_test_failures);
-  CVodeGetNumNonlinSolvIters(m.cvode, &s.nonlinear_iterations);
-  CVodeGetNumNonlinSolvConvFails(m.cvode, &s.nonlinear_failures);
-  CVodeGetLastOrder(m.cvode, &s.last_order);
-  CVodeGetLastStep(m.cvode, &s.last_step);
+  const IntegratorStats c = m.counters();
+  IntegratorStats s = m.before_restarts;
+  s.steps += c.steps;
+  s.rhs_evaluations += c.rhs_evaluations;
+  s.jacobian_evaluations += c.jacobian_evaluations;
+  s.rhs_for_jacobian += c.rhs_for_jacobian;
+  s.linear_setups += c.linear_setups;
+  s.error_test_failures += c.error_test_failures;
+  s.nonlinear_iterations += c.nonlinear_iterations;
+  s.nonlinear_failures += c.nonlinear_failures;
+  s.last_order = c.last_order;
+  s.last_step = c.last_step;
   return s;
 }
 

@@ -17,6 +17,10 @@ struct IntegratorOptions {
   double max_step = 0.0;                   // [s]; 0: unbounded
   int max_order = 5;                       // BDF order ≤ 5
   long max_steps = 100000;                 // between two output times
+  // Restarts allowed over the integrator's life after a failed step (CV_CONV_FAILURE,
+  // CV_ERR_FAILURE): the method is reinitialised at the last reached state (order 1, new
+  // Jacobian, new step size) and continues. 0: the first failure is final.
+  int max_restarts = 0;
 };
 
 /// Counters since construction (CVODE's, plus the wrapper's Jacobian calls).
@@ -31,6 +35,8 @@ struct IntegratorStats {
   long nonlinear_failures = 0;
   int last_order = 0;
   double last_step = 0.0;
+  std::vector<double> restart_times;  // [s], one per restart after a failed step
+  std::vector<std::string> restart_reasons;
 };
 
 class StiffIntegrator {

@@ -101,6 +101,7 @@ struct DynamicsSpec {
   double min_step = 0;            // [s]
   double max_step = 0;            // [rad] of shaft angle; 0: unbounded
   int max_order = 0;
+  int max_restarts = 0;
   std::array<double, 3> gravity{};  // [m/s^2] in the world frame
 };
 

@@ -441,6 +441,14 @@ std::vector<Field> build_schema() {
            "Maximum BDF order. SUNDIALS CVODE's BDF stops at 5; the paper's MEBDF "
            "went to 6."},
       closed(1, 5), [](auto& c) -> auto& { return c.dynamics.max_order; }));
+  f.push_back(integer(
+      Spec{"dynamics.max_restarts", P::kDefaulted, "10",
+           "Restarts of the BDF method allowed in a run after a failed step (CVODE's "
+           "corrector or error test failing repeatedly at a non-smooth point of the film "
+           "loads): the integrator is reinitialised at the last reached state (order 1, new "
+           "Jacobian) and continues. Each restart is listed in summary.json; 0 makes the "
+           "first such failure final."},
+      closed(0, 10000), [](auto& c) -> auto& { return c.dynamics.max_restarts; }));
   {
     Field g;
     g.key = "dynamics.gravity";

@@ -36,6 +36,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   for (double s : scale) opts.absolute_tolerance.push_back(case_.dynamics.absolute_tolerance * s);
   opts.min_step = case_.dynamics.min_step;
   opts.max_order = case_.dynamics.max_order;
+  opts.max_restarts = case_.dynamics.max_restarts;
   // Samples come from CVODE's interpolation (CV_NORMAL), so the step is bounded only by
   // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
   opts.max_step = case_.dynamics.max_step / omega;
@@ -150,6 +151,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   }
   result.integrator = integ.stats();
   result.film_solves = film_.solve_count();
+  result.film_factorizations = film_.fem().total_factorizations();
   result.wall_time_s = elapsed();
   return result;
 }

@@ -36,6 +36,7 @@ struct RunResult {
   std::vector<ConvergenceEntry> history;
   dynamics::IntegratorStats integrator;
   long film_solves = 0;
+  long film_factorizations = 0;  // numeric LDLᵀ factorisations of the Reynolds matrix
   double wall_time_s = 0;
 };
 

@@ -116,3 +116,83 @@ TEST(StiffIntegrator, FailuresAreErrorsThatNameTheTime) {
     EXPECT_NE(std::string(e.what()).find("CV_TOO_MUCH_WORK"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+
+// y' = −λ (y − sin t) + cos t − K sign(y − sin t) [the last term only for the first
+// `bad_calls` evaluations at t ≥ 0.5], y(0) = 0: y = sin t either way. The sign term, like
+// the kinks of the film loads in the pump model, leaves Newton's method nothing smooth to
+// converge on, so CVODE's steps fail down to min_step (CV_CONV_FAILURE or CV_ERR_FAILURE).
+struct KinkedProblem {
+  static constexpr double kLambda = 1e3;
+  static constexpr double kKink = 1e3;
+  int bad_calls = 0;
+  dyn::StiffIntegrator make(int max_restarts) {
+    dyn::IntegratorOptions o;
+    o.relative_tolerance = 1e-8;
+    o.absolute_tolerance = {1e-10};
+    o.min_step = 1e-6;
+    o.max_restarts = max_restarts;
+    return dyn::StiffIntegrator(
+        1,
+        [this](double t, const double* y, double* f) {
+          const double d = y[0] - std::sin(t);
+          f[0] = -kLambda * d + std::cos(t);
+          if (t >= 0.5 && bad_calls > 0) {
+            --bad_calls;
+            f[0] -= kKink * (d > 0 ? 1.0 : (d < 0 ? -1.0 : 0.0));
+          }
+        },
+        [](double, const double*, const double*, double* j) { j[0] = -kLambda; }, o);
+  }
+};
+
+}  // namespace
+
+TEST(StiffIntegrator, RestartsAfterAFailedStepAndKeepsTheSolutionAndCounters) {
+  constexpr int kBadCalls = 300;
+  // Without restarts the failure is final and names CVODE's reason.
+  {
+    KinkedProblem p;
+    p.bad_calls = kBadCalls;
+    auto integ = p.make(0);
+    double y0[1] = {0.0};
+    integ.reset(0.0, y0);
+    double y[1];
+    try {
+      integ.advance_to(1.0, y);
+      FAIL() << "expected a failed step";
+    } catch (const pg::SolverError& e) {
+      const std::string what = e.what();
+      EXPECT_TRUE(what.find("CV_CONV_FAILURE") != std::string::npos ||
+                  what.find("CV_ERR_FAILURE") != std::string::npos)
+          << what;
+    }
+  }
+  // With restarts the integrator reinitialises at the last reached state and goes on; once
+  // the kink is gone it reaches t = 1 on the exact solution.
+  KinkedProblem p;
+  p.bad_calls = kBadCalls;
+  auto integ = p.make(10000);
+  double y0[1] = {0.0};
+  integ.reset(0.0, y0);
+  double y[1];
+  integ.advance_to(1.0, y);
+  EXPECT_EQ(p.bad_calls, 0);
+  const auto s = integ.stats();
+  ASSERT_FALSE(s.restart_times.empty());
+  EXPECT_EQ(s.restart_times.size(), s.restart_reasons.size());
+  for (double t : s.restart_times) {
+    EXPECT_GE(t, 0.5 - 1e-3);  // failures start where the kink does (to a step)
+    EXPECT_LE(t, 1.0);
+  }
+  // rtol 1e-8 on a solution of size ~0.8, and the kink pulls towards it: 1e-6 absolute.
+  EXPECT_NEAR(y[0], std::sin(1.0), 1e-6);
+  // Counters accumulate across reinitialisations (CVodeReInit zeroes CVODE's own): every
+  // restart follows at least one failed step.
+  EXPECT_GE(s.nonlinear_failures + s.error_test_failures,
+            static_cast<long>(s.restart_times.size()));
+  EXPECT_GT(s.steps, 10);
+  std::printf("%zu restarts, %ld steps, %ld corrector and %ld error-test failures\n",
+              s.restart_times.size(), s.steps, s.nonlinear_failures, s.error_test_failures);
+}
