@@ -58,10 +58,12 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
   }
   EXPECT_TRUE(s["mixed_lubrication_intervals_deg"].is_array());
   for (const char* k : {"steps", "rhs_evaluations", "jacobian_evaluations", "film_solves",
-                        "steps_per_revolution"}) {
+                        "steps_per_revolution", "film_factorizations", "restarts"}) {
     EXPECT_TRUE(s["solver"].contains(k)) << k;
   }
   EXPECT_GT(s["solver"]["film_solves"].get<long>(), 0);
+  EXPECT_GT(s["solver"]["film_factorizations"].get<long>(), 0);
+  EXPECT_TRUE(s["solver"]["restarts"].is_array());
   EXPECT_GT(s["wall_time_s"].get<double>(), 0.0);
   EXPECT_EQ(s["pistongap"]["version"], "0.1.0");
   for (const char* f : {"case.resolved.toml", "command.txt", "snapshots/film_0deg.csv",
