@@ -414,12 +414,13 @@ std::vector<Field> build_schema() {
       u::kFrequency, "1/s", non_negative(),
       [](auto& c) -> auto& { return c.dynamics.baumgarte_kappa; }));
   f.push_back(number(
-      Spec{"dynamics.relative_tolerance", P::kDefaulted, "1e-6",
-           "Relative tolerance of the BDF integrator. Halving both tolerances moves the revolution "
-           "means by < 0.1 % on the baseline (docs/performance.md)."},
+      Spec{"dynamics.relative_tolerance", P::kDefaulted, "1e-5",
+           "Relative tolerance of the BDF integrator. 1e-6 / 1e-5 instead of the defaults moves "
+           "the revolution means by ≤ 0.1 % on the baseline at 2× the cost "
+           "(docs/performance.md)."},
       open(0.0, 0.1), [](auto& c) -> auto& { return c.dynamics.relative_tolerance; }));
   f.push_back(number(
-      Spec{"dynamics.absolute_tolerance", P::kDefaulted, "1e-5",
+      Spec{"dynamics.absolute_tolerance", P::kDefaulted, "1e-4",
            "Absolute tolerance of the integrator, as a fraction of each state's scale: "
            "c for eccentricities, c/L_p for tilts, ω c and ω c/L_p for their rates."},
       open(0.0, 0.1), [](auto& c) -> auto& { return c.dynamics.absolute_tolerance; }));

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "io/loader.hpp"
 #include "sim/simulation.hpp"
@@ -70,8 +71,15 @@ TEST(PumpSimulation, DynamicAndQuasistaticModelsAgree) {
 
 TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
   const Means a = run({});
-  // Half the defaults (1e-6, 1e-5).
-  const Means b = run({"dynamics.relative_tolerance=5e-7", "dynamics.absolute_tolerance=5e-6"});
+  // Half the defaults, whatever they are.
+  const auto defaults = pg::io::load_case(pg::testing::baseline_case(), {}).value.dynamics;
+  char rtol[64];
+  char atol[64];
+  std::snprintf(rtol, sizeof rtol, "dynamics.relative_tolerance=%.17g",
+                0.5 * defaults.relative_tolerance);
+  std::snprintf(atol, sizeof atol, "dynamics.absolute_tolerance=%.17g",
+                0.5 * defaults.absolute_tolerance);
+  const Means b = run({rtol, atol});
   ASSERT_EQ(b.result.status, "converged");
   constexpr double kToleranceSensitivity = 0.005;  // the 0.5 %
   EXPECT_LT(rel(a.friction_power, b.friction_power), kToleranceSensitivity);
