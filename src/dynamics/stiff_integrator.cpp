@@ -50,17 +50,22 @@ struct StiffIntegrator::Impl {
     CVodeGetLastStep(cvode, &s.last_step);
     return s;
   }
-  void accumulate_counters() {
+  // Adds CVODE's counters since the last (re)initialisation to `to`; the last order and
+  // step are the current ones.
+  void add_counters(IntegratorStats& to) const {
     const IntegratorStats c = counters();
-    before_restarts.steps += c.steps;
-    before_restarts.rhs_evaluations += c.rhs_evaluations;
-    before_restarts.jacobian_evaluations += c.jacobian_evaluations;
-    before_restarts.rhs_for_jacobian += c.rhs_for_jacobian;
-    before_restarts.linear_setups += c.linear_setups;
-    before_restarts.error_test_failures += c.error_test_failures;
-    before_restarts.nonlinear_iterations += c.nonlinear_iterations;
-    before_restarts.nonlinear_failures += c.nonlinear_failures;
+    to.steps += c.steps;
+    to.rhs_evaluations += c.rhs_evaluations;
+    to.jacobian_evaluations += c.jacobian_evaluations;
+    to.rhs_for_jacobian += c.rhs_for_jacobian;
+    to.linear_setups += c.linear_setups;
+    to.error_test_failures += c.error_test_failures;
+    to.nonlinear_iterations += c.nonlinear_iterations;
+    to.nonlinear_failures += c.nonlinear_failures;
+    to.last_order = c.last_order;
+    to.last_step = c.last_step;
   }
+  void accumulate_counters() { add_counters(before_restarts); }
 
   ~Impl() {
     if (cvode) CVodeFree(&cvode);
@@ -208,19 +213,8 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
 }
 
 IntegratorStats StiffIntegrator::stats() const {
-  const Impl& m = *impl_;
-  const IntegratorStats c = m.counters();
-  IntegratorStats s = m.before_restarts;
-  s.steps += c.steps;
-  s.rhs_evaluations += c.rhs_evaluations;
-  s.jacobian_evaluations += c.jacobian_evaluations;
-  s.rhs_for_jacobian += c.rhs_for_jacobian;
-  s.linear_setups += c.linear_setups;
-  s.error_test_failures += c.error_test_failures;
-  s.nonlinear_iterations += c.nonlinear_iterations;
-  s.nonlinear_failures += c.nonlinear_failures;
-  s.last_order = c.last_order;
-  s.last_step = c.last_step;
+  IntegratorStats s = impl_->before_restarts;
+  impl_->add_counters(s);
   return s;
 }
 

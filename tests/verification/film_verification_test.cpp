@@ -222,52 +222,53 @@ TEST(FilmVerification, LongBearingTrend) {
   EXPECT_GT(previous, 1.0 - 0.25 * std::tanh(4.0));
 }
 
-TEST(FilmVerification, SqueezeFilmShortGap) {
+namespace {
+// Squeeze film in a short gap, full film: ė_y = 1e-3 m/s at ε = 0.5, L = 2 mm, on the
+// n × n/2 meshes n = 20, 40, 80 (rows graded by β); W from short-bearing theory.
+struct SqueezeStudy {
+  double w = 0;
+  double f[3] = {0, 0, 0};
+  double order = 0;
+};
+SqueezeStudy squeeze_film(double beta) {
   const double L = 2e-3;
   const double eps = 0.5;
   const double edot = 1e-3;  // m/s toward +y
-  const double w = kPi * mu * R * L * L * L * edot * (1 + 2 * eps * eps) /
-                   (c * c * c * std::pow(1 - eps * eps, 2.5));
-  double f[3];
+  SqueezeStudy r;
+  r.w = kPi * mu * R * L * L * L * edot * (1 + 2 * eps * eps) /
+        (c * c * c * std::pow(1 - eps * eps, 2.5));
   int k = 0;
   for (int n : {20, 40, 80}) {
-    film::FilmSolver solver(make_case(n, n / 2));
+    film::FilmSolver solver(
+        make_case(n, n / 2, "none", {"film.edge_grading=" + std::to_string(beta)}));
     film::FilmState s = gap(L);
     s.ecc_y = eps * c;
     s.ecc_y_rate = edot;
-    f[k++] = solver.solve(s).force_y;
+    r.f[k++] = solver.solve(s).force_y;
   }
-  const double order = observed_order(f[0], f[1], f[2]);
-  report("squeeze film, short gap (full film)", -w, f[1], order);
+  r.order = observed_order(r.f[0], r.f[1], r.f[2]);
+  return r;
+}
+}  // namespace
+
+TEST(FilmVerification, SqueezeFilmShortGap) {
+  const SqueezeStudy r = squeeze_film(0.0);
+  report("squeeze film, short gap (full film)", -r.w, r.f[1], r.order);
   // Short-gap theory again drops the circumferential term: ~2 % at L/D = 1/8.
-  EXPECT_NEAR(f[1], -w, 0.03 * w);  // resists the motion
-  EXPECT_GT(order, 1.8);
-  EXPECT_LT(order, 2.3);
+  EXPECT_NEAR(r.f[1], -r.w, 0.03 * r.w);  // resists the motion
+  EXPECT_GT(r.order, 1.8);
+  EXPECT_LT(r.order, 2.3);
 }
 
 // The same squeeze film on rows clustered towards the edges (film.edge_grading, the
 // baseline's mesh): a smooth mapping of a uniform grid, so still second order, and within
 // the short-gap model tolerance of the closed form.
 TEST(FilmVerification, SqueezeFilmShortGapGradedRows) {
-  const double L = 2e-3;
-  const double eps = 0.5;
-  const double edot = 1e-3;
-  const double w = kPi * mu * R * L * L * L * edot * (1 + 2 * eps * eps) /
-                   (c * c * c * std::pow(1 - eps * eps, 2.5));
-  double f[3];
-  int k = 0;
-  for (int n : {20, 40, 80}) {
-    film::FilmSolver solver(make_case(n, n / 2, "none", {"film.edge_grading=0.8"}));
-    film::FilmState s = gap(L);
-    s.ecc_y = eps * c;
-    s.ecc_y_rate = edot;
-    f[k++] = solver.solve(s).force_y;
-  }
-  const double order = observed_order(f[0], f[1], f[2]);
-  report("squeeze film, short gap, rows graded β = 0.8", -w, f[1], order);
-  EXPECT_NEAR(f[1], -w, 0.03 * w);
-  EXPECT_GT(order, 1.8);
-  EXPECT_LT(order, 2.3);
+  const SqueezeStudy r = squeeze_film(0.8);
+  report("squeeze film, short gap, rows graded β = 0.8", -r.w, r.f[1], r.order);
+  EXPECT_NEAR(r.f[1], -r.w, 0.03 * r.w);
+  EXPECT_GT(r.order, 1.8);
+  EXPECT_LT(r.order, 2.3);
 }
 
 TEST(FilmVerification, TiltedPistonSideForce) {

@@ -17,35 +17,18 @@
 #include <cmath>
 #include <cstdio>
 
-#include "io/loader.hpp"
-#include "sim/simulation.hpp"
-#include "test_support.hpp"
+#include "pump_run_means.hpp"
 
 namespace {
 
-struct Means {
-  double friction_power = 0, leakage = 0, moft_min = 1e300;
-};
+using Means = pg::testing::RunMeans;
 
 Means run(int n) {
-  const auto c = pg::io::load_case(
-                     pg::testing::baseline_case(),
-                     {"film.elements_circumferential=" + std::to_string(n),
-                      "film.elements_axial=" + std::to_string(n), "dynamics.model=\"quasistatic\"",
-                      "dynamics.relative_tolerance=1e-5", "dynamics.absolute_tolerance=1e-4"})
-                     .value;
-  pg::sim::Simulation sim(c);
-  const auto r = sim.run();
-  EXPECT_EQ(r.status, "converged") << n << " × " << n << ": " << r.failure;
-  Means m;
-  for (const auto& s : r.samples) {
-    m.friction_power += s.loads.power_loss_viscous + s.loads.power_loss_contact;
-    m.leakage += s.loads.leakage_outer_couette + s.loads.leakage_outer_poiseuille;
-    m.moft_min = std::min(m.moft_min, s.loads.moft);
-  }
-  const double count = static_cast<double>(r.samples.size());
-  m.friction_power /= count;
-  m.leakage /= count;
+  Means m = pg::testing::run_baseline_means(
+      {"film.elements_circumferential=" + std::to_string(n),
+       "film.elements_axial=" + std::to_string(n), "dynamics.model=\"quasistatic\"",
+       "dynamics.relative_tolerance=1e-5", "dynamics.absolute_tolerance=1e-4"});
+  EXPECT_EQ(m.result.status, "converged") << n << " × " << n << ": " << m.result.failure;
   return m;
 }
 

@@ -9,33 +9,17 @@
 #include <cstdio>
 
 #include "io/loader.hpp"
-#include "sim/simulation.hpp"
+#include "pump_run_means.hpp"
 #include "test_support.hpp"
 
 namespace {
 
-struct Means {
-  double friction_power = 0, leakage = 0, moft_min = 1e300, constraint_max = 0;
-  pg::sim::RunResult result;
-};
+using Means = pg::testing::RunMeans;
 
 Means run(std::vector<std::string> extra) {
   std::vector<std::string> o = {"film.elements_circumferential=16", "film.elements_axial=10"};
   o.insert(o.end(), extra.begin(), extra.end());
-  const auto c = pg::io::load_case(pg::testing::baseline_case(), o).value;
-  pg::sim::Simulation sim(c);
-  Means m;
-  m.result = sim.run();
-  for (const auto& s : m.result.samples) {
-    m.friction_power += s.loads.power_loss_viscous + s.loads.power_loss_contact;
-    m.leakage += s.loads.leakage_outer_couette + s.loads.leakage_outer_poiseuille;
-    m.moft_min = std::min(m.moft_min, s.loads.moft);
-    m.constraint_max = std::max(m.constraint_max, s.constraint_residual);
-  }
-  const double n = static_cast<double>(m.result.samples.size());
-  m.friction_power /= n;
-  m.leakage /= n;
-  return m;
+  return pg::testing::run_baseline_means(o);
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
