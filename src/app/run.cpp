@@ -272,13 +272,13 @@ int run_simulation(const RunOptions& options) {
                        {"film_solves_per_revolution", static_cast<double>(r.film_solves) / revs},
                        {"film_factorizations", r.film_factorizations}};
   ordered_json restarts = ordered_json::array();
-  for (std::size_t i = 0; i < r.integrator.restart_times.size(); ++i) {
-    const double t = r.integrator.restart_times[i];
+  for (const auto& restart : r.integrator.restarts) {
+    const double t = restart.time;
     const double turns = t * c.pump.shaft_speed / (2.0 * std::numbers::pi);
     restarts.push_back({{"time_s", t},
                         {"revolution", static_cast<int>(turns) + 1},
                         {"shaft_angle_deg", (turns - std::floor(turns)) * 360.0},
-                        {"reason", r.integrator.restart_reasons[i]}});
+                        {"reason", restart.reason}});
   }
   summary["solver"]["restarts"] = restarts;
   summary["wall_time_s"] = r.wall_time_s;
@@ -340,10 +340,10 @@ int run_simulation(const RunOptions& options) {
           "solves{}\n",
           r.revolutions, r.history.back().change, c.periodic.tolerance, r.wall_time_s,
           r.integrator.steps, r.film_solves,
-          r.integrator.restart_times.empty()
+          r.integrator.restarts.empty()
               ? std::string()
               : fmt::format(", {} integrator restart(s) (summary.json: solver.restarts)",
-                            r.integrator.restart_times.size()));
+                            r.integrator.restarts.size()));
       if (!r.samples.empty()) {
         fmt::print(
             "  MOFT min {:.3f} um, mean leakage {:.4g} m^3/s, mean friction power {:.4g} W\n",
@@ -380,7 +380,7 @@ int run_bench(const RunOptions& options) {
   fmt::print("  Jacobians per revolution   {:.1f}\n",
              static_cast<double>(r.integrator.jacobian_evaluations) / revs);
   fmt::print("  film solves per revolution {:.0f}\n", static_cast<double>(r.film_solves) / revs);
-  fmt::print("  integrator restarts        {}\n", r.integrator.restart_times.size());
+  fmt::print("  integrator restarts        {}\n", r.integrator.restarts.size());
   fmt::print("  factorisations per solve   {:.2f} (numeric LDLT of the Reynolds matrix)\n",
              r.film_solves > 0
                  ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)

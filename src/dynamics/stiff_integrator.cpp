@@ -31,7 +31,8 @@ struct StiffIntegrator::Impl {
   long user_jacobians = 0;
   bool non_finite = false;
   int max_restarts = 0;
-  IntegratorStats before_restarts;  // counters accumulated before the last reinitialisation
+  // Counters up to the last reinitialisation (CVodeReInit zeroes CVODE's), and the restarts.
+  IntegratorStats accumulated;
 
   // CVODE's counters since the last (re)initialisation.
   IntegratorStats counters() const {
@@ -65,7 +66,6 @@ struct StiffIntegrator::Impl {
     to.last_order = c.last_order;
     to.last_step = c.last_step;
   }
-  void accumulate_counters() { add_counters(before_restarts); }
 
   ~Impl() {
     if (cvode) CVodeFree(&cvode);
@@ -172,7 +172,7 @@ StiffIntegrator::~StiffIntegrator() = default;
 void StiffIntegrator::reset(double t0, const double* y0) {
   Impl& m = *impl_;
   for (int i = 0; i < m.n; ++i) N_VGetArrayPointer(m.y)[i] = y0[i];
-  m.accumulate_counters();  // CVodeReInit zeroes CVODE's counters
+  m.add_counters(m.accumulated);  // CVodeReInit zeroes CVODE's counters
   check(CVodeReInit(m.cvode, t0, m.y), "CVodeReInit");
   t_ = t0;
 }
@@ -192,7 +192,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
     const bool restartable = flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE;
-    const auto restarts = static_cast<int>(m.before_restarts.restart_times.size());
+    const auto restarts = static_cast<int>(m.accumulated.restarts.size());
     if (!restartable || restarts >= m.max_restarts) {
       if (restartable && m.max_restarts > 0) {
         reason += fmt::format(" (after {} restart(s), the allowed maximum)", restarts);
@@ -201,10 +201,9 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     }
     // Restart from the last reached state: CVODE keeps y(t_cur) in its history array.
     check(CVodeGetDky(m.cvode, t_fail, 0, m.y), "CVodeGetDky");
-    m.accumulate_counters();
+    m.add_counters(m.accumulated);
     check(CVodeReInit(m.cvode, t_fail, m.y), "CVodeReInit");
-    m.before_restarts.restart_times.push_back(t_fail);
-    m.before_restarts.restart_reasons.push_back(flag_name(flag));
+    m.accumulated.restarts.push_back({t_fail, flag_name(flag)});
     m.last_message.clear();
     m.non_finite = false;
   }
@@ -213,7 +212,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
 }
 
 IntegratorStats StiffIntegrator::stats() const {
-  IntegratorStats s = impl_->before_restarts;
+  IntegratorStats s = impl_->accumulated;
   impl_->add_counters(s);
   return s;
 }

@@ -23,6 +23,12 @@ struct IntegratorOptions {
   int max_restarts = 0;
 };
 
+/// A restart after a failed step: when, and CVODE's flag (CV_CONV_FAILURE, CV_ERR_FAILURE).
+struct IntegratorRestart {
+  double time = 0.0;  // [s]
+  std::string reason;
+};
+
 /// Counters since construction (CVODE's, plus the wrapper's Jacobian calls).
 struct IntegratorStats {
   long steps = 0;
@@ -35,8 +41,7 @@ struct IntegratorStats {
   long nonlinear_failures = 0;
   int last_order = 0;
   double last_step = 0.0;
-  std::vector<double> restart_times;  // [s], one per restart after a failed step
-  std::vector<std::string> restart_reasons;
+  std::vector<IntegratorRestart> restarts;
 };
 
 class StiffIntegrator {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <memory>
 
 #include "core/error.hpp"
 
@@ -126,14 +127,16 @@ namespace {
 struct KinkedProblem {
   static constexpr double kLambda = 1e3;
   static constexpr double kKink = 1e3;
-  int bad_calls = 0;
-  dyn::StiffIntegrator make(int max_restarts) {
+  static constexpr int kBadCalls = 300;
+  int bad_calls = kBadCalls;
+  // The integrator at y(0) = 0, ready for advance_to.
+  std::unique_ptr<dyn::StiffIntegrator> start(int max_restarts) {
     dyn::IntegratorOptions o;
     o.relative_tolerance = 1e-8;
     o.absolute_tolerance = {1e-10};
     o.min_step = 1e-6;
     o.max_restarts = max_restarts;
-    return dyn::StiffIntegrator(
+    auto integ = std::make_unique<dyn::StiffIntegrator>(
         1,
         [this](double t, const double* y, double* f) {
           const double d = y[0] - std::sin(t);
@@ -144,23 +147,22 @@ struct KinkedProblem {
           }
         },
         [](double, const double*, const double*, double* j) { j[0] = -kLambda; }, o);
+    const double y0[1] = {0.0};
+    integ->reset(0.0, y0);
+    return integ;
   }
 };
 
 }  // namespace
 
 TEST(StiffIntegrator, RestartsAfterAFailedStepAndKeepsTheSolutionAndCounters) {
-  constexpr int kBadCalls = 300;
   // Without restarts the failure is final and names CVODE's reason.
   {
     KinkedProblem p;
-    p.bad_calls = kBadCalls;
-    auto integ = p.make(0);
-    double y0[1] = {0.0};
-    integ.reset(0.0, y0);
+    auto integ = p.start(0);
     double y[1];
     try {
-      integ.advance_to(1.0, y);
+      integ->advance_to(1.0, y);
       FAIL() << "expected a failed step";
     } catch (const pg::SolverError& e) {
       const std::string what = e.what();
@@ -172,27 +174,23 @@ TEST(StiffIntegrator, RestartsAfterAFailedStepAndKeepsTheSolutionAndCounters) {
   // With restarts the integrator reinitialises at the last reached state and goes on; once
   // the kink is gone it reaches t = 1 on the exact solution.
   KinkedProblem p;
-  p.bad_calls = kBadCalls;
-  auto integ = p.make(10000);
-  double y0[1] = {0.0};
-  integ.reset(0.0, y0);
+  auto integ = p.start(10000);
   double y[1];
-  integ.advance_to(1.0, y);
+  integ->advance_to(1.0, y);
   EXPECT_EQ(p.bad_calls, 0);
-  const auto s = integ.stats();
-  ASSERT_FALSE(s.restart_times.empty());
-  EXPECT_EQ(s.restart_times.size(), s.restart_reasons.size());
-  for (double t : s.restart_times) {
-    EXPECT_GE(t, 0.5 - 1e-3);  // failures start where the kink does (to a step)
-    EXPECT_LE(t, 1.0);
+  const auto s = integ->stats();
+  ASSERT_FALSE(s.restarts.empty());
+  for (const auto& r : s.restarts) {
+    EXPECT_GE(r.time, 0.5 - 1e-3);  // failures start where the kink does (to a step)
+    EXPECT_LE(r.time, 1.0);
+    EXPECT_TRUE(r.reason == "CV_CONV_FAILURE" || r.reason == "CV_ERR_FAILURE") << r.reason;
   }
   // rtol 1e-8 on a solution of size ~0.8, and the kink pulls towards it: 1e-6 absolute.
   EXPECT_NEAR(y[0], std::sin(1.0), 1e-6);
   // Counters accumulate across reinitialisations (CVodeReInit zeroes CVODE's own): every
   // restart follows at least one failed step.
-  EXPECT_GE(s.nonlinear_failures + s.error_test_failures,
-            static_cast<long>(s.restart_times.size()));
+  EXPECT_GE(s.nonlinear_failures + s.error_test_failures, static_cast<long>(s.restarts.size()));
   EXPECT_GT(s.steps, 10);
   std::printf("%zu restarts, %ld steps, %ld corrector and %ld error-test failures\n",
-              s.restart_times.size(), s.steps, s.nonlinear_failures, s.error_test_failures);
+              s.restarts.size(), s.steps, s.nonlinear_failures, s.error_test_failures);
 }
