@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "fem/band_ldlt.hpp"
 #include "film/film_solver.hpp"
 #include "io/loader.hpp"
 
@@ -70,19 +71,33 @@ void BM_BareFactorizeSolve(benchmark::State& state) {
   solver.solve(pose(solver, cavitating));
   const Eigen::SparseMatrix<double> k = solver.fem().constrained_matrix();
   const Eigen::VectorXd f = solver.fem().constrained_rhs();
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  ldlt.analyzePattern(k);
   Eigen::VectorXd p(f.size());
-  for (auto _ : state) {
-    ldlt.factorize(k);
-    p = ldlt.solve(f);
-    benchmark::DoNotOptimize(p.data());
+  // Third argument: 0 = Eigen's sparse LDLᵀ with AMD ordering, 1 = the dense band
+  // (fem/band_ldlt.hpp); the strip solver picks the band up to kMaxDenseBandwidth.
+  if (state.range(2) == 0) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+    ldlt.analyzePattern(k);
+    for (auto _ : state) {
+      ldlt.factorize(k);
+      p = ldlt.solve(f);
+      benchmark::DoNotOptimize(p.data());
+    }
+  } else {
+    pg::fem::BandLdlt band;
+    band.analyze(k);
+    for (auto _ : state) {
+      band.factorize(k);
+      p = f;
+      band.solve_in_place(p);
+      benchmark::DoNotOptimize(p.data());
+    }
   }
   state.counters["nodes"] = static_cast<double>(k.rows());
-  state.SetLabel(cavitating ? "cavitating" : "full film");
+  state.SetLabel(std::string(state.range(2) == 0 ? "sparse AMD, " : "dense band, ") +
+                 (cavitating ? "cavitating" : "full film"));
 }
 BENCHMARK(BM_BareFactorizeSolve)
-    ->ArgsProduct({{20, 40, 80, 160}, {0, 1}})
+    ->ArgsProduct({{20, 40, 80, 160}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -21,6 +21,7 @@ pg_test_suite(pg_unit_tests unit
   unit/kinematics_test.cpp
   unit/chamber_pressure_test.cpp
   unit/strip_fem_test.cpp
+  unit/band_ldlt_test.cpp
   unit/film_velocity_jacobian_test.cpp
   unit/film_mesh_test.cpp
   unit/sweep_test.cpp

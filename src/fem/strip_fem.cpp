@@ -9,8 +9,12 @@
 
 namespace pg::fem {
 
-PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference)
-    : n_theta_(n_theta), n_rows_(n_rows), dx_(circumference / n_theta) {
+PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference,
+                                   int max_dense_bandwidth)
+    : n_theta_(n_theta),
+      n_rows_(n_rows),
+      dx_(circumference / n_theta),
+      max_dense_bandwidth_(max_dense_bandwidth) {
   if (n_theta < 3 || n_rows < 2) {
     throw SolverError(fmt::format(
         "FEM strip needs ≥ 3 elements around and ≥ 2 node rows, got {} × {}", n_theta, n_rows));
@@ -94,7 +98,12 @@ PeriodicStripFem::BandSystem& PeriodicStripFem::band_system(int interior_rows) {
   b.p = Eigen::VectorXd::Zero(n_local);
   b.s = Eigen::VectorXd::Zero(n_local);
   b.ds = Eigen::VectorXd::Zero(n_local);
-  b.ldlt.analyzePattern(b.k);
+  b.dense = BandLdlt::half_bandwidth(b.k) <= max_dense_bandwidth_;
+  if (b.dense) {
+    b.band.analyze(b.k);
+  } else {
+    b.ldlt.analyzePattern(b.k);
+  }
   ++symbolic_count_;
   return b;
 }
@@ -158,11 +167,11 @@ void PeriodicStripFem::assemble() {
   }
 }
 
-bool PeriodicStripFem::apply_constraints() {
+int PeriodicStripFem::apply_constraints() {
   BandSystem& b = *band_;
-  bool changed = !b.factorized;
   const int offset = (row_lo_ + 1) * n_theta_;
   const int n_local = static_cast<int>(b.f.size());
+  int first_changed = b.factorized ? n_local : 0;
   const double* kv = k_full_.valuePtr();
   const int* outer = k_full_.outerIndexPtr();
   const int* rows = k_full_.innerIndexPtr();
@@ -181,7 +190,8 @@ bool PeriodicStripFem::apply_constraints() {
       // Exact comparison on purpose: the factorisation is reused only for an identical matrix.
       if (bv[k] != value) {
         bv[k] = value;
-        changed = true;
+        // Entry (r, c) and its mirror change rows max(r, c) on of the factor.
+        first_changed = std::min(first_changed, std::max(cl, b_rows[k]));
       }
     }
     if (!c_free) {
@@ -196,21 +206,35 @@ bool PeriodicStripFem::apply_constraints() {
     }
     b.f[cl] = rhs;
   }
-  return changed;
+  return first_changed;
 }
 
-void PeriodicStripFem::factorize_and_solve(bool refactorize) {
+void PeriodicStripFem::solve_in_place(Eigen::VectorXd& x) {
   BandSystem& b = *band_;
-  if (refactorize) {
+  if (b.dense) {
+    b.band.solve_in_place(x);
+  } else {
+    x = b.ldlt.solve(x);
+  }
+}
+
+void PeriodicStripFem::factorize_and_solve(int first_changed_row) {
+  BandSystem& b = *band_;
+  if (first_changed_row < static_cast<int>(b.f.size())) {
     b.factorized = false;
-    b.ldlt.factorize(b.k);
     ++stats_.factorizations;
     ++total_factorizations_;
     // The Reynolds matrix is symmetric positive definite; LDLᵀ also factorises indefinite
     // matrices, so a non-positive pivot is checked for explicitly.
-    bool positive = b.ldlt.info() == Eigen::Success;
-    const auto& pivots = b.ldlt.vectorD();
-    for (Eigen::Index i = 0; positive && i < pivots.size(); ++i) positive = pivots[i] > 0.0;
+    bool positive = false;
+    if (b.dense) {
+      positive = b.band.factorize(b.k, first_changed_row);
+    } else {
+      b.ldlt.factorize(b.k);
+      positive = b.ldlt.info() == Eigen::Success;
+      const auto& pivots = b.ldlt.vectorD();
+      for (Eigen::Index i = 0; positive && i < pivots.size(); ++i) positive = pivots[i] > 0.0;
+    }
     if (!positive) {
       throw SolverError(
           "Reynolds system: sparse Cholesky factorisation failed (matrix not positive definite; "
@@ -218,8 +242,9 @@ void PeriodicStripFem::factorize_and_solve(bool refactorize) {
     }
     b.factorized = true;
   }
-  b.p = b.ldlt.solve(b.f);
-  if (b.ldlt.info() != Eigen::Success || !b.p.allFinite()) {
+  b.p = b.f;
+  solve_in_place(b.p);
+  if (!b.p.allFinite()) {
     throw SolverError("Reynolds system: the solve produced non-finite pressures");
   }
   // Scatter: interior nodes from the solve, constrained nodes their values, inactive 0.
@@ -289,7 +314,8 @@ void PeriodicStripFem::solve_sensitivity(const Eigen::VectorXd& rhs, Eigen::Vect
     const auto node = static_cast<std::size_t>(l + offset);
     b.s[l] = status_[node] == NodeStatus::kFree ? rhs[static_cast<Eigen::Index>(node)] : 0.0;
   }
-  b.ds = b.ldlt.solve(b.s);
+  b.ds = b.s;
+  solve_in_place(b.ds);
   x.setZero();
   for (Eigen::Index l = 0; l < b.s.size(); ++l) {
     const auto node = static_cast<std::size_t>(l + offset);

@@ -7,7 +7,10 @@
 // rows (Dirichlet rows are eliminated, cavitated nodes become identity rows); since the
 // structured pattern is the same for every band of the same height, its symbolic
 // factorisation is computed once per height and cached (a snapped mesh sees a few dozen
-// heights per revolution, a mapped mesh one).
+// heights per revolution, a mapped mesh one). Numbered row by row, the system's half
+// bandwidth is n_theta + 1: up to kMaxDenseBandwidth it is factorised as a dense band
+// (BandLdlt, refactorised only from the first changed row when the active set changes),
+// above it by Eigen's sparse LDLᵀ with AMD ordering, which has less fill on fine meshes.
 #pragma once
 
 #include <Eigen/SparseCholesky>
@@ -17,7 +20,13 @@
 #include <memory>
 #include <vector>
 
+#include "fem/band_ldlt.hpp"
+
 namespace pg::fem {
+
+/// Largest half bandwidth factorised as a dense band (measured, docs/performance.md: the
+/// band is faster at 40 and 80 elements around, AMD at 160).
+inline constexpr int kMaxDenseBandwidth = 120;
 
 /// Per-triangle input of one assembly, filled by the caller (film/):
 /// kx = ∫_T a_x dA, ky = ∫_T a_y dA (the P1 gradients are constant on T), and
@@ -39,8 +48,10 @@ struct SolveStats {
 
 class PeriodicStripFem {
  public:
-  /// n_theta elements (and nodes) around, n_rows node rows along.
-  PeriodicStripFem(int n_theta, int n_rows, double circumference);
+  /// n_theta elements (and nodes) around, n_rows node rows along. Systems whose half
+  /// bandwidth exceeds max_dense_bandwidth are factorised sparse (tests force either path).
+  PeriodicStripFem(int n_theta, int n_rows, double circumference,
+                   int max_dense_bandwidth = kMaxDenseBandwidth);
 
   int n_theta() const { return n_theta_; }
   int n_rows() const { return n_rows_; }
@@ -117,11 +128,16 @@ class PeriodicStripFem {
   /// Number of distinct band heights analysed so far (symbolic factorisations).
   int symbolic_factorizations() const { return symbolic_count_; }
 
+  /// Whether the current band's system is factorised as a dense band (else sparse AMD).
+  bool dense_band() const { return band_ != nullptr && band_->dense; }
+
  private:
   // The factorised system for bands of one height: interior rows only.
   struct BandSystem {
     Eigen::SparseMatrix<double> k;
     std::vector<int> rel_pos;  // per local entry: its position within the full column
+    bool dense = false;        // factorised by `band` (else by `ldlt`)
+    BandLdlt band;
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
     Eigen::VectorXd f;
     Eigen::VectorXd p;
@@ -130,14 +146,18 @@ class PeriodicStripFem {
     bool factorized = false;  // ldlt holds the factorisation of the current values of k
   };
   BandSystem& band_system(int interior_rows);
-  // Writes the constrained band matrix and right-hand side; returns whether any matrix
-  // value changed since the last factorisation (if not, the factorisation is reused).
-  bool apply_constraints();
-  void factorize_and_solve(bool refactorize);
+  // Writes the constrained band matrix and right-hand side; returns the first local row
+  // whose matrix values changed since the last factorisation (0 if there is none to reuse,
+  // the system size if nothing changed: the factorisation is then reused).
+  int apply_constraints();
+  void factorize_and_solve(int first_changed_row);
+  // x ← K⁻¹ x with the current factorisation.
+  void solve_in_place(Eigen::VectorXd& x);
 
   int n_theta_;
   int n_rows_;
   double dx_;
+  int max_dense_bandwidth_;
   Eigen::SparseMatrix<double> k_full_;  // unconstrained stiffness, full symmetric pattern
   std::vector<int> value_index_;        // 9 per triangle: position of (a,b) in the values
   std::vector<std::array<int, 3>> triangle_nodes_;  // vertices of each triangle
