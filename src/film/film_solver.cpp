@@ -115,6 +115,7 @@ FilmSolver::FilmSolver(const io::Case& c)
   pc_q_.assign(n_points, 0.0);
   for (auto& d : dsource_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
   for (auto& d : dpressure_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
+  for (auto& g : load_weight_) g = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
 }
 
@@ -281,6 +282,7 @@ const FilmLoads& FilmSolver::solve(const FilmState& s) {
                              s.case_pressure == last_state_.case_pressure &&
                              s.chamber_pressure == last_state_.chamber_pressure;
   geometry_valid_ = false;  // until this solve has completed
+  if (!same_geometry) ++geometry_count_;
   place_rows(s);
   assemble_inputs(s, same_geometry);
   fem_.assemble();
@@ -457,31 +459,63 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
   (void)kPi;
 }
 
+// Per geometry (built on the first call after a new geometry, MODEL.md §8): the
+// sensitivity sources ∂f/∂(velocity k), which depend on the film thickness only, the nodal
+// weights of the nine load components that are linear in the pressure, and the integrals of
+// the Couette shear and the asperity pressure that make the explicit v_p terms.
+void FilmSolver::build_derivative_weights() {
+  const FilmState& s = last_state_;
+  for (auto& d : dsource_) d.setZero();
+  for (auto& g : load_weight_) g.setZero();
+  shear_v_moments_ = {};
+  contact_moments_ = {};
+  const double r = radius_;
+  for_each_point(
+      [](const TriangleView&) {},
+      [&](const TriangleView& tri, const PointView& pt) {
+        const double w = tri.w;
+        const double st = pt.sin_t;
+        const double ct = pt.cos_t;
+        const double zeta = pt.zeta;
+        // ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
+        const double pc = phi_c_q_[pt.qi];
+        const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+        const double dpsi[kNumVelocities] = {-pc * st, -pc * ct, pc * zeta * ct, -pc * zeta * st,
+                                             (-0.5 * pc + 0.5 * dphis_q_[pt.qi]) * dhdy};
+        const double sp = shear_p_q_[pt.qi];
+        for (int a = 0; a < 3; ++a) {
+          const auto node = static_cast<Eigen::Index>(tri.nodes[static_cast<std::size_t>(a)]);
+          const double wb = w * bary_[static_cast<std::size_t>(pt.q)][static_cast<std::size_t>(a)];
+          for (int k = 0; k < kNumVelocities; ++k)
+            dsource_[static_cast<std::size_t>(k)][node] -= wb * dpsi[k];
+          // Normal load of the pressure at the point, −p n dA, and the shear of its gradient,
+          // −Φfp (h_f/2) ∇p, in the components of compute_loads().
+          const double gx = -w * sp * tri.grad[0][static_cast<std::size_t>(a)];
+          const double gy = -w * sp * tri.grad[1][static_cast<std::size_t>(a)];
+          load_weight_[kWeightForceX][node] -= wb * st;
+          load_weight_[kWeightForceY][node] -= wb * ct;
+          load_weight_[kWeightMomentX][node] += wb * zeta * ct;
+          load_weight_[kWeightMomentY][node] -= wb * zeta * st;
+          load_weight_[kWeightFrictionX][node] += gx * ct;
+          load_weight_[kWeightFrictionY][node] -= gx * st;
+          load_weight_[kWeightFrictionAxial][node] += gy;
+          load_weight_[kWeightFrictionMomentX][node] += gx * zeta * st + gy * r * ct;
+          load_weight_[kWeightFrictionMomentY][node] += gx * zeta * ct - gy * r * st;
+        }
+        const double basis[5] = {w * ct, w * st, w, w * zeta * st, w * zeta * ct};
+        for (int m = 0; m < 5; ++m) {
+          shear_v_moments_[static_cast<std::size_t>(m)] += shear_v_q_[pt.qi] * basis[m];
+          contact_moments_[static_cast<std::size_t>(m)] += pc_q_[pt.qi] * basis[m];
+        }
+      });
+  derivative_geometry_ = geometry_count_;
+}
+
 const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivatives() {
   const FilmState& s = last_state_;
-  const double u = s.sliding_velocity;
-  const double v = s.axial_velocity;
-  const double speed = std::hypot(u, v);
-  const bool vector_friction = case_.surfaces.contact_friction == io::ContactFriction::kVector;
-  const double mu_f = case_.surfaces.friction_coefficient;
+  if (derivative_geometry_ != geometry_count_) build_derivative_weights();
   const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
-  // Element loads of ∂ψ/∂(velocity k) for all k in one pass;
-  // ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
-  for (auto& d : dsource_) d.setZero();
-  for_each_point([](const TriangleView&) {},
-                 [&](const TriangleView& tri, const PointView& pt) {
-                   const double pc = phi_c_q_[pt.qi];
-                   const double dhdy = -s.tilt_y * pt.sin_t + s.tilt_x * pt.cos_t;
-                   const double dpsi[kNumVelocities] = {
-                       -pc * pt.sin_t, -pc * pt.cos_t, pc * pt.zeta * pt.cos_t,
-                       -pc * pt.zeta * pt.sin_t, (-0.5 * pc + 0.5 * dphis_q_[pt.qi]) * dhdy};
-                   for (int a = 0; a < 3; ++a) {
-                     const int node = tri.nodes[static_cast<std::size_t>(a)];
-                     const double wb = tri.w * bary_[pt.q][a];
-                     for (int k = 0; k < kNumVelocities; ++k)
-                       dsource_[static_cast<std::size_t>(k)][node] -= wb * dpsi[k];
-                   }
-                 });
+  std::array<LoadDerivative, kNumVelocities> d{};
   for (int k = 0; k < kNumVelocities; ++k) {
     auto& dp = dpressure_[static_cast<std::size_t>(k)];
     fem_.solve_sensitivity(dsource_[static_cast<std::size_t>(k)], dp);
@@ -490,44 +524,38 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
         if (clipped_[static_cast<std::size_t>(n)]) dp[n] = 0.0;
       }
     }
+    LoadDerivative& dk = d[static_cast<std::size_t>(k)];
+    dk.force_x = load_weight_[kWeightForceX].dot(dp);
+    dk.force_y = load_weight_[kWeightForceY].dot(dp);
+    dk.moment_x = load_weight_[kWeightMomentX].dot(dp);
+    dk.moment_y = load_weight_[kWeightMomentY].dot(dp);
+    dk.friction_force_x = load_weight_[kWeightFrictionX].dot(dp);
+    dk.friction_force_y = load_weight_[kWeightFrictionY].dot(dp);
+    dk.friction_force_axial = load_weight_[kWeightFrictionAxial].dot(dp);
+    dk.friction_moment_x = load_weight_[kWeightFrictionMomentX].dot(dp);
+    dk.friction_moment_y = load_weight_[kWeightFrictionMomentY].dot(dp);
   }
-  std::array<LoadDerivative, kNumVelocities> d{};
-  std::array<TriangleField, kNumVelocities> dpf;
-  auto on_triangle = [&](const TriangleView& tri) {
-    for (int k = 0; k < kNumVelocities; ++k)
-      dpf[static_cast<std::size_t>(k)].gather(dpressure_[static_cast<std::size_t>(k)], tri);
-  };
-  auto on_point = [&](const TriangleView& tri, const PointView& pt) {
-    const double w = tri.w;
-    const double st = pt.sin_t;
-    const double ct = pt.cos_t;
-    const double zeta = pt.zeta;
-    for (int k = 0; k < kNumVelocities; ++k) {
-      const TriangleField& f = dpf[static_cast<std::size_t>(k)];
-      LoadDerivative& dk = d[static_cast<std::size_t>(k)];
-      const double pq = f.at(bary_[static_cast<std::size_t>(pt.q)]);
-      dk.force_x -= w * pq * st;
-      dk.force_y -= w * pq * ct;
-      dk.moment_x += w * pq * zeta * ct;
-      dk.moment_y -= w * pq * zeta * st;
-      double sx = -shear_p_q_[pt.qi] * f.dx;
-      double sy = -shear_p_q_[pt.qi] * f.dy;
-      if (k == kAxialVelocity) {
-        sy -= shear_v_q_[pt.qi];  // τ_y ∋ −μ v_p (Φf − φfs)/h_c
-        if (vector_friction && speed > 0) {
-          const double inv3 = 1.0 / (speed * speed * speed);
-          sx += mu_f * pc_q_[pt.qi] * (-u * v * inv3);
-          sy += mu_f * pc_q_[pt.qi] * (-u * u * inv3);
-        }
-      }
-      dk.friction_force_x += w * sx * ct;
-      dk.friction_force_y -= w * sx * st;
-      dk.friction_force_axial += w * sy;
-      dk.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
-      dk.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
-    }
-  };
-  for_each_point(on_triangle, on_point);
+  // v_p also enters the shear explicitly: τ_y ∋ −μ v_p (Φf − φfs)/h_c, and with vector
+  // contact friction the direction (u, −v_p)/|·| of μ_f p_c (MODEL.md §7).
+  const double u = s.sliding_velocity;
+  const double v = s.axial_velocity;
+  const double speed = std::hypot(u, v);
+  double ax = 0.0;  // ∂(contact shear x)/∂v_p per unit p_c
+  double ay = 0.0;  // ∂(contact shear y)/∂v_p per unit p_c
+  if (case_.surfaces.contact_friction == io::ContactFriction::kVector && speed > 0) {
+    const double inv3 = 1.0 / (speed * speed * speed);
+    ax = case_.surfaces.friction_coefficient * (-u * v * inv3);
+    ay = case_.surfaces.friction_coefficient * (-u * u * inv3);
+  }
+  const auto& sv = shear_v_moments_;  // ∫ μ(Φf − φfs)/h_c × {cos θ, sin θ, 1, ζ sin θ, ζ cos θ}
+  const auto& pc = contact_moments_;  // ∫ p_c × the same
+  // Per point: sx ∋ ax p_c, sy ∋ −shear_v + ay p_c.
+  LoadDerivative& da = d[kAxialVelocity];
+  da.friction_force_x += ax * pc[0];
+  da.friction_force_y -= ax * pc[1];
+  da.friction_force_axial += -sv[2] + ay * pc[2];
+  da.friction_moment_x += ax * pc[3] + radius_ * (-sv[0] + ay * pc[0]);
+  da.friction_moment_y += ax * pc[4] - radius_ * (-sv[1] + ay * pc[1]);
   derivatives_ = d;
   return derivatives_;
 }

@@ -132,6 +132,7 @@ class FilmSolver {
   // same_geometry: only the velocities differ from the last solve (per-point caches valid).
   void assemble_inputs(const FilmState& s, bool same_geometry);
   void compute_loads(const FilmState& s, bool same_geometry);
+  void build_derivative_weights();
   double film_thickness(const FilmState& s, double sin_t, double cos_t, double zeta) const;
 
   // Description (immutable after construction).
@@ -162,7 +163,26 @@ class FilmSolver {
   std::array<Eigen::VectorXd, kNumVelocities> dsource_;    // sensitivity right-hand sides
   std::array<Eigen::VectorXd, kNumVelocities> dpressure_;  // sensitivities of the pressure
   std::array<LoadDerivative, kNumVelocities> derivatives_{};
-  std::vector<char> clipped_;  // clip mode: node was clipped
+  // Per geometry, for velocity_derivatives(): nodal weights of the loads linear in p, and
+  // integrals of the Couette shear and the asperity pressure (built lazily).
+  enum LoadWeight : int {
+    kWeightForceX = 0,
+    kWeightForceY,
+    kWeightMomentX,
+    kWeightMomentY,
+    kWeightFrictionX,
+    kWeightFrictionY,
+    kWeightFrictionAxial,
+    kWeightFrictionMomentX,
+    kWeightFrictionMomentY,
+    kNumLoadWeights
+  };
+  std::array<Eigen::VectorXd, kNumLoadWeights> load_weight_;
+  std::array<double, 5> shear_v_moments_{};
+  std::array<double, 5> contact_moments_{};
+  long geometry_count_ = 0;        // solves with a new geometry
+  long derivative_geometry_ = -1;  // the geometry the weights were built for
+  std::vector<char> clipped_;      // clip mode: node was clipped
   FilmLoads loads_;
   FilmState last_state_;
   bool geometry_valid_ = false;  // the per-point caches hold last_state_'s geometry
