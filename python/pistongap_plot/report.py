@@ -93,7 +93,16 @@ def _sections(run, figures):
     hist = s.get("periodic_convergence", {})
     rows = [(h["revolution"], _fmt(h["change"]), f"{h['wall_time_s']:.1f}")
             for h in hist.get("history", [])]
-    blocks.append((f"Periodic convergence (ε = {hist.get('tolerance', '?')})", "table",
+    start = hist.get("start", {})
+    coarse = start.get("coarse_run", {})
+    if start.get("kind") == "coarse":
+        start_text = (f"start: periodic state on a {coarse.get('elements_circumferential')} × "
+                      f"{coarse.get('elements_axial')} mesh, {coarse.get('revolutions')} "
+                      f"revolutions, {coarse.get('wall_time_s', 0):.1f} s")
+    else:
+        start_text = "start: concentric" + (f" ({coarse['note']})" if coarse.get("note") else "")
+    blocks.append((f"Periodic convergence (ε = {hist.get('tolerance', '?')}; {start_text})",
+                   "table",
                    (("revolution", "max relative change", "wall time [s]"), rows)))
     solver = s.get("solver", {})
     blocks.append(("Solver statistics", "table",

@@ -130,13 +130,25 @@ class ProgressPrinter {
       : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), tol_(tolerance) {}
   void update(const sim::Progress& p) {
     if (quiet_) return;
+    if (!p.message.empty()) {
+      fmt::print(stderr, "{}{}\n", tty_ ? "\r\033[K" : "", p.message);
+      return;
+    }
+    if (p.coarse_start != coarse_) {
+      // A new phase (the coarse-mesh start, then the case's own run) counts from 1 again.
+      coarse_ = p.coarse_start;
+      revolution_ = 0;
+      history_.clear();
+      rev_times_.clear();
+      phase_start_ = p.elapsed_s;
+    }
     if (p.revolution != revolution_) {
       if (revolution_ > 0) {
         history_.push_back(p.last_change);
-        rev_times_.push_back(p.elapsed_s);
+        rev_times_.push_back(p.elapsed_s - phase_start_);
         if (!tty_) {
-          fmt::print(stderr, "revolution {}: change {:.3g} (ε = {}), {:.1f} s\n", revolution_,
-                     p.last_change, tol_, p.elapsed_s);
+          fmt::print(stderr, "{}revolution {}: change {:.3g} (ε = {}), {:.1f} s\n", prefix(),
+                     revolution_, p.last_change, tol_, p.elapsed_s);
         }
       }
       revolution_ = p.revolution;
@@ -147,8 +159,8 @@ class ProgressPrinter {
     const int filled = static_cast<int>(frac * width);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(static_cast<std::size_t>(width), '.');
-    fmt::print(stderr, "\r  revolution {:>3}/{} [{}] {:6.1f} deg  {:7.1f} s  {}   ", p.revolution,
-               p.max_revolutions, bar, p.shaft_angle_deg, p.elapsed_s, eta(p));
+    fmt::print(stderr, "\r  {}revolution {:>3}/{} [{}] {:6.1f} deg  {:7.1f} s  {}   ", prefix(),
+               p.revolution, p.max_revolutions, bar, p.shaft_angle_deg, p.elapsed_s, eta(p));
     std::fflush(stderr);
   }
   void finish() {
@@ -168,9 +180,16 @@ class ProgressPrinter {
     const double left = (remaining - p.shaft_angle_deg / 360.0) * per_rev;
     return fmt::format("change {:.2g}, ETA ~{:.0f} s", last, std::max(left, 0.0));
   }
+  std::string prefix() const {
+    return coarse_ ? fmt::format("coarse start ({} × {}): ", sim::kCoarseElementsCircumferential,
+                                 sim::kCoarseElementsAxial)
+                   : std::string();
+  }
   bool quiet_;
   bool tty_;
   double tol_;
+  bool coarse_ = false;
+  double phase_start_ = 0.0;
   int revolution_ = 0;
   std::vector<double> history_;
   std::vector<double> rev_times_;
@@ -229,7 +248,22 @@ int run_simulation(const RunOptions& options) {
     history.push_back(
         {{"revolution", h.revolution}, {"change", h.change}, {"wall_time_s", h.wall_time_s}});
   }
-  summary["periodic_convergence"] = {{"tolerance", c.periodic.tolerance}, {"history", history}};
+  const sim::CoarseStart& cs = r.coarse_start;
+  ordered_json start = {{"kind", c.periodic.start == io::PeriodicStart::kCoarse && cs.used
+                                     ? "coarse"
+                                     : "concentric"}};
+  if (c.periodic.start == io::PeriodicStart::kCoarse) {
+    start["coarse_run"] = {{"used", cs.used},
+                           {"note", cs.note},
+                           {"elements_circumferential", cs.elements_circumferential},
+                           {"elements_axial", cs.elements_axial},
+                           {"status", cs.status},
+                           {"revolutions", cs.revolutions},
+                           {"film_solves", cs.film_solves},
+                           {"wall_time_s", cs.wall_time_s}};
+  }
+  summary["periodic_convergence"] = {
+      {"tolerance", c.periodic.tolerance}, {"start", start}, {"history", history}};
   ordered_json stats;
   for (const auto& col : columns()) {
     if (r.samples.empty()) break;
@@ -370,9 +404,23 @@ int run_bench(const RunOptions& options) {
   sim::Simulation simulation(c);
   const sim::RunResult r = simulation.run();
   const double revs = std::max(r.revolutions, 1);
+  const sim::CoarseStart& cs = r.coarse_start;
+  // The coarse start is part of the wall time; the per-revolution and per-solve figures are
+  // of the case's own mesh.
+  const double own_time = r.wall_time_s - cs.wall_time_s;
   fmt::print("  status                     {} after {} revolutions\n", r.status, r.revolutions);
   fmt::print("  wall time                  {:.2f} s\n", r.wall_time_s);
-  fmt::print("  time per revolution        {:.3f} s\n", r.wall_time_s / revs);
+  if (cs.used) {
+    fmt::print(
+        "  coarse start               {:.2f} s ({} × {}, {} after {} revolutions, {} film "
+        "solves)\n",
+        cs.wall_time_s, cs.elements_circumferential, cs.elements_axial, cs.status, cs.revolutions,
+        cs.film_solves);
+  } else {
+    fmt::print("  coarse start               none{}\n",
+               cs.note.empty() ? "" : " (" + cs.note + ")");
+  }
+  fmt::print("  time per revolution        {:.3f} s (case mesh)\n", own_time / revs);
   fmt::print("  steps per revolution       {:.0f}\n",
              static_cast<double>(r.integrator.steps) / revs);
   fmt::print("  RHS per revolution         {:.0f}\n",
@@ -387,7 +435,7 @@ int run_bench(const RunOptions& options) {
                  : 0.0);
   fmt::print(
       "  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
-      r.film_solves > 0 ? 1e3 * r.wall_time_s / static_cast<double>(r.film_solves) : 0.0);
+      r.film_solves > 0 ? 1e3 * own_time / static_cast<double>(r.film_solves) : 0.0);
   if (r.status != "converged") {
     fmt::print(stderr, "error: {}\n", r.failure);
     return kExitFailure;

@@ -105,9 +105,12 @@ struct DynamicsSpec {
   std::array<double, 3> gravity{};  // [m/s^2] in the world frame
 };
 
+enum class PeriodicStart { kCoarse, kConcentric };
+
 struct PeriodicSpec {
   double tolerance = 0;  // ε
   int max_revolutions = 0;
+  PeriodicStart start = PeriodicStart::kConcentric;
 };
 
 struct OutputSpec {

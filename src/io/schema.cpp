@@ -479,6 +479,17 @@ std::vector<Field> build_schema() {
       Spec{"periodic.max_revolutions", P::kDefaulted, "50",
            "Revolutions after which a run that is not periodic stops with an error."},
       closed(1, 100000), [](auto& c) -> auto& { return c.periodic.max_revolutions; }));
+  f.push_back(choice(
+      Spec{"periodic.start", P::kDefaulted, "\"concentric\"",
+           "State the first revolution starts from. \"concentric\": piston centred and "
+           "aligned, moving with the nominal motion. \"coarse\": the periodic state of the "
+           "same case on a 16 × 10 mesh, found first (about 3 % of the run time); it saves "
+           "revolutions where the motion converges slowly (short cylinders: 6 → 3 on "
+           "α_L = 0.5), none on the baseline, and made the dynamic baseline slower "
+           "(docs/performance.md). A case whose mesh is not finer than 16 × 10, or whose "
+           "coarse run fails, starts concentric. Periodicity is judged on the case's own "
+           "mesh either way."},
+      {"coarse", "concentric"}, [](auto& c) -> auto& { return c.periodic.start; }));
 
   // [output]
   f.push_back(quantity(

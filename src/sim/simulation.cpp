@@ -17,6 +17,60 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 Simulation::Simulation(const io::Case& c) : case_(c), film_(c), model_(c, film_) {}
 
+void Simulation::initial_state(double* y, RunResult& result,
+                               const std::function<void(const Progress&)>& on_progress) {
+  model_.initial_state(0.0, y);
+  CoarseStart& cs = result.coarse_start;
+  if (case_.periodic.start != io::PeriodicStart::kCoarse) return;
+  if (case_.film.elements_circumferential <= kCoarseElementsCircumferential &&
+      case_.film.elements_axial <= kCoarseElementsAxial) {
+    cs.note = "the case mesh is not finer than the coarse mesh";
+    return;
+  }
+  io::Case coarse_case = case_;
+  coarse_case.film.elements_circumferential = kCoarseElementsCircumferential;
+  coarse_case.film.elements_axial = kCoarseElementsAxial;
+  coarse_case.periodic.start = io::PeriodicStart::kConcentric;
+  cs.elements_circumferential = kCoarseElementsCircumferential;
+  cs.elements_axial = kCoarseElementsAxial;
+  RunResult r;
+  try {
+    Simulation coarse(coarse_case);
+    coarse.evaluate_samples_ = false;
+    r = coarse.run([&](const Progress& p) {
+      if (!on_progress) return;
+      Progress q = p;
+      q.coarse_start = true;
+      on_progress(q);
+    });
+  } catch (const std::exception& e) {
+    r.status = "failed";
+    r.failure = e.what();
+  }
+  cs.status = r.status;
+  cs.revolutions = r.revolutions;
+  cs.film_solves = r.film_solves;
+  cs.wall_time_s = r.wall_time_s;
+  // A coarse run that is not periodic within max_revolutions still ends nearer the orbit
+  // than the concentric state; one that failed does not give a state.
+  Progress done;
+  if (r.status == "failed" ||
+      r.final_state.size() != static_cast<std::size_t>(model_.state_size())) {
+    cs.note = "the coarse run failed (" + r.failure + "); starting concentric";
+    done.message = fmt::format("coarse start ({} × {}): {}", cs.elements_circumferential,
+                               cs.elements_axial, cs.note);
+  } else {
+    std::copy(r.final_state.begin(), r.final_state.end(), y);
+    cs.used = true;
+    done.message = fmt::format(
+        "coarse start ({} × {}): {} after {} revolutions (change {:.3g}), {:.1f} s; the case's "
+        "mesh starts from its state",
+        cs.elements_circumferential, cs.elements_axial, r.status, r.revolutions,
+        r.history.empty() ? 0.0 : r.history.back().change, r.wall_time_s);
+  }
+  if (on_progress) on_progress(done);
+}
+
 RunResult Simulation::run(const std::function<void(const Progress&)>& on_progress) {
   RunResult result;
   const auto start = std::chrono::steady_clock::now();
@@ -54,7 +108,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
 
   std::vector<double> y(static_cast<std::size_t>(n));
   std::vector<double> y_start(static_cast<std::size_t>(n));
-  model_.initial_state(0.0, y.data());
+  initial_state(y.data(), result, on_progress);
   integ.reset(0.0, y.data());
   // The states at the sample times of the current revolution. The film is evaluated at
   // them (one force balance or film solve each) only for the revolution that is kept:
@@ -64,6 +118,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   double t_rev = 0.0;
   auto evaluate_samples = [&] {
     result.samples.clear();
+    if (!evaluate_samples_) return;
     result.samples.reserve(static_cast<std::size_t>(stored));
     for (int k = 0; k < stored; ++k) {
       result.samples.push_back(
@@ -100,6 +155,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       }
       integ.advance_to(rev * period, y.data());
       result.revolutions = rev;
+      result.final_state = y;
       // Periodic convergence (MODEL.md §8): eccentricities relative to c, tilts relative to
       // c/L_gap, velocities relative to their revolution maximum.
       const double c = case_.bore.clearance;

@@ -15,11 +15,13 @@
 namespace pg::sim {
 
 struct Progress {
+  bool coarse_start = false;  // the revolutions of the coarse-mesh start (periodic.start)
   int revolution = 0;
   int max_revolutions = 0;
   double shaft_angle_deg = 0;  // within the revolution
   double elapsed_s = 0;
   double last_change = -1;  // periodic-convergence measure of the last revolution
+  std::string message;      // a one-off line to show (the outcome of the coarse start)
 };
 
 struct ConvergenceEntry {
@@ -28,12 +30,30 @@ struct ConvergenceEntry {
   double wall_time_s = 0;
 };
 
+/// The coarse-mesh run that gives the first revolution its initial state (periodic.start).
+struct CoarseStart {
+  bool used = false;  // the initial state came from it
+  std::string note;   // why it was not used, if it was attempted
+  int elements_circumferential = 0;
+  int elements_axial = 0;
+  std::string status;  // of the coarse run
+  int revolutions = 0;
+  long film_solves = 0;
+  double wall_time_s = 0;
+};
+
+/// Mesh of the coarse-mesh start.
+inline constexpr int kCoarseElementsCircumferential = 16;
+inline constexpr int kCoarseElementsAxial = 10;
+
 struct RunResult {
   std::string status;   // "converged", "not periodic", "failed"
   std::string failure;  // why it stopped, if it did
   int revolutions = 0;
   std::vector<dynamics::PistonSnapshot> samples;  // of the last (converged) revolution
   std::vector<ConvergenceEntry> history;
+  CoarseStart coarse_start;
+  std::vector<double> final_state;  // at the end of the last completed revolution
   dynamics::IntegratorStats integrator;
   long film_solves = 0;
   long film_factorizations = 0;  // numeric LDLᵀ factorisations of the Reynolds matrix
@@ -52,7 +72,12 @@ class Simulation {
   const dynamics::PistonModel& model() const { return model_; }
 
  private:
+  // The initial state: concentric, or from a coarse-mesh run (periodic.start).
+  void initial_state(double* y, RunResult& result,
+                     const std::function<void(const Progress&)>& on_progress);
+
   const io::Case& case_;
+  bool evaluate_samples_ = true;  // false for the coarse-mesh start, which needs only its state
   film::FilmSolver film_;
   dynamics::PistonModel model_;
 };

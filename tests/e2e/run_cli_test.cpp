@@ -26,7 +26,9 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
   const auto dir = scratch_dir("run-out");
   const auto out = dir / "baseline";
   const auto r = run_cli("run " + quoted(baseline_case()) + kCoarse +
-                             " --set 'dynamics.model=\"quasistatic\"' --out " + quoted(out),
+                             " --set 'dynamics.model=\"quasistatic\"' --set "
+                             "'periodic.start=\"coarse\"' --out " +
+                             quoted(out),
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(out / "timeseries.csv");
@@ -48,6 +50,13 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
   EXPECT_EQ(s["status"], "converged");
   EXPECT_GE(s["revolutions"].get<int>(), 2);
   EXPECT_LT(s["periodic_convergence"]["history"].back()["change"].get<double>(), 0.01);
+  // The coarse start was asked for, but the mesh is the coarse start's own: the run starts
+  // concentric and says why.
+  EXPECT_EQ(s["periodic_convergence"]["start"]["kind"], "concentric");
+  EXPECT_EQ(s["periodic_convergence"]["start"]["coarse_run"]["used"], false);
+  EXPECT_NE(
+      s["periodic_convergence"]["start"]["coarse_run"]["note"].get<std::string>().find("not finer"),
+      std::string::npos);
   for (const char* k :
        {"moft", "force_y", "leakage_total", "power_loss_contact", "swash_reaction"}) {
     EXPECT_TRUE(s["statistics"].contains(k)) << k;

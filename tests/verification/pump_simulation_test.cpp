@@ -73,3 +73,53 @@ TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
               rel(a.friction_power, b.friction_power), rel(a.leakage, b.leakage),
               rel(a.moft_min, b.moft_min));
 }
+
+TEST(PumpSimulation, CoarseStartReachesThePeriodicStateInFewerRevolutions) {
+  // A short cylinder (α_L = 0.5, 38.5 mm), which needs several revolutions from the
+  // concentric state and converges slowly (the change shrinks by about 0.6 per revolution),
+  // on a mesh finer than the coarse start's 16 × 10.
+  const std::vector<std::string> o = {"film.elements_circumferential=24", "film.elements_axial=16",
+                                      "dynamics.model=\"quasistatic\"",
+                                      "bore.cylinder_length=\"38.5 mm\""};
+  auto with = [&](const char* start, const char* tolerance) {
+    auto v = o;
+    v.push_back(std::string("periodic.start=\"") + start + "\"");
+    v.push_back(std::string("periodic.tolerance=") + tolerance);
+    return pg::testing::run_baseline_means(v);
+  };
+  const Means coarse = with("coarse", "0.01");
+  const Means concentric = with("concentric", "0.01");
+  const Means reference = with("concentric", "0.002");  // nearer the periodic orbit
+  ASSERT_EQ(coarse.result.status, "converged") << coarse.result.failure;
+  ASSERT_EQ(concentric.result.status, "converged") << concentric.result.failure;
+  ASSERT_EQ(reference.result.status, "converged") << reference.result.failure;
+  EXPECT_TRUE(coarse.result.coarse_start.used) << coarse.result.coarse_start.note;
+  EXPECT_EQ(coarse.result.coarse_start.elements_circumferential, 16);
+  EXPECT_FALSE(concentric.result.coarse_start.used);
+  // Measured: 2 revolutions against 6.
+  EXPECT_LT(coarse.result.revolutions, concentric.result.revolutions);
+  // Periodic to ε = 0.01 with a contraction of about 0.6 per revolution leaves the state
+  // about ε·0.6/(1 − 0.6) ≈ 1.5 ε of the clearance from the orbit, which moves these means
+  // by up to 2 % (measured against the ε = 0.002 run: coarse start 0.8 % and 1.2 %,
+  // concentric start 0.6 % and 0.8 %, on friction power and minimum MOFT). Both starts must
+  // be that close: the coarse start saves revolutions, not accuracy.
+  constexpr double kPeriodicAccuracy = 0.02;
+  for (const Means* m : {&coarse, &concentric}) {
+    EXPECT_LT(rel(m->friction_power, reference.friction_power), kPeriodicAccuracy);
+    EXPECT_LT(rel(m->leakage, reference.leakage), kPeriodicAccuracy);
+    EXPECT_LT(rel(m->moft_min, reference.moft_min), kPeriodicAccuracy);
+    std::printf(
+        "start after %d revolutions: friction power %.3e, leakage %.3e, min MOFT %.3e "
+        "(relative to the eps = 0.002 run)\n",
+        m->result.revolutions, rel(m->friction_power, reference.friction_power),
+        rel(m->leakage, reference.leakage), rel(m->moft_min, reference.moft_min));
+  }
+}
+
+TEST(PumpSimulation, CoarseStartIsSkippedOnACoarseMesh) {
+  // 16 × 10: nothing coarser to start from.
+  const Means m = run({"dynamics.model=\"quasistatic\"", "periodic.start=\"coarse\""});
+  ASSERT_EQ(m.result.status, "converged");
+  EXPECT_FALSE(m.result.coarse_start.used);
+  EXPECT_NE(m.result.coarse_start.note.find("not finer"), std::string::npos);
+}
