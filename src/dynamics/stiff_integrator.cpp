@@ -31,6 +31,8 @@ struct StiffIntegrator::Impl {
   long user_jacobians = 0;
   bool non_finite = false;
   int max_restarts = 0;
+  long max_steps = 0;    // per CVode call
+  long creep_steps = 0;  // per CVode call while restarts remain; 0: no creep limit
   // Counters up to the last reinitialisation (CVodeReInit zeroes CVODE's), and the restarts.
   IntegratorStats accumulated;
 
@@ -161,7 +163,11 @@ StiffIntegrator::StiffIntegrator(int size, Rhs rhs, Jacobian jacobian,
   check(CVodeSetLinearSolver(m.cvode, m.ls, m.a), "CVodeSetLinearSolver");
   if (m.jacobian) check(CVodeSetJacFn(m.cvode, &Impl::jac_callback), "CVodeSetJacFn");
   check(CVodeSetMaxOrd(m.cvode, options.max_order), "CVodeSetMaxOrd");
-  check(CVodeSetMaxNumSteps(m.cvode, options.max_steps), "CVodeSetMaxNumSteps");
+  m.max_steps = options.max_steps;
+  m.creep_steps =
+      options.creep_steps > 0 && options.creep_steps < options.max_steps ? options.creep_steps : 0;
+  check(CVodeSetMaxNumSteps(m.cvode, m.creep_steps > 0 ? m.creep_steps : m.max_steps),
+        "CVodeSetMaxNumSteps");
   if (options.min_step > 0) check(CVodeSetMinStep(m.cvode, options.min_step), "CVodeSetMinStep");
   if (options.max_step > 0) check(CVodeSetMaxStep(m.cvode, options.max_step), "CVodeSetMaxStep");
   m.max_restarts = options.max_restarts;
@@ -191,8 +197,18 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
-    const bool restartable = flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE;
     const auto restarts = static_cast<int>(m.accumulated.restarts.size());
+    // Creeping: while restarts remain, CVODE's per-call step limit is the creep limit.
+    const bool creeping = flag == CV_TOO_MUCH_WORK && m.creep_steps > 0;
+    if (creeping && restarts >= m.max_restarts) {
+      // No restart left: from here on the step limit is max_steps per call, as without a
+      // creep limit.
+      check(CVodeSetMaxNumSteps(m.cvode, m.max_steps), "CVodeSetMaxNumSteps");
+      m.creep_steps = 0;
+      m.last_message.clear();
+      continue;
+    }
+    const bool restartable = flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE || creeping;
     if (!restartable || restarts >= m.max_restarts) {
       if (restartable && m.max_restarts > 0) {
         reason += fmt::format(" (after {} restart(s), the allowed maximum)", restarts);
@@ -203,7 +219,10 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     check(CVodeGetDky(m.cvode, t_fail, 0, m.y), "CVodeGetDky");
     m.add_counters(m.accumulated);
     check(CVodeReInit(m.cvode, t_fail, m.y), "CVodeReInit");
-    m.accumulated.restarts.push_back({t_fail, flag_name(flag)});
+    m.accumulated.restarts.push_back(
+        {t_fail, creeping
+                     ? fmt::format("creeping ({} steps within one output interval)", m.creep_steps)
+                     : flag_name(flag)});
     m.last_message.clear();
     m.non_finite = false;
   }

@@ -21,6 +21,11 @@ struct IntegratorOptions {
   // CV_ERR_FAILURE): the method is reinitialised at the last reached state (order 1, new
   // Jacobian, new step size) and continues. 0: the first failure is final.
   int max_restarts = 0;
+  // Steps within one advance_to() after which the method counts as creeping (tiny steps at
+  // a kink of the right-hand side) and is restarted as after a failed step; the restart
+  // counts towards max_restarts. Once those are used up the step limit is max_steps again.
+  // 0: never.
+  long creep_steps = 0;
 };
 
 /// A restart after a failed step: when, and CVODE's flag (CV_CONV_FAILURE, CV_ERR_FAILURE).

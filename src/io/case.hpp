@@ -102,6 +102,7 @@ struct DynamicsSpec {
   double max_step = 0;            // [rad] of shaft angle; 0: unbounded
   int max_order = 0;
   int max_restarts = 0;
+  int creep_steps = 0;
   std::array<double, 3> gravity{};  // [m/s^2] in the world frame
 };
 

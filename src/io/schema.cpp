@@ -450,6 +450,15 @@ std::vector<Field> build_schema() {
            "Jacobian) and continues. Each restart is listed in summary.json; 0 makes the "
            "first such failure final."},
       closed(0, 10000), [](auto& c) -> auto& { return c.dynamics.max_restarts; }));
+  f.push_back(integer(
+      Spec{"dynamics.creep_steps", P::kDefaulted, "800",
+           "BDF steps within one output interval (output.sample_interval) after which the "
+           "integrator counts as creeping (thousands of tiny steps at a kink of the film "
+           "loads) and is restarted as after a failed step; counts towards "
+           "dynamics.max_restarts, and once those are used up the run goes on without the "
+           "limit. A normal 0.5° interval takes at most a few hundred steps on the baseline "
+           "(docs/performance.md). 0 disables."},
+      closed(0, 10000000), [](auto& c) -> auto& { return c.dynamics.creep_steps; }));
   {
     Field g;
     g.key = "dynamics.gravity";

@@ -91,6 +91,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   opts.min_step = case_.dynamics.min_step;
   opts.max_order = case_.dynamics.max_order;
   opts.max_restarts = case_.dynamics.max_restarts;
+  opts.creep_steps = case_.dynamics.creep_steps;
   // Samples come from CVODE's interpolation (CV_NORMAL), so the step is bounded only by
   // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
   opts.max_step = case_.dynamics.max_step / omega;

@@ -194,3 +194,36 @@ TEST(StiffIntegrator, RestartsAfterAFailedStepAndKeepsTheSolutionAndCounters) {
   std::printf("%zu restarts, %ld steps, %ld corrector and %ld error-test failures\n",
               s.restarts.size(), s.steps, s.nonlinear_failures, s.error_test_failures);
 }
+
+TEST(StiffIntegrator, CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp) {
+  // y' = −λ (y − sin t) + cos t, y(0) = 0: y = sin t. At rtol 1e-10 one advance over
+  // [0, 1] takes far more than 20 steps, so with a creep limit of 20 every call "creeps":
+  // the first three are restarts (reason named), then the limit is dropped and the
+  // integration finishes on the exact solution instead of failing.
+  dyn::IntegratorOptions o;
+  o.relative_tolerance = 1e-10;
+  o.absolute_tolerance = {1e-12};
+  o.max_restarts = 3;
+  o.creep_steps = 20;
+  constexpr double kLambda = 1e3;
+  dyn::StiffIntegrator integ(
+      1,
+      [](double t, const double* y, double* f) {
+        f[0] = -kLambda * (y[0] - std::sin(t)) + std::cos(t);
+      },
+      [](double, const double*, const double*, double* j) { j[0] = -kLambda; }, o);
+  const double y0[1] = {0.0};
+  integ.reset(0.0, y0);
+  double y[1];
+  ASSERT_NO_THROW(integ.advance_to(1.0, y));
+  const auto s = integ.stats();
+  ASSERT_EQ(s.restarts.size(), 3u);
+  for (const auto& r : s.restarts) {
+    EXPECT_NE(r.reason.find("creeping (20 steps"), std::string::npos) << r.reason;
+    EXPECT_GT(r.time, 0.0);
+    EXPECT_LT(r.time, 1.0);
+  }
+  EXPECT_GT(s.steps, 60);  // more than the three creep limits: it went on after them
+  // rtol 1e-10 on a solution of size ~0.8, restarted three times at order 1: 1e-8 absolute.
+  EXPECT_NEAR(y[0], std::sin(1.0), 1e-8);
+}
