@@ -33,6 +33,8 @@ struct StiffIntegrator::Impl {
   int max_restarts = 0;
   long max_steps = 0;    // per CVode call
   long creep_steps = 0;  // per CVode call while restarts remain; 0: no creep limit
+  int creep_restarts = 0;
+  int failure_restarts = 0;
   // Counters up to the last reinitialisation (CVodeReInit zeroes CVODE's), and the restarts.
   IntegratorStats accumulated;
 
@@ -197,9 +199,10 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
-    const auto restarts = static_cast<int>(m.accumulated.restarts.size());
-    // Creeping: while restarts remain, CVODE's per-call step limit is the creep limit.
+    // Creep restarts and failure restarts have a budget of max_restarts each, so that
+    // creeping early in a run cannot use up the restarts a later failed step needs.
     const bool creeping = flag == CV_TOO_MUCH_WORK && m.creep_steps > 0;
+    const int restarts = creeping ? m.creep_restarts : m.failure_restarts;
     if (creeping && restarts >= m.max_restarts) {
       // No restart left: from here on the step limit is max_steps per call, as without a
       // creep limit.
@@ -219,6 +222,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     check(CVodeGetDky(m.cvode, t_fail, 0, m.y), "CVodeGetDky");
     m.add_counters(m.accumulated);
     check(CVodeReInit(m.cvode, t_fail, m.y), "CVodeReInit");
+    ++(creeping ? m.creep_restarts : m.failure_restarts);
     m.accumulated.restarts.push_back(
         {t_fail, creeping
                      ? fmt::format("creeping ({} steps within one output interval)", m.creep_steps)

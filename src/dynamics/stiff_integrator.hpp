@@ -22,9 +22,9 @@ struct IntegratorOptions {
   // Jacobian, new step size) and continues. 0: the first failure is final.
   int max_restarts = 0;
   // Steps within one advance_to() after which the method counts as creeping (tiny steps at
-  // a kink of the right-hand side) and is restarted as after a failed step; the restart
-  // counts towards max_restarts. Once those are used up the step limit is max_steps again.
-  // 0: never.
+  // a kink of the right-hand side) and is restarted as after a failed step. Creep restarts
+  // have their own budget of max_restarts; once it is used up the step limit is max_steps
+  // again. 0: never.
   long creep_steps = 0;
 };
 

@@ -454,9 +454,10 @@ std::vector<Field> build_schema() {
       Spec{"dynamics.creep_steps", P::kDefaulted, "800",
            "BDF steps within one output interval (output.sample_interval) after which the "
            "integrator counts as creeping (thousands of tiny steps at a kink of the film "
-           "loads) and is restarted as after a failed step; counts towards "
-           "dynamics.max_restarts, and once those are used up the run goes on without the "
-           "limit. A normal 0.5° interval takes at most a few hundred steps on the baseline "
+           "loads) and is restarted as after a failed step. Creep restarts have a budget of "
+           "dynamics.max_restarts of their own (failed steps keep theirs); once it is used "
+           "up the run goes on without the limit. A normal 0.5° interval takes at most a few "
+           "hundred steps on the baseline "
            "(docs/performance.md). 0 disables."},
       closed(0, 10000000), [](auto& c) -> auto& { return c.dynamics.creep_steps; }));
   {
