@@ -130,12 +130,13 @@ struct KinkedProblem {
   static constexpr int kBadCalls = 300;
   int bad_calls = kBadCalls;
   // The integrator at y(0) = 0, ready for advance_to.
-  std::unique_ptr<dyn::StiffIntegrator> start(int max_restarts) {
+  std::unique_ptr<dyn::StiffIntegrator> start(int max_restarts, long creep_steps = 0) {
     dyn::IntegratorOptions o;
     o.relative_tolerance = 1e-8;
     o.absolute_tolerance = {1e-10};
     o.min_step = 1e-6;
     o.max_restarts = max_restarts;
+    o.creep_steps = creep_steps;
     auto integ = std::make_unique<dyn::StiffIntegrator>(
         1,
         [this](double t, const double* y, double* f) {
@@ -232,30 +233,12 @@ TEST(StiffIntegrator, CreepRestartsLeaveTheFailureRestartsTheirOwnBudget) {
   // The kinked problem with a creep limit so low that the restarts it causes exceed
   // max_restarts on their own: the failed steps at the kink must still be restarted.
   KinkedProblem p;
-  dyn::IntegratorOptions o;
-  o.relative_tolerance = 1e-8;
-  o.absolute_tolerance = {1e-10};
-  o.min_step = 1e-6;
-  o.max_restarts = 200;
-  o.creep_steps = 3;
-  dyn::StiffIntegrator integ(
-      1,
-      [&p](double t, const double* y, double* f) {
-        const double d = y[0] - std::sin(t);
-        f[0] = -KinkedProblem::kLambda * d + std::cos(t);
-        if (t >= 0.5 && p.bad_calls > 0) {
-          --p.bad_calls;
-          f[0] -= KinkedProblem::kKink * (d > 0 ? 1.0 : (d < 0 ? -1.0 : 0.0));
-        }
-      },
-      [](double, const double*, const double*, double* j) { j[0] = -KinkedProblem::kLambda; }, o);
-  const double y0[1] = {0.0};
-  integ.reset(0.0, y0);
+  auto integ = p.start(/*max_restarts=*/200, /*creep_steps=*/3);
   double y[1];
-  ASSERT_NO_THROW(integ.advance_to(1.0, y));
+  ASSERT_NO_THROW(integ->advance_to(1.0, y));
   int creep = 0;
   int failed = 0;
-  for (const auto& r : integ.stats().restarts) (r.reason.find("creeping") == 0 ? creep : failed)++;
+  for (const auto& r : integ->stats().restarts) (r.reason.find("creeping") == 0 ? creep : failed)++;
   EXPECT_EQ(creep, 200);  // the creep budget, used up
   EXPECT_GT(failed, 0);   // failed steps were still restarted after it
   EXPECT_NEAR(y[0], std::sin(1.0), 1e-6);
