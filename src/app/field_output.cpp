@@ -37,7 +37,9 @@ void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& 
   for (int j = 0; j < f.n_rows; ++j) {
     for (int c = 0; c < cols; ++c) {
       const int i = c % f.n_theta;
-      const double theta = 2.0 * std::numbers::pi * c / f.n_theta;
+      // Node column angles (graded columns are not uniform); the seam column repeats θ_0 + 2π.
+      const double theta =
+          f.theta[static_cast<std::size_t>(i)] + (c == f.n_theta ? 2.0 * std::numbers::pi : 0.0);
       const double zeta = f.zeta[static_cast<std::size_t>(j)];
       if (wrapped) {
         points.insert(points.end(), {radius * std::sin(theta), radius * std::cos(theta), zeta});

@@ -13,7 +13,7 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
                                    int max_dense_bandwidth)
     : n_theta_(n_theta),
       n_rows_(n_rows),
-      dx_(circumference / n_theta),
+      circumference_(circumference),
       max_dense_bandwidth_(max_dense_bandwidth) {
   if (n_theta < 3 || n_rows < 2) {
     throw SolverError(fmt::format(
@@ -64,6 +64,10 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
   status_.assign(static_cast<std::size_t>(n), NodeStatus::kInactive);
   inputs_.assign(static_cast<std::size_t>(num_triangles()), TriangleInput{});
   row_y_.assign(static_cast<std::size_t>(n_rows), 0.0);
+  col_x_.resize(static_cast<std::size_t>(n_theta));
+  for (int i = 0; i < n_theta; ++i)
+    col_x_[static_cast<std::size_t>(i)] = circumference * i / n_theta;
+  col_dx_.assign(static_cast<std::size_t>(n_theta), circumference / n_theta);
   bands_.resize(static_cast<std::size_t>(n_rows));
 }
 
@@ -113,6 +117,24 @@ std::array<std::array<double, 3>, 2> PeriodicStripFem::gradients(int k, double d
   return {{{0.0, 1.0 / dx, -1.0 / dx}, {-1.0 / dy, 0.0, 1.0 / dy}}};
 }
 
+void PeriodicStripFem::set_columns(const std::vector<double>& x) {
+  if (static_cast<int>(x.size()) != n_theta_) {
+    throw SolverError(
+        fmt::format("FEM strip: {} column positions for {} columns", x.size(), n_theta_));
+  }
+  for (int i = 0; i < n_theta_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double width = (i + 1 < n_theta_ ? x[k + 1] : x[0] + circumference_) - x[k];
+    if (!(width > 0.0)) {
+      throw SolverError(fmt::format(
+          "FEM strip: node columns must increase round the strip; column {} has width {:g}", i,
+          width));
+    }
+    col_x_[k] = x[k];
+    col_dx_[k] = width;
+  }
+}
+
 void PeriodicStripFem::set_band(int row_lo, int row_hi, double p_lo, double p_hi) {
   if (row_lo < 0 || row_hi >= n_rows_ || row_hi - row_lo < 2) {
     throw SolverError(
@@ -154,7 +176,7 @@ void PeriodicStripFem::assemble() {
     const int band = triangle_band(t, n_theta_);
     const double dy =
         row_y_[static_cast<std::size_t>(band + 1)] - row_y_[static_cast<std::size_t>(band)];
-    const auto g = gradients(t % 2, dx_, dy);
+    const auto g = gradients(t % 2, dx(triangle_column(t, n_theta_)), dy);
     const TriangleInput& in = inputs_[static_cast<std::size_t>(t)];
     const int* idx = &value_index_[static_cast<std::size_t>(t) * 9];
     for (int a = 0; a < 3; ++a) {

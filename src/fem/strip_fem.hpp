@@ -1,5 +1,6 @@
 // Linear-triangle FEM on a structured periodic strip (MODEL.md §9): the unwrapped gap,
-// x ∈ [0, circumference) periodic, node rows at positions y_j chosen per solve. Solves
+// x ∈ [0, circumference) periodic, node columns at x_i and node rows at y_j, both chosen
+// per solve (uniform columns unless the caller moves them). Solves
 //   ∇·(A ∇p) = ψ   (A = diag(a_x, a_y)),  weak form  ∫∇N·A∇p dA = −∫ N ψ dA,
 // with Dirichlet rows, inactive rows outside the band, and optionally p ≥ p_cav as a
 // complementarity problem (MODEL.md §3.2). Assembly uses one sparsity pattern over every
@@ -57,7 +58,10 @@ class PeriodicStripFem {
   int n_rows() const { return n_rows_; }
   int num_nodes() const { return n_theta_ * n_rows_; }
   int num_triangles() const { return 2 * n_theta_ * (n_rows_ - 1); }
-  double dx() const { return dx_; }
+  double circumference() const { return circumference_; }
+  /// Width of quad column i (between node columns i and i+1, the last one wrapping round).
+  double dx(int i) const { return col_dx_[static_cast<std::size_t>(i)]; }
+  static int triangle_column(int t, int n_theta) { return (t / 2) % n_theta; }
   int node(int i, int j) const { return j * n_theta_ + ((i % n_theta_) + n_theta_) % n_theta_; }
 
   /// Triangle t = 2 (j n_theta + i) + k lies in band j (between rows j and j+1), quad
@@ -85,6 +89,13 @@ class PeriodicStripFem {
   /// Node row positions (y_j, increasing); the caller sets them before assemble().
   std::vector<double>& row_y() { return row_y_; }
   const std::vector<double>& row_y() const { return row_y_; }
+
+  /// Moves the node columns to x (n_theta positions, strictly increasing,
+  /// x_{n−1} < x_0 + circumference) before assemble(); they start uniform,
+  /// x_i = i circumference / n_theta. Allocation-free; throws pg::SolverError if x is not
+  /// increasing.
+  void set_columns(const std::vector<double>& x);
+  const std::vector<double>& col_x() const { return col_x_; }
 
   /// Assembles K and F over the band from inputs() and row_y(). Allocation-free.
   void assemble();
@@ -156,7 +167,7 @@ class PeriodicStripFem {
 
   int n_theta_;
   int n_rows_;
-  double dx_;
+  double circumference_;
   int max_dense_bandwidth_;
   Eigen::SparseMatrix<double> k_full_;  // unconstrained stiffness, full symmetric pattern
   std::vector<int> value_index_;        // 9 per triangle: position of (a,b) in the values
@@ -171,6 +182,8 @@ class PeriodicStripFem {
   std::vector<NodeStatus> status_;
   std::vector<TriangleInput> inputs_;
   std::vector<double> row_y_;
+  std::vector<double> col_x_;
+  std::vector<double> col_dx_;
   int row_lo_ = 0;
   int row_hi_ = 0;
   SolveStats stats_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -68,6 +69,7 @@ FilmSolver::FilmSolver(const io::Case& c)
       h_floor_(c.film.thickness_floor * c.bore.clearance),
       smooth_(sigma_ <= 0.0),
       snapped_(c.film.mesh == io::MeshMethod::kSnapped),
+      graded_columns_(c.film.circumferential_grading > 0.0),
       n_axial_(c.film.elements_axial),
       body_start_(-c.piston.head_to_com),
       body_step_(0.0),
@@ -80,32 +82,17 @@ FilmSolver::FilmSolver(const io::Case& c)
   const int nt = fem_.n_theta();
   sin_q_.resize(static_cast<std::size_t>(nt) * 6);
   cos_q_.resize(sin_q_.size());
+  edge_sin_.resize(static_cast<std::size_t>(nt) * 3);
+  edge_cos_.resize(edge_sin_.size());
+  edge_w_.resize(edge_sin_.size());
+  theta_.resize(static_cast<std::size_t>(nt) + 1);
+  col_x_.resize(static_cast<std::size_t>(nt));
   for (int q = 0; q < 3; ++q) {
     eta_[0][static_cast<std::size_t>(q)] = bary_[q][2];
     eta_[1][static_cast<std::size_t>(q)] = bary_[q][1] + bary_[q][2];
   }
-  for (int i = 0; i < nt; ++i) {
-    for (int k = 0; k < 2; ++k) {
-      for (int q = 0; q < 3; ++q) {
-        const double xi = k == 0 ? bary_[q][1] + bary_[q][2] : bary_[q][1];
-        const double theta = (i + xi) * kTwoPi / nt;
-        const auto idx = static_cast<std::size_t>((i * 2 + k) * 3 + q);
-        sin_q_[idx] = std::sin(theta);
-        cos_q_[idx] = std::cos(theta);
-      }
-    }
-  }
-  // Edge rule: 3-point Gauss–Legendre on each θ segment.
-  const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
-  const double gl_w[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
-  for (int i = 0; i < nt; ++i) {
-    for (int g = 0; g < 3; ++g) {
-      const double theta = (i + 0.5 + 0.5 * gl_x[g]) * kTwoPi / nt;
-      edge_sin_.push_back(std::sin(theta));
-      edge_cos_.push_back(std::cos(theta));
-      edge_w_.push_back(0.5 * gl_w[g] * fem_.dx());
-    }
-  }
+  for (int i = 0; i <= nt; ++i) theta_[static_cast<std::size_t>(i)] = kTwoPi * i / nt;
+  set_column_tables();
   const auto n_points = static_cast<std::size_t>(fem_.num_triangles()) * 3;
   h_q_.assign(n_points, 0.0);
   phi_c_q_.assign(n_points, 1.0);
@@ -134,6 +121,74 @@ FilmState FilmSolver::nominal_state(double shaft_angle) const {
 double FilmSolver::film_thickness(const FilmState& s, double sin_t, double cos_t,
                                   double zeta) const {
   return clearance_ - (s.ecc_x + zeta * s.tilt_y) * sin_t - (s.ecc_y - zeta * s.tilt_x) * cos_t;
+}
+
+void circumferential_columns(double grading, double clearance, std::complex<double> e_outer,
+                             std::complex<double> e_inner, std::vector<double>& theta) {
+  const int n = static_cast<int>(theta.size()) - 1;
+  // D = E_O² + E_I² points (in doubled angle) along the axis of the thin film at both edges;
+  // Q = g D̄ / √(|D|² + d0²) fades the grading out smoothly as the piston nears concentric.
+  const std::complex<double> d = e_outer * e_outer + e_inner * e_inner;
+  const double d0 = 0.25 * clearance * clearance;
+  const std::complex<double> q = grading * std::conj(d) / std::sqrt(std::norm(d) + d0 * d0);
+  auto map = [&](double s) { return s - 0.5 * (q * std::polar(1.0, 2.0 * s)).imag(); };
+  // s0 with θ(s0) = 0 (Newton; θ′ ≥ 1 − |Q| > 0 and |θ(s) − s| ≤ |Q|/2, so a few steps).
+  double s0 = 0.0;
+  for (int it = 0; it < 50; ++it) {
+    const std::complex<double> z = q * std::polar(1.0, 2.0 * s0);
+    const double step = (s0 - 0.5 * z.imag()) / (1.0 - z.real());
+    s0 -= step;
+    if (std::abs(step) < 1e-15) break;
+  }
+  theta[0] = 0.0;
+  for (int i = 1; i < n; ++i) theta[static_cast<std::size_t>(i)] = map(s0 + kTwoPi * i / n);
+  theta[static_cast<std::size_t>(n)] = kTwoPi;
+}
+
+void FilmSolver::place_columns(const FilmState& s) {
+  const auto edge = [&](double zeta) {
+    // E = e_y + i e_x: its argument is θ of the thinnest film (θ from +y towards +x).
+    return std::complex<double>(s.ecc_y - zeta * s.tilt_x, s.ecc_x + zeta * s.tilt_y);
+  };
+  circumferential_columns(case_.film.circumferential_grading, clearance_, edge(s.outer_edge),
+                          edge(s.inner_edge), theta_);
+  set_column_tables();
+}
+
+void FilmSolver::set_column_tables() {
+  const int nt = fem_.n_theta();
+  if (graded_columns_) {
+    for (int i = 0; i < nt; ++i)
+      col_x_[static_cast<std::size_t>(i)] = radius_ * theta_[static_cast<std::size_t>(i)];
+    fem_.set_columns(col_x_);
+  }
+  // Uniform columns keep the closed-form angles (i + ξ) 2π/n, the same to the last bit as
+  // before columns could move.
+  for (int i = 0; i < nt; ++i) {
+    const double t0 = theta_[static_cast<std::size_t>(i)];
+    const double dt = theta_[static_cast<std::size_t>(i) + 1] - t0;
+    auto angle = [&](double xi) { return graded_columns_ ? t0 + xi * dt : (i + xi) * kTwoPi / nt; };
+    for (int k = 0; k < 2; ++k) {
+      for (int q = 0; q < 3; ++q) {
+        const double xi = k == 0 ? bary_[q][1] + bary_[q][2] : bary_[q][1];
+        const double theta = angle(xi);
+        const auto idx = static_cast<std::size_t>((i * 2 + k) * 3 + q);
+        sin_q_[idx] = std::sin(theta);
+        cos_q_[idx] = std::cos(theta);
+      }
+    }
+    // Edge rule: 3-point Gauss–Legendre on each θ segment.
+    const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+    constexpr double kGlW[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
+    for (int g = 0; g < 3; ++g) {
+      const double theta = graded_columns_ ? t0 + (0.5 + 0.5 * gl_x[g]) * dt
+                                           : (i + 0.5 + 0.5 * gl_x[g]) * kTwoPi / nt;
+      const auto idx = static_cast<std::size_t>(i * 3 + g);
+      edge_sin_[idx] = std::sin(theta);
+      edge_cos_[idx] = std::cos(theta);
+      edge_w_[idx] = 0.5 * kGlW[g] * fem_.dx(i);
+    }
+  }
 }
 
 void FilmSolver::place_rows(const FilmState& s) {
@@ -191,8 +246,8 @@ void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) co
         tri.t = 2 * (j * nt + i) + k;
         tri.kind = k;
         tri.nodes = fem_.triangle_nodes(tri.t);
-        tri.grad = fem::PeriodicStripFem::gradients(k, fem_.dx(), dy);
-        tri.w = fem_.dx() * dy / 6.0;
+        tri.grad = fem::PeriodicStripFem::gradients(k, fem_.dx(i), dy);
+        tri.w = fem_.dx(i) * dy / 6.0;
         on_triangle(tri);
         for (int q = 0; q < 3; ++q) {
           const auto tq = static_cast<std::size_t>((i * 2 + k) * 3 + q);
@@ -283,6 +338,7 @@ const FilmLoads& FilmSolver::solve(const FilmState& s) {
                              s.chamber_pressure == last_state_.chamber_pressure;
   geometry_valid_ = false;  // until this solve has completed
   if (!same_geometry) ++geometry_count_;
+  if (!same_geometry && graded_columns_) place_columns(s);
   place_rows(s);
   assemble_inputs(s, same_geometry);
   fem_.assemble();
@@ -565,7 +621,7 @@ FilmFields FilmSolver::fields() const {
   const int nt = fem_.n_theta();
   f.n_theta = nt;
   f.n_rows = fem_.row_hi() - fem_.row_lo() + 1;
-  for (int i = 0; i < nt; ++i) f.theta.push_back(kTwoPi * i / nt);
+  f.theta.assign(theta_.begin(), theta_.end() - 1);
   for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j)
     f.zeta.push_back(fem_.row_y()[static_cast<std::size_t>(j)]);
   const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
@@ -573,7 +629,7 @@ FilmFields FilmSolver::fields() const {
     const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
     for (int i = 0; i < nt; ++i) {
       const int n = fem_.node(i, j);
-      const double theta = kTwoPi * i / nt;
+      const double theta = theta_[static_cast<std::size_t>(i)];
       const double h = film_thickness(last_state_, std::sin(theta), std::cos(theta), zeta);
       f.h.push_back(h);
       f.p.push_back(fem_.pressure()[n]);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <complex>
 #include <vector>
 
 #include "fem/strip_fem.hpp"
@@ -81,6 +82,17 @@ enum VelocityIndex : int {
   kNumVelocities
 };
 
+/// Node columns clustered towards the axis of the thin film (docs/theory.md, mesh):
+/// θ_i = θ(s0 + 2πi/n), θ(s) = s − ½ Im(Q e^{2is}), θ(s0) = 0, with D = E_O² + E_I² and
+/// Q = g D̄/√(|D|² + (c²/4)²), where E = e_y + i e_x is the eccentricity of an edge (its
+/// argument is the θ of that edge's thinnest film). The column density 1/θ′(s) peaks,
+/// (1 + |Q|)/(1 − |Q|) times its minimum, at the direction arg(D)/2 and the one opposite,
+/// where the two edges' thin films lie when the piston is tilted across the bore; it
+/// fades to uniform as the piston nears concentric, and is smooth in the state.
+/// theta has n + 1 entries; theta[0] = 0 and theta[n] = 2π. grading g ∈ [0, 1).
+void circumferential_columns(double grading, double clearance, std::complex<double> e_outer,
+                             std::complex<double> e_inner, std::vector<double>& theta);
+
 class FilmSolver {
  public:
   /// Builds the mesh, the sparsity pattern and its symbolic factorisation. For the
@@ -129,6 +141,10 @@ class FilmSolver {
   void for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) const;
 
   void place_rows(const FilmState& s);
+  // Columns graded towards the thin-film axis (film.circumferential_grading), and the
+  // quadrature tables of the current columns.
+  void place_columns(const FilmState& s);
+  void set_column_tables();
   // same_geometry: only the velocities differ from the last solve (per-point caches valid).
   void assemble_inputs(const FilmState& s, bool same_geometry);
   void compute_loads(const FilmState& s, bool same_geometry);
@@ -144,9 +160,13 @@ class FilmSolver {
   double radius_, clearance_, viscosity_, sigma_, variance_diff_, h_floor_;
   bool smooth_;
   bool snapped_;
+  bool graded_columns_;
   int n_axial_;
   double body_start_, body_step_;
-  // Quadrature tables (3 interior points per triangle, fixed θ per quad column).
+  // Node columns θ_i (n_theta + 1 entries, θ_0 = 0, θ_n = 2π) and the quadrature tables
+  // (3 interior points per triangle), fixed for the run unless the columns are graded.
+  std::vector<double> theta_;
+  std::vector<double> col_x_;                         // R θ_i, handed to the strip
   std::array<std::array<double, 3>, 3> bary_{};       // bary_[q][a]
   std::array<std::array<double, 3>, 2> eta_{};        // ζ fraction of point q in kind k
   std::vector<double> sin_q_, cos_q_;                 // [(i*2 + k)*3 + q]

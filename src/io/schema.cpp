@@ -397,6 +397,15 @@ std::vector<Field> build_schema() {
            "film.mesh = \"mapped\"."},
       right_open(0.0, 1.0), [](auto& c) -> auto& { return c.film.edge_grading; }));
 
+  f.push_back(number(
+      Spec{"film.circumferential_grading", P::kDefaulted, "0",
+           "Clustering g of the mesh's node columns towards the axis of the thin film at the "
+           "two lubrication edges, moving with the piston: θ(s) = s − ½ Im(Q e^{2is}), "
+           "|Q| ≤ g; the columns there are (1 − g) times, those 90° away (1 + g) times the "
+           "uniform spacing when the piston is eccentric, uniform when it is concentric "
+           "(docs/theory.md). 0 is uniform."},
+      right_open(0.0, 1.0), [](auto& c) -> auto& { return c.film.circumferential_grading; }));
+
   // [dynamics]
   f.push_back(choice(
       Spec{"dynamics.model", P::kDefaulted, "\"dynamic\"",

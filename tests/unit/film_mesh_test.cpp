@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <numbers>
+#include <vector>
 
 #include "film/film_solver.hpp"
 #include "io/loader.hpp"
@@ -51,5 +53,76 @@ TEST(FilmMesh, GradedRowsFollowTheMapping) {
     // Edge rows are (1 − β) times the uniform spacing, plus N β (1 − cos π/N)/2 ≤ β π²/(4N).
     const double edge = y[1] - y[0];
     EXPECT_NEAR(edge * kN, 1 - beta, beta * std::pow(std::numbers::pi, 2) / (4.0 * kN) + 1e-12);
+  }
+}
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kClearance = 15e-6;
+std::vector<double> columns(double grading, std::complex<double> e_outer,
+                            std::complex<double> e_inner, int n = 40) {
+  std::vector<double> theta(static_cast<std::size_t>(n) + 1);
+  pg::film::circumferential_columns(grading, kClearance, e_outer, e_inner, theta);
+  return theta;
+}
+}  // namespace
+
+// Circumferential grading (film.circumferential_grading): uniform when concentric or
+// ungraded, increasing from 0 to 2π, densest along the thin-film axis of the two edges.
+TEST(FilmMesh, GradedColumnsAreUniformWhenConcentric) {
+  for (double g : {0.0, 0.7}) {
+    const auto t = columns(g, 0.0, 0.0);
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      EXPECT_NEAR(t[i], kTwoPi * static_cast<double>(i) / 40.0, 1e-15) << i;
+    }
+  }
+  // Ungraded: uniform at any pose.
+  const auto t = columns(0.0, {1e-5, 3e-6}, {-1e-5, 2e-6});
+  EXPECT_NEAR(t[7], kTwoPi * 7 / 40.0, 1e-15);
+}
+
+TEST(FilmMesh, GradedColumnsClusterAtTheThinFilmAxis) {
+  const double g = 0.5;
+  for (double axis_deg : {0.0, 37.0, 100.0, 215.0}) {
+    const double axis = axis_deg * std::numbers::pi / 180.0;
+    // Tilted across the bore: the edges' thin films lie at the axis and opposite it.
+    const auto e = std::polar(kClearance, axis);
+    const auto t = columns(g, e, -e, 80);
+    ASSERT_DOUBLE_EQ(t.front(), 0.0);
+    ASSERT_DOUBLE_EQ(t.back(), kTwoPi);
+    double smallest = 1e9;
+    double largest = 0.0;
+    double at_smallest = 0.0;
+    for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+      const double w = t[i + 1] - t[i];
+      ASSERT_GT(w, 0.0) << "column " << i << " at axis " << axis_deg;
+      if (w < smallest) {
+        smallest = w;
+        at_smallest = 0.5 * (t[i] + t[i + 1]);
+      }
+      largest = std::max(largest, w);
+    }
+    // |Q| = g · 2c²/√(4c⁴ + c⁴/16) for |E_O| = |E_I| = c.
+    const double q = g * 2.0 / std::sqrt(4.0 + 1.0 / 16.0);
+    const double uniform = kTwoPi / 80;
+    // Sampled at 80 columns the extreme widths lie within O(Δs²) of (1 ∓ |Q|) Δs.
+    EXPECT_NEAR(smallest / uniform, 1.0 - q, 0.01) << axis_deg;
+    EXPECT_NEAR(largest / uniform, 1.0 + q, 0.01) << axis_deg;
+    // The narrowest column lies on the axis or opposite it (modulo π), to a column width.
+    const double off = std::remainder(at_smallest - axis, std::numbers::pi);
+    EXPECT_LT(std::abs(off), 1.5 * uniform) << axis_deg;
+  }
+}
+
+TEST(FilmMesh, GradedColumnsMoveSmoothlyWithThePose) {
+  // Lipschitz in the eccentricity, also through concentric: a 1 nm change of an edge's
+  // eccentricity moves no column by more than a few 1e-4 rad (|∂θ/∂E| ≲ g/c²·|E| ≤ 1/c).
+  const double step = 1e-9;
+  for (double ex : {-2e-6, 0.0, 1e-6, 8e-6}) {
+    const auto a = columns(0.6, {ex, 0.5 * ex}, {-ex, 3e-6});
+    const auto b = columns(0.6, {ex + step, 0.5 * ex}, {-ex, 3e-6});
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_LT(std::abs(a[i] - b[i]), step / kClearance) << ex << " column " << i;
+    }
   }
 }

@@ -95,6 +95,12 @@ TEST(FilmVelocityJacobian, MatchesFiniteDifferencesWithCavitationAndContact) {
   check_against_finite_differences({"bore.clearance=\"9 um\""}, 90, true, true);
 }
 
+TEST(FilmVelocityJacobian, MatchesFiniteDifferencesWithGradedColumns) {
+  // The columns move with the eccentricity, not with the rates: the Jacobian is unchanged.
+  check_against_finite_differences({"bore.clearance=\"9 um\"", "film.circumferential_grading=0.6"},
+                                   90, true, true);
+}
+
 TEST(FilmVelocityJacobian, MatchesFiniteDifferencesForClipAndSmooth) {
   check_against_finite_differences(
       {"film.cavitation=\"clip\"", "surfaces.piston_roughness=\"0 um\"",

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "fem/strip_fem.hpp"
 
@@ -33,11 +34,19 @@ struct Result {
   double flux_error;
 };
 
-Result solve(int n) {
+// grading b: node columns at x_i = R ξ(2πi/n), ξ(s) = s − b sin 2s (spacing (1 − 2b) to
+// (1 + 2b) times uniform, as the film's circumferential grading makes them).
+Result solve(int n, double grading = 0.0) {
   pg::fem::PeriodicStripFem fem(n, n + 1, 2 * kPi * R);
   for (int j = 0; j <= n; ++j) fem.row_y()[static_cast<std::size_t>(j)] = L * j / n;
+  auto column_x = [&](int i) {
+    const double s = 2 * kPi * i / n;
+    return R * (s - grading * std::sin(2 * s));
+  };
+  std::vector<double> columns(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) columns[static_cast<std::size_t>(i)] = column_x(i);
+  fem.set_columns(columns);
   fem.set_band(0, n, 0.0, P);
-  const double dx = fem.dx();
   const double dy = L / n;
   // Degree-4 rule would be overkill; the 3-point interior rule is what film/ uses.
   const double bary[3][3] = {
@@ -48,7 +57,7 @@ Result solve(int n) {
     const int j = q / n;
     static constexpr int dxk[2][3] = {{0, 1, 1}, {0, 1, 0}};
     static constexpr int dyk[2][3] = {{0, 0, 1}, {0, 1, 1}};
-    x = (i + dxk[t % 2][a]) * dx;
+    x = column_x(i + dxk[t % 2][a]);
     y = (j + dyk[t % 2][a]) * dy;
   };
   for (int t = 0; t < fem.num_triangles(); ++t) {
@@ -56,7 +65,7 @@ Result solve(int n) {
     in = {};
     double vx[3], vy[3];
     for (int a = 0; a < 3; ++a) vertex_xy(t, a, vx[a], vy[a]);
-    const double w = dx * dy / 6.0;
+    const double w = fem.dx((t / 2) % n) * dy / 6.0;
     for (const auto& b : bary) {
       const double x = b[0] * vx[0] + b[1] * vx[1] + b[2] * vx[2];
       const double y = b[0] * vy[0] + b[1] * vy[1] + b[2] * vy[2];
@@ -72,8 +81,8 @@ Result solve(int n) {
   double err2 = 0.0;
   for (int j = 0; j <= n; ++j) {
     for (int i = 0; i < n; ++i) {
-      const double e = fem.pressure()[fem.node(i, j)] - p_exact(i * dx, j * dy);
-      err2 += e * e * dx * dy;
+      const double e = fem.pressure()[fem.node(i, j)] - p_exact(column_x(i), j * dy);
+      err2 += e * e * 0.5 * (fem.dx(i) + fem.dx((i + n - 1) % n)) * dy;
     }
   }
   return {std::sqrt(err2), std::abs(fem.row_reaction(n) - flux_exact())};
@@ -99,4 +108,21 @@ TEST(FemManufactured, SecondOrderPressureAndFlux) {
   // Error bounds at 40 × 40: measured L2 4.6e-3 and relative flux 1e-8; bounds with margin.
   EXPECT_LT(r[2].l2_error, 6e-3);
   EXPECT_LT(r[2].flux_error / flux_exact(), 1e-3);
+}
+
+// Non-uniform columns (the film's circumferential grading moves them per solve): still
+// second order, and the flux still converges.
+TEST(FemManufactured, SecondOrderOnGradedColumns) {
+  const int sizes[] = {10, 20, 40, 80};
+  Result r[4];
+  for (int k = 0; k < 4; ++k) r[k] = solve(sizes[k], 0.3);
+  for (int k = 1; k < 4; ++k) {
+    const double order_p = std::log2(r[k - 1].l2_error / r[k].l2_error);
+    const double order_q = std::log2(r[k - 1].flux_error / r[k].flux_error);
+    std::printf("MMS graded n=%d  L2 error %.3e (order %.2f)  flux error %.3e (order %.2f)\n",
+                sizes[k], r[k].l2_error, order_p, r[k].flux_error, order_q);
+    EXPECT_GT(order_p, 1.8);
+    EXPECT_LT(order_p, 2.3);
+    EXPECT_GT(order_q, 1.8);
+  }
 }

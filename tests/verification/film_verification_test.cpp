@@ -28,6 +28,7 @@ io::Case make_case(int n_theta, int n_axial, const std::string& cavitation = "no
                                 "surfaces.bore_roughness=0 um",
                                 "film.mesh=\"mapped\"",
                                 "film.edge_grading=0",
+                                "film.circumferential_grading=0",
                                 "film.cavitation=\"" + cavitation + "\"",
                                 "film.elements_circumferential=" + std::to_string(n_theta),
                                 "film.elements_axial=" + std::to_string(n_axial)};
@@ -132,8 +133,9 @@ namespace {
 struct Bearing {
   double fx, fy;
 };
-Bearing spin(int n_theta, int n_axial, double L, double eps, const std::string& cav) {
-  film::FilmSolver solver(make_case(n_theta, n_axial, cav));
+Bearing spin(int n_theta, int n_axial, double L, double eps, const std::string& cav,
+             std::vector<std::string> extra = {}) {
+  film::FilmSolver solver(make_case(n_theta, n_axial, cav, std::move(extra)));
   film::FilmState s = gap(L);
   s.sliding_velocity = 1500 * 2 * kPi / 60 * R;
   s.ecc_y = eps * c;
@@ -170,6 +172,31 @@ TEST(FilmVerification, ShortBearingOcvirkFullFilm) {
               gap_16, gap_8 / gap_16);
   EXPECT_GT(gap_8 / gap_16, 2.8);
   EXPECT_LT(gap_8 / gap_16, 4.5);
+}
+
+// Columns clustered towards the thin film (film.circumferential_grading, moved per solve
+// with the eccentricity): the same closed-form load, and still second order.
+TEST(FilmVerification, ShortBearingOcvirkFullFilmGradedColumns) {
+  const double L = 2e-3;
+  const double eps = 0.5;
+  const double u = 1500 * 2 * kPi / 60 * R;
+  const double w = kPi * mu * u * L * L * L * eps / (2 * c * c * std::pow(1 - eps * eps, 1.5));
+  const std::vector<std::string> graded = {"film.circumferential_grading=0.5"};
+  const Bearing b20 = spin(20, 20, L, eps, "none", graded);
+  const Bearing b40 = spin(40, 40, L, eps, "none", graded);
+  const Bearing b80 = spin(80, 80, L, eps, "none", graded);
+  const double order = observed_order(b20.fx, b40.fx, b80.fx);
+  report("short bearing (Ocvirk) full film, graded columns g = 0.5", w, b40.fx, order);
+  // Same bound and reason as the uniform test above (model error 1.5 % plus mesh error).
+  constexpr double kShortBearingTol = 0.03;
+  EXPECT_NEAR(b40.fx, w, kShortBearingTol * w);
+  EXPECT_NEAR(b40.fy, 0.0, 1e-3 * w);
+  EXPECT_GT(order, 1.8);
+  EXPECT_LT(order, 2.3);
+  // Graded and uniform columns converge to the same discrete limit: at 80 × 80 they agree
+  // to within the 40 → 80 change of either (measured 2e-4 relative at 80 × 80).
+  const Bearing u80 = spin(80, 80, L, eps, "none");
+  EXPECT_NEAR(b80.fx, u80.fx, 2e-3 * w);
 }
 
 TEST(FilmVerification, ShortBearingOcvirkHalfFilm) {
@@ -400,18 +427,29 @@ TEST(FilmVerification, ReynoldsCavitationIsAComplementaritySolution) {
   ASSERT_GT(r.cavitated_area_fraction, 0.0) << "the pose must cavitate for this test";
   const auto& fem = solver.fem();
   const double p_scale = s.chamber_pressure;
-  double r_scale = 0.0;
-  for (int n = 0; n < fem.num_nodes(); ++n)
-    r_scale = std::max(r_scale, std::abs(fem.node_residual(n)));
+  // Residual scale: the size of the terms K_ij p_j that cancel in K p − F (the solver's own
+  // round-off tolerance is 1e-12 of that; the test allows 1e-11). Off-diagonal entries only
+  // (constrained rows are identity rows), and the largest |p|, which on this contacting pose is the
+  // hydrodynamic spike next to the contact (docs/results-baseline.md, mesh study), not p_DC.
+  const auto& k = fem.constrained_matrix();
+  double k_scale = 0.0;
+  for (int col = 0; col < k.outerSize(); ++col) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(k, col); it; ++it) {
+      if (it.row() != it.col()) k_scale = std::max(k_scale, std::abs(it.value()));
+    }
+  }
+  double p_max = 0.0;
+  for (int n = 0; n < fem.num_nodes(); ++n) p_max = std::max(p_max, std::abs(fem.pressure()[n]));
+  const double r_scale = k_scale * p_max;
   for (int n = 0; n < fem.num_nodes(); ++n) {
     const auto st = fem.status(n);
     if (st == pg::fem::NodeStatus::kInactive) continue;
     EXPECT_GE(fem.pressure()[n], -1e-9 * p_scale) << n;  // p ≥ p_cav = 0
     if (st == pg::fem::NodeStatus::kCavitated) {
       EXPECT_EQ(fem.pressure()[n], 0.0);
-      EXPECT_GE(fem.node_residual(n), -1e-9 * r_scale) << n;  // multiplier ≥ 0
+      EXPECT_GE(fem.node_residual(n), -1e-11 * r_scale) << n;  // multiplier ≥ 0
     } else if (st == pg::fem::NodeStatus::kFree) {
-      EXPECT_NEAR(fem.node_residual(n), 0.0, 1e-9 * r_scale) << n;  // equation holds
+      EXPECT_NEAR(fem.node_residual(n), 0.0, 1e-11 * r_scale) << n;  // equation holds
     }
   }
 }
