@@ -94,9 +94,15 @@ std::vector<BadCase> catalogue() {
        "",
        {"film.edge_grading: clusters the rows of the mapped mesh only"}},
       {"GradingOutOfRange",
-       [](auto& b, const P&) { return edit(b, "edge_grading = 0.8", "edge_grading = 1.0"); },
+       [](auto& b, const P&) { return edit(b, "edge_grading = 0.9", "edge_grading = 1.0"); },
        "",
        {"film.edge_grading: 1 is out of range"}},
+      {"ColumnGradingOutOfRange",
+       [](auto& b, const P&) {
+         return edit(b, "circumferential_grading = 0.5", "circumferential_grading = 1.5");
+       },
+       "",
+       {"film.circumferential_grading: 1.5 is out of range"}},
       {"UnknownChoice",
        [](auto& b, const P&) {
          return edit(b, "cavitation = \"reynolds\"", "cavitation = \"reynold\"");

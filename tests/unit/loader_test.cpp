@@ -38,7 +38,8 @@ TEST(Loader, BaselineInSI) {
   EXPECT_FALSE(c.surfaces.contact_modulus_given);
   EXPECT_EQ(c.film.cavitation, io::Cavitation::kReynolds);
   EXPECT_EQ(c.film.mesh, io::MeshMethod::kMapped);
-  EXPECT_DOUBLE_EQ(c.film.edge_grading, 0.8);
+  EXPECT_DOUBLE_EQ(c.film.edge_grading, 0.9);
+  EXPECT_DOUBLE_EQ(c.film.circumferential_grading, 0.5);
   EXPECT_EQ(c.film.elements_axial, 40);
   EXPECT_DOUBLE_EQ(c.dynamics.gravity[1], -9.81);
   ASSERT_TRUE(c.bore.block_position.has_value());

@@ -1,16 +1,18 @@
 // Mesh convergence of the whole pump run (MODEL.md §9, pump-simulation issue): the baseline
-// on its edge-graded mapped mesh at 20 × 20, 40 × 40 and 80 × 80 elements, quasistatic model
-// (equal to the dynamic one to 3e-4 on this case, docs/results-baseline.md) at integrator
-// tolerances 1e-5 / 1e-4 (which move these means by ≤ 0.1 %, docs/performance.md), so that
-// the three runs take about a minute in a release build. Too slow for the sanitizer build,
-// which skips it (.ci/run).
+// on its graded mapped mesh (rows towards the edges, columns towards the thin film) at 20 × 20, 40
+// × 40 and 80 × 80 elements, quasistatic model (equal to the dynamic one to 3e-4 on this case,
+// docs/results-baseline.md) at integrator tolerances 1e-5 / 1e-4 (which move these means by ≤ 0.1
+// %, docs/performance.md), so that the three runs take about a minute in a release build. Too slow
+// for the sanitizer build, which skips it (.ci/run).
 //
 // What holds and is asserted: mean leakage and minimum MOFT change by < 3 % from 40 × 40 to
 // 80 × 80, and the mean friction power converges (each refinement moves it by less than
 // 0.6 times the previous move). What does not hold and is therefore not asserted: the
-// issue's < 3 % on mean friction from 40 × 40 to 80 × 80 (measured 6 %; 80 × 80 against
-// 160 × 160 is 1.3 %): the asperity-contact friction amplifies the mesh error of the
-// equilibrium depth (docs/results-baseline.md, mesh study).
+// issue's < 3 % on mean friction from 40 × 40 to 80 × 80 (measured 3.6 %, 6.2 % before the
+// columns were graded): the asperity-contact friction amplifies the mesh error of the
+// hydrodynamic pressure next to the contact, where the rigid piston penetrates the bore and
+// the film is held at its floor (docs/results-baseline.md, mesh study). It is bounded at 4 %
+// instead, which fails if the grading stops working.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,11 +49,14 @@ TEST(PumpMeshConvergence, GradedMeshFrom20To80Elements) {
   std::printf("40 → 80: friction %.2f %%, leakage %.2f %%, MOFT %.2f %%\n",
               100 * rel(m40.friction_power, m80.friction_power),
               100 * rel(m40.leakage, m80.leakage), 100 * rel(m40.moft_min, m80.moft_min));
-  // The issue's bound, met by leakage (0.2 %) and MOFT (1.0 %).
+  // The issue's bound, met by leakage (0.1 %) and MOFT (0.4 %).
   constexpr double kMeshTol = 0.03;
   EXPECT_LT(rel(m40.leakage, m80.leakage), kMeshTol);
   EXPECT_LT(rel(m40.moft_min, m80.moft_min), kMeshTol);
-  // Friction converges: measured contraction 0.49 (18.5 W, then 9.1 W); 0.6 leaves room for
+  // Friction: measured 3.6 % (see above); the bound is that plus rounding of the step path.
+  constexpr double kFrictionMeshTol = 0.04;
+  EXPECT_LT(rel(m40.friction_power, m80.friction_power), kFrictionMeshTol);
+  // Friction converges: measured contraction 0.36 (14.3 W, then 5.1 W); 0.6 leaves room for
   // rounding and fails if refinement stops reducing the change.
   constexpr double kContraction = 0.6;
   EXPECT_LT(std::abs(m80.friction_power - m40.friction_power),
