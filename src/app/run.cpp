@@ -78,6 +78,8 @@ const std::vector<Column>& columns() {
        [](const Snapshot& s) { return s.loads.cavitated_area_fraction; }},
       {"swash_reaction", "N", [](const Snapshot& s) { return s.swash_reaction_normal; }},
       {"constraint_residual", "m", [](const Snapshot& s) { return s.constraint_residual; }},
+      {"integrator_steps", "1",
+       [](const Snapshot& s) { return static_cast<double>(s.integrator_steps); }},
   };
   return cols;
 }

@@ -27,6 +27,7 @@ struct PistonSnapshot {
   double shaft_torque = 0;           // λ_2 [N m]
   double constraint_residual = 0;    // |Φ_1| [m]
   double quasistatic_residual = 0;   // force-balance residual (quasistatic model) [N]
+  long integrator_steps = 0;         // BDF steps in the sample interval ending here (set by sim/)
 };
 
 class PistonModel {

@@ -115,6 +115,10 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   // them (one force balance or film solve each) only for the revolution that is kept:
   // the converged one, the last one, or the one that failed.
   std::vector<double> states(static_cast<std::size_t>(n) * static_cast<std::size_t>(samples));
+  // BDF steps in the interval ending at each sample (the first one: since the previous
+  // revolution's last sample), a diagnostic of where the integrator spends its steps.
+  std::vector<long> interval_steps(static_cast<std::size_t>(samples), 0);
+  long steps_so_far = 0;
   int stored = 0;
   double t_rev = 0.0;
   auto evaluate_samples = [&] {
@@ -125,6 +129,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       result.samples.push_back(
           model_.evaluate(t_rev + k * dt, states.data() + static_cast<std::size_t>(k * n)));
       result.samples.back().shaft_angle = k * case_.output.sample_interval;
+      result.samples.back().integrator_steps = interval_steps[static_cast<std::size_t>(k)];
     }
   };
   Progress progress;
@@ -139,6 +144,9 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       for (int k = 0; k < samples; ++k) {
         const double t = t0 + k * dt;
         if (k > 0) integ.advance_to(t, y.data());
+        const long steps_now = integ.stats().steps;
+        interval_steps[static_cast<std::size_t>(k)] = steps_now - steps_so_far;
+        steps_so_far = steps_now;
         std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k * n));
         stored = k + 1;
         if (!model_.quasistatic()) {

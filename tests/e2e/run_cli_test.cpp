@@ -44,7 +44,7 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
             "power_loss_viscous [W],power_loss_contact [W],leakage_couette "
             "[m^3/s],leakage_poiseuille [m^3/s],"
             "leakage_total [m^3/s],contact_force [N],cavitated_fraction [1],swash_reaction [N],"
-            "constraint_residual [m]");
+            "constraint_residual [m],integrator_steps [1]");
   EXPECT_EQ(count_lines(csv), 1 + 720);  // one row per 0.5° of the converged revolution
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(s["status"], "converged");
