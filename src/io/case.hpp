@@ -87,10 +87,11 @@ struct FilmSpec {
   int elements_circumferential = 0;
   int elements_axial = 0;
   Cavitation cavitation = Cavitation::kReynolds;
-  double cavitation_pressure = 0;      // [Pa], gauge
-  double thickness_floor = 0;          // h_floor / c
-  double circumferential_grading = 0;  // g of the columns' thin-film clustering, [0, 1)
-  double edge_grading = 0;             // β of the mapped rows' edge clustering, [0, 1)
+  double cavitation_pressure = 0;        // [Pa], gauge
+  double thickness_floor = 0;            // h_floor / c
+  double thickness_floor_roughness = 0;  // h_floor / σ (the larger of the two floors applies)
+  double circumferential_grading = 0;    // g of the columns' thin-film clustering, [0, 1)
+  double edge_grading = 0;               // β of the mapped rows' edge clustering, [0, 1)
 };
 
 struct DynamicsSpec {

@@ -386,9 +386,19 @@ std::vector<Field> build_schema() {
       [](auto& c) -> auto& { return c.film.cavitation_pressure; }));
   f.push_back(number(
       Spec{"film.thickness_floor", P::kDefaulted, "1e-3",
-           "Floor h_floor/c on the film thickness in the Reynolds coefficients; "
-           "asperity contact uses the true h (MODEL.md §2.2)."},
+           "Floor h_floor/c on the film thickness in the Reynolds coefficients (the larger "
+           "of this and film.thickness_floor_roughness σ applies); asperity contact uses the "
+           "true h (MODEL.md §2.2)."},
       open(0.0, 0.5), [](auto& c) -> auto& { return c.film.thickness_floor; }));
+  f.push_back(number(
+      Spec{"film.thickness_floor_roughness", P::kDefaulted, "0.5",
+           "Floor on the film thickness in the Reynolds coefficients as a multiple H_floor of "
+           "the composite roughness σ: h_floor = max(film.thickness_floor · c, H_floor σ). "
+           "0.5 is the lower validity bound of the isotropic Patir–Cheng fits, where φx and "
+           "the shear factors are clamped already (MODEL.md §4), so the flow factor and h³ "
+           "use the same clamp. Where the rigid piston penetrates the bore it sets the film's "
+           "conductance there (docs/theory.md). 0: the c-relative floor alone."},
+      closed(0.0, 3.0), [](auto& c) -> auto& { return c.film.thickness_floor_roughness; }));
   f.push_back(number(
       Spec{"film.edge_grading", P::kDefaulted, "0",
            "Clustering β of the mapped mesh's rows towards the two lubrication edges: "
