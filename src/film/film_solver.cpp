@@ -303,15 +303,30 @@ void FilmSolver::assemble_inputs(const FilmState& s, bool same_geometry) {
           double phi_y = 1.0;
           double phi_c = 1.0;
           double dphis = 0.0;
+          // Viscous shear on the piston (Patir–Cheng 1979, MODEL.md §6), per unit velocity
+          // and pressure gradient; used by compute_loads(). Below H = 0.5, outside the fits,
+          // the Couette stress is held at its H = 0.5 value (docs/theory.md).
+          double couette = 1.0;  // (Φf − φfs)
+          double fp = 1.0;       // Φfp
+          double h_couette = hf;
           if (!smooth_) {
-            const tribology::Factors fac = factors_.at(hf / sigma_);
+            const double H = hf / sigma_;
+            const tribology::Factors fac = factors_.at(H);
             phi_x = fac.phi_x;
             phi_y = fac.phi_y;
             phi_c = fac.phi_c;
             dphis = variance_diff_ * fac.dphi_s;
+            // The shear fits' clamp; with the default floor (0.5 σ) H is above it already.
+            const double H_shear = std::max(H, tribology::kShearFitMinH);
+            const tribology::Factors shear = H_shear == H ? fac : factors_.at(H_shear);
+            couette = shear.phi_f - variance_diff_ * shear.phi_fs;
+            fp = shear.phi_fp;
+            h_couette = H_shear * sigma_;
           }
           phi_c_q_[pt.qi] = phi_c;
           dphis_q_[pt.qi] = dphis;
+          shear_p_q_[pt.qi] = fp * 0.5 * hf;                     // Φfp h_f / 2
+          shear_v_q_[pt.qi] = viscosity_ * couette / h_couette;  // μ (Φf − φfs)/h_c
           const double h3 = hf * hf * hf * inv12mu;
           in.kx += tri.w * phi_x * h3;
           in.ky += tri.w * phi_y * h3;
@@ -425,24 +440,8 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
     L.contact_force_y -= w * pc * ct;
     L.contact_moment_x += w * pc * zeta * ct;
     L.contact_moment_y -= w * pc * zeta * st;
-    // Viscous shear on the piston (Patir–Cheng 1979). Below H = 0.5, outside the fits, the
-    // Couette stress is held at its H = 0.5 value (docs/theory.md).
-    if (!same_geometry) {
-      const double hf = std::max(h, h_floor_);
-      double couette = 1.0;  // (Φf − φfs)
-      double fp = 1.0;       // Φfp
-      double h_couette = hf;
-      if (!smooth_) {
-        const double H = std::max(hf / sigma_, tribology::kShearFitMinH);
-        const tribology::Factors fac = factors_.at(H);
-        couette = fac.phi_f - variance_diff_ * fac.phi_fs;
-        fp = fac.phi_fp;
-        h_couette = H * sigma_;
-      }
-      shear_p_q_[pt.qi] = fp * 0.5 * hf;                     // Φfp h_f / 2
-      shear_v_q_[pt.qi] = viscosity_ * couette / h_couette;  // μ (Φf − φfs)/h_c
-      pc_q_[pt.qi] = pc;
-    }
+    // Viscous shear on the piston: its per-point factors come from assemble_inputs().
+    if (!same_geometry) pc_q_[pt.qi] = pc;
     const double tau_x = shear_v_q_[pt.qi] * u - shear_p_q_[pt.qi] * dpdx;
     const double tau_y = -shear_v_q_[pt.qi] * v - shear_p_q_[pt.qi] * dpdy;
     const double tc = mu_f * pc;
