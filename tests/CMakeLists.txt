@@ -24,6 +24,7 @@ pg_test_suite(pg_unit_tests unit
   unit/band_ldlt_test.cpp
   unit/film_velocity_jacobian_test.cpp
   unit/film_mesh_test.cpp
+  unit/film_floor_test.cpp
   unit/sweep_test.cpp
 )
 

@@ -97,6 +97,13 @@ std::vector<BadCase> catalogue() {
        [](auto& b, const P&) { return edit(b, "edge_grading = 0.9", "edge_grading = 1.0"); },
        "",
        {"film.edge_grading: 1 is out of range"}},
+      {"FloorOutOfRange",
+       [](auto& b, const P&) {
+         return edit(b, "cavitation = \"reynolds\"",
+                     "cavitation = \"reynolds\"\nthickness_floor_roughness = -1");
+       },
+       "",
+       {"film.thickness_floor_roughness: -1 is out of range"}},
       {"ColumnGradingOutOfRange",
        [](auto& b, const P&) {
          return edit(b, "circumferential_grading = 0.5", "circumferential_grading = 1.5");
