@@ -194,8 +194,9 @@ TEST(FilmVerification, ShortBearingOcvirkFullFilmGradedColumns) {
   EXPECT_GT(order, 1.8);
   EXPECT_LT(order, 2.3);
   // Graded and uniform columns converge to the same discrete limit: at 80 × 80 they agree
-  // to within the 40 → 80 change of either (measured 2e-4 relative at 80 × 80).
+  // to within the 40 → 80 change of either (measured 5.1e-4 relative at 80 × 80).
   const Bearing u80 = spin(80, 80, L, eps, "none");
+  std::printf("graded against uniform at 80 x 80: %.3e relative\n", std::abs(b80.fx - u80.fx) / w);
   EXPECT_NEAR(b80.fx, u80.fx, 2e-3 * w);
 }
 
