@@ -234,6 +234,12 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   for (int i = 0; i < m.n; ++i) y[i] = N_VGetArrayPointer(m.y)[i];
 }
 
+long StiffIntegrator::steps() const {
+  long n = 0;
+  CVodeGetNumSteps(impl_->cvode, &n);
+  return impl_->accumulated.steps + n;
+}
+
 IntegratorStats StiffIntegrator::stats() const {
   IntegratorStats s = impl_->accumulated;
   impl_->add_counters(s);

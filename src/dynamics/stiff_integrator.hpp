@@ -73,6 +73,9 @@ class StiffIntegrator {
   double time() const { return t_; }
 
   IntegratorStats stats() const;
+  /// Steps taken so far (across restarts), without copying the restart list: allocation-free
+  /// for the time loop.
+  long steps() const;
 
   /// How failure times are named in messages ("t = 1.2e-3 s" by default; the pump
   /// simulation names the shaft angle).

@@ -64,9 +64,6 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
   status_.assign(static_cast<std::size_t>(n), NodeStatus::kInactive);
   inputs_.assign(static_cast<std::size_t>(num_triangles()), TriangleInput{});
   row_y_.assign(static_cast<std::size_t>(n_rows), 0.0);
-  col_x_.resize(static_cast<std::size_t>(n_theta));
-  for (int i = 0; i < n_theta; ++i)
-    col_x_[static_cast<std::size_t>(i)] = circumference * i / n_theta;
   col_dx_.assign(static_cast<std::size_t>(n_theta), circumference / n_theta);
   bands_.resize(static_cast<std::size_t>(n_rows));
 }
@@ -130,7 +127,6 @@ void PeriodicStripFem::set_columns(const std::vector<double>& x) {
           "FEM strip: node columns must increase round the strip; column {} has width {:g}", i,
           width));
     }
-    col_x_[k] = x[k];
     col_dx_[k] = width;
   }
 }

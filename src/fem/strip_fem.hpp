@@ -58,7 +58,6 @@ class PeriodicStripFem {
   int n_rows() const { return n_rows_; }
   int num_nodes() const { return n_theta_ * n_rows_; }
   int num_triangles() const { return 2 * n_theta_ * (n_rows_ - 1); }
-  double circumference() const { return circumference_; }
   /// Width of quad column i (between node columns i and i+1, the last one wrapping round).
   double dx(int i) const { return col_dx_[static_cast<std::size_t>(i)]; }
   static int triangle_column(int t, int n_theta) { return (t / 2) % n_theta; }
@@ -95,7 +94,6 @@ class PeriodicStripFem {
   /// x_i = i circumference / n_theta. Allocation-free; throws pg::SolverError if x is not
   /// increasing.
   void set_columns(const std::vector<double>& x);
-  const std::vector<double>& col_x() const { return col_x_; }
 
   /// Assembles K and F over the band from inputs() and row_y(). Allocation-free.
   void assemble();
@@ -182,8 +180,7 @@ class PeriodicStripFem {
   std::vector<NodeStatus> status_;
   std::vector<TriangleInput> inputs_;
   std::vector<double> row_y_;
-  std::vector<double> col_x_;
-  std::vector<double> col_dx_;
+  std::vector<double> col_dx_;  // width of each quad column
   int row_lo_ = 0;
   int row_hi_ = 0;
   SolveStats stats_;

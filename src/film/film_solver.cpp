@@ -163,6 +163,9 @@ void FilmSolver::set_column_tables() {
       col_x_[static_cast<std::size_t>(i)] = radius_ * theta_[static_cast<std::size_t>(i)];
     fem_.set_columns(col_x_);
   }
+  // Edge rule: 3-point Gauss–Legendre on each θ segment.
+  const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+  constexpr double kGlW[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
   // Uniform columns keep the closed-form angles (i + ξ) 2π/n, the same to the last bit as
   // before columns could move.
   for (int i = 0; i < nt; ++i) {
@@ -178,9 +181,6 @@ void FilmSolver::set_column_tables() {
         cos_q_[idx] = std::cos(theta);
       }
     }
-    // Edge rule: 3-point Gauss–Legendre on each θ segment.
-    const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
-    constexpr double kGlW[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
     for (int g = 0; g < 3; ++g) {
       const double theta = graded_columns_ ? t0 + (0.5 + 0.5 * gl_x[g]) * dt
                                            : (i + 0.5 + 0.5 * gl_x[g]) * kTwoPi / nt;

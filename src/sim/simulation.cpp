@@ -144,7 +144,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       for (int k = 0; k < samples; ++k) {
         const double t = t0 + k * dt;
         if (k > 0) integ.advance_to(t, y.data());
-        const long steps_now = integ.stats().steps;
+        const long steps_now = integ.steps();
         interval_steps[static_cast<std::size_t>(k)] = steps_now - steps_so_far;
         steps_so_far = steps_now;
         std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k * n));

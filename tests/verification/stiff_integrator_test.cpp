@@ -224,7 +224,8 @@ TEST(StiffIntegrator, CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp) 
     EXPECT_GT(r.time, 0.0);
     EXPECT_LT(r.time, 1.0);
   }
-  EXPECT_GT(s.steps, 60);  // more than the three creep limits: it went on after them
+  EXPECT_GT(s.steps, 60);             // more than the three creep limits: it went on after them
+  EXPECT_EQ(integ.steps(), s.steps);  // the time loop's counter, accumulated over restarts
   // rtol 1e-10 on a solution of size ~0.8, restarted three times at order 1: 1e-8 absolute.
   EXPECT_NEAR(y[0], std::sin(1.0), 1e-8);
 }
