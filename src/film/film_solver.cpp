@@ -16,6 +16,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kCavitationMaxIterations = 200;
+// Weight of the circumferential map's fourth harmonic, |Q₄| = 0.8 |Q|²/g (docs/theory.md).
+constexpr double kFlankGrading = 0.8;
 // Edges may sit on the piston ends to within round-off of the kinematics.
 constexpr double kEdgeSlack = 1e-12;
 
@@ -132,12 +134,22 @@ void circumferential_columns(double grading, double clearance, std::complex<doub
   const std::complex<double> d = e_outer * e_outer + e_inner * e_inner;
   const double d0 = 0.25 * clearance * clearance;
   const std::complex<double> q = grading * std::conj(d) / std::sqrt(std::norm(d) + d0 * d0);
-  auto map = [&](double s) { return s - 0.5 * (q * std::polar(1.0, 2.0 * s)).imag(); };
-  // s0 with θ(s0) = 0 (Newton; θ′ ≥ 1 − |Q| > 0 and |θ(s) − s| ≤ |Q|/2, so a few steps).
+  // The fourth harmonic moves the finest columns off the axis onto the flanks of the contact
+  // patches, about 26° either side of it at |Q| = g = 0.5, where h crosses the floor and
+  // the hydrodynamic pressure peaks (docs/results-baseline.md, mesh study).
+  const std::complex<double> q4 =
+      grading > 0.0 ? -kFlankGrading * q * q / grading : std::complex<double>(0.0);
+  auto map = [&](double s) {
+    return s - 0.5 * (q * std::polar(1.0, 2.0 * s)).imag() -
+           0.25 * (q4 * std::polar(1.0, 4.0 * s)).imag();
+  };
+  // s0 with θ(s0) = 0 (Newton; θ′ > 0 for g < 1, see the header, and |θ(s) − s| < 1, so a
+  // few steps).
   double s0 = 0.0;
   for (int it = 0; it < 50; ++it) {
-    const std::complex<double> z = q * std::polar(1.0, 2.0 * s0);
-    const double step = (s0 - 0.5 * z.imag()) / (1.0 - z.real());
+    const double slope =
+        1.0 - (q * std::polar(1.0, 2.0 * s0)).real() - (q4 * std::polar(1.0, 4.0 * s0)).real();
+    const double step = map(s0) / slope;
     s0 -= step;
     if (std::abs(step) < 1e-15) break;
   }

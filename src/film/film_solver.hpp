@@ -82,13 +82,17 @@ enum VelocityIndex : int {
   kNumVelocities
 };
 
-/// Node columns clustered towards the axis of the thin film (docs/theory.md, mesh):
-/// θ_i = θ(s0 + 2πi/n), θ(s) = s − ½ Im(Q e^{2is}), θ(s0) = 0, with D = E_O² + E_I² and
-/// Q = g D̄/√(|D|² + (c²/4)²), where E = e_y + i e_x is the eccentricity of an edge (its
-/// argument is the θ of that edge's thinnest film). The column density 1/θ′(s) peaks,
-/// (1 + |Q|)/(1 − |Q|) times its minimum, at the direction arg(D)/2 and the one opposite,
-/// where the two edges' thin films lie when the piston is tilted across the bore; it
-/// fades to uniform as the piston nears concentric, and is smooth in the state.
+/// Node columns clustered around the axis of the thin film (docs/theory.md, mesh):
+/// θ_i = θ(s0 + 2πi/n), θ(s) = s − ½ Im(Q e^{2is}) − ¼ Im(Q₄ e^{4is}), θ(s0) = 0, with
+/// D = E_O² + E_I², Q = g D̄/√(|D|² + (c²/4)²) and Q₄ = −0.8 Q²/g, where E = e_y + i e_x is
+/// the eccentricity of an edge (its argument is the θ of that edge's thinnest film). The
+/// axis is the direction arg(D)/2 and the one opposite, where the two edges' thin films lie
+/// when the piston is tilted across the bore. With x = s − arg(D)/2 (θ = s on the axis),
+/// θ′ = 1 − |Q| cos 2x + 0.8 (|Q|²/g)(2 cos² 2x − 1): symmetric about the axis, finest on
+/// its flanks (cos 2x = g/(3.2 |Q|); at |Q| = g = 0.5, 26° in θ either side of the axis,
+/// spacing 0.52 of uniform), 0.9 of uniform on the axis and coarsest (1.9) 90° away;
+/// positive for every g < 1. The
+/// grading fades to uniform as the piston nears concentric and is smooth in the state.
 /// theta has n + 1 entries; theta[0] = 0 and theta[n] = 2π. grading g ∈ [0, 1).
 void circumferential_columns(double grading, double clearance, std::complex<double> e_outer,
                              std::complex<double> e_inner, std::vector<double>& theta);

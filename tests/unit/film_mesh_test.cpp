@@ -81,7 +81,7 @@ TEST(FilmMesh, GradedColumnsAreUniformWhenConcentric) {
   EXPECT_NEAR(t[7], kTwoPi * 7 / 40.0, 1e-15);
 }
 
-TEST(FilmMesh, GradedColumnsClusterAtTheThinFilmAxis) {
+TEST(FilmMesh, GradedColumnsClusterOnTheFlanksOfTheThinFilmAxis) {
   const double g = 0.5;
   for (double axis_deg : {0.0, 37.0, 100.0, 215.0}) {
     const double axis = axis_deg * std::numbers::pi / 180.0;
@@ -93,24 +93,41 @@ TEST(FilmMesh, GradedColumnsClusterAtTheThinFilmAxis) {
     double smallest = 1e9;
     double largest = 0.0;
     double at_smallest = 0.0;
+    double at_largest = 0.0;
     for (std::size_t i = 0; i + 1 < t.size(); ++i) {
       const double w = t[i + 1] - t[i];
       ASSERT_GT(w, 0.0) << "column " << i << " at axis " << axis_deg;
+      const double mid = 0.5 * (t[i] + t[i + 1]);
       if (w < smallest) {
         smallest = w;
-        at_smallest = 0.5 * (t[i] + t[i + 1]);
+        at_smallest = mid;
       }
-      largest = std::max(largest, w);
+      if (w > largest) {
+        largest = w;
+        at_largest = mid;
+      }
     }
-    // |Q| = g · 2c²/√(4c⁴ + c⁴/16) for |E_O| = |E_I| = c.
+    // θ′ = 1 − |Q| c + 0.8 (|Q|²/g)(2c² − 1), c = cos 2x, x = s − axis, with
+    // |Q| = g · 2c²/√(4c⁴ + c⁴/16) for |E_O| = |E_I| = c (the clearance).
     const double q = g * 2.0 / std::sqrt(4.0 + 1.0 / 16.0);
+    const double q4 = 0.8 * q * q / g;
+    const double c_min = g / (3.2 * q);
+    const double finest = 1.0 - q * c_min + q4 * (2.0 * c_min * c_min - 1.0);
+    const double x_min = 0.5 * std::acos(c_min);
+    // x is the map's parameter from the axis; the column there lies at θ − axis =
+    // x − ½|Q| sin 2x + 0.2 (|Q|²/g) sin 4x (25.7° here).
+    const double theta_min =
+        x_min - 0.5 * q * std::sin(2 * x_min) + 0.25 * q4 * std::sin(4 * x_min);
     const double uniform = kTwoPi / 80;
-    // Sampled at 80 columns the extreme widths lie within O(Δs²) of (1 ∓ |Q|) Δs.
-    EXPECT_NEAR(smallest / uniform, 1.0 - q, 0.01) << axis_deg;
-    EXPECT_NEAR(largest / uniform, 1.0 + q, 0.01) << axis_deg;
-    // The narrowest column lies on the axis or opposite it (modulo π), to a column width.
-    const double off = std::remainder(at_smallest - axis, std::numbers::pi);
-    EXPECT_LT(std::abs(off), 1.5 * uniform) << axis_deg;
+    // Sampled at 80 columns the extreme widths lie within O(Δs²) of θ′ Δs.
+    EXPECT_NEAR(smallest / uniform, finest, 0.01) << axis_deg;
+    EXPECT_NEAR(largest / uniform, 1.0 + q + q4, 0.01) << axis_deg;
+    // The narrowest column lies theta_min either side of the axis (or of the opposite
+    // direction), the widest 90° from it, each to within a column width and a half.
+    const double off = std::abs(std::remainder(at_smallest - axis, std::numbers::pi));
+    EXPECT_NEAR(off, theta_min, 1.5 * uniform) << axis_deg;
+    const double off_wide = std::abs(std::remainder(at_largest - axis, std::numbers::pi));
+    EXPECT_NEAR(off_wide, 0.5 * std::numbers::pi, 1.5 * uniform) << axis_deg;
   }
 }
 

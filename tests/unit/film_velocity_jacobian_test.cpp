@@ -64,20 +64,35 @@ void check_against_finite_differences(const std::vector<std::string>& overrides,
   // Steps small enough to keep the active set, large enough against round-off (~1e-13 of
   // the loads): the loads are affine in these velocities, so the central difference is
   // exact up to round-off, and contact friction's curvature in v_p is O(δ²).
+  // A step that moves a node across the cavitation boundary differences across a kink of
+  // the loads: the step is then cut by 10 (at most twice) until the cavitated area of both
+  // solves equals the base solve's (the same set, the geometry being fixed).
   const double steps[film::kNumVelocities] = {1e-7, 1e-7, 1e-5, 1e-5, 1e-6};
   for (int k = 0; k < film::kNumVelocities; ++k) {
-    film::FilmState plus = s;
-    film::FilmState minus = s;
-    velocity(plus, k) += steps[k];
-    velocity(minus, k) -= steps[k];
-    const auto lp = components(solver.solve(plus));
-    const auto lm = components(solver.solve(minus));
+    double step = steps[k] * 10;
+    std::array<double, 9> lp{};
+    std::array<double, 9> lm{};
+    for (int cut = 0; cut <= 2; ++cut) {
+      step /= 10;
+      film::FilmState plus = s;
+      film::FilmState minus = s;
+      velocity(plus, k) += step;
+      velocity(minus, k) -= step;
+      const film::FilmLoads p = solver.solve(plus);
+      const film::FilmLoads m = solver.solve(minus);
+      lp = components(p);
+      lm = components(m);
+      if (p.cavitated_area_fraction == base.cavitated_area_fraction &&
+          m.cavitated_area_fraction == base.cavitated_area_fraction) {
+        break;
+      }
+    }
     const auto a = components(analytic[static_cast<std::size_t>(k)]);
     double scale = 0.0;
     for (double x : a) scale = std::max(scale, std::abs(x));
     ASSERT_GT(scale, 0.0) << k;
     for (std::size_t i = 0; i < a.size(); ++i) {
-      const double fd = (lp[i] - lm[i]) / (2 * steps[k]);
+      const double fd = (lp[i] - lm[i]) / (2 * step);
       // 1e-6 of the column's largest entry: round-off of the differenced loads.
       EXPECT_NEAR(a[i], fd, 1e-6 * scale) << "velocity " << k << ", load " << i;
     }

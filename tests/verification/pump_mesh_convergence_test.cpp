@@ -5,15 +5,12 @@
 // %, docs/performance.md), so that the three runs take about a minute in a release build. Too slow
 // for the sanitizer build, which skips it (.ci/run).
 //
-// What holds and is asserted: mean leakage and minimum MOFT change by < 3 % from 40 × 40 to
-// 80 × 80, and the mean friction power converges (each refinement moves it by less than
-// 0.6 times the previous move). What does not hold and is therefore not asserted: the
-// issue's < 3 % on mean friction from 40 × 40 to 80 × 80 (measured 3.2 %, 6.2 % before the
-// columns were graded and the floor tied to the roughness): the asperity-contact friction
-// amplifies the mesh error of the hydrodynamic pressure next to the contact, where the
-// rigid piston penetrates the bore and the film is held at its floor
-// (docs/results-baseline.md, mesh study). It is bounded at 4 % instead, which fails if the
-// grading stops working.
+// Asserted: mean leakage, minimum MOFT and mean friction power change by < 3 % from 40 × 40
+// to 80 × 80 (the pump-simulation issue's bound; measured 0.06 %, 0.36 % and 2.82 %), and
+// the mean friction power converges (each refinement moves it by less than 0.6 times the
+// previous move). The friction is the tight one: 6.2 % on the session-4 mesh and floor; the
+// column grading towards the flanks of the contact patches and the roughness-tied film
+// floor brought it below 3 % (docs/results-baseline.md, mesh study).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -50,14 +47,12 @@ TEST(PumpMeshConvergence, GradedMeshFrom20To80Elements) {
   std::printf("40 → 80: friction %.2f %%, leakage %.2f %%, MOFT %.2f %%\n",
               100 * rel(m40.friction_power, m80.friction_power),
               100 * rel(m40.leakage, m80.leakage), 100 * rel(m40.moft_min, m80.moft_min));
-  // The bound, met by leakage (0.04 %) and MOFT (0.14 %).
+  // The bound: leakage 0.06 %, MOFT 0.36 %, friction 2.82 % measured.
   constexpr double kMeshTol = 0.03;
   EXPECT_LT(rel(m40.leakage, m80.leakage), kMeshTol);
   EXPECT_LT(rel(m40.moft_min, m80.moft_min), kMeshTol);
-  // Friction: measured 3.2 % (see above); the bound is that plus rounding of the step path.
-  constexpr double kFrictionMeshTol = 0.04;
-  EXPECT_LT(rel(m40.friction_power, m80.friction_power), kFrictionMeshTol);
-  // Friction converges: measured contraction 0.35 (12.6 W, then 4.4 W); 0.6 leaves room for
+  EXPECT_LT(rel(m40.friction_power, m80.friction_power), kMeshTol);
+  // Friction converges: measured contraction 0.33 (11.9 W, then 3.9 W); 0.6 leaves room for
   // rounding and fails if refinement stops reducing the change.
   constexpr double kContraction = 0.6;
   EXPECT_LT(std::abs(m80.friction_power - m40.friction_power),
