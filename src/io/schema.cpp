@@ -409,10 +409,11 @@ std::vector<Field> build_schema() {
 
   f.push_back(number(
       Spec{"film.circumferential_grading", P::kDefaulted, "0",
-           "Clustering g of the mesh's node columns towards the axis of the thin film at the "
-           "two lubrication edges, moving with the piston: θ(s) = s − ½ Im(Q e^{2is}), "
-           "|Q| ≤ g; the columns there are (1 − g) times, those 90° away (1 + g) times the "
-           "uniform spacing when the piston is eccentric, uniform when it is concentric "
+           "Clustering g of the mesh's node columns around the axis of the thin film at the "
+           "two lubrication edges, moving with the piston: θ(s) = s − ½ Im(Q e^{2is}) − "
+           "¼ Im(Q₄ e^{4is}), |Q| ≤ g; at g = 0.5 on an eccentric piston the columns are 0.52 "
+           "times the uniform spacing 26° either side of the axis (the flanks of the contact "
+           "patches), 0.9 on it and 1.9 at 90°; uniform when the piston is concentric "
            "(docs/theory.md). 0 is uniform."},
       right_open(0.0, 1.0), [](auto& c) -> auto& { return c.film.circumferential_grading; }));
 
