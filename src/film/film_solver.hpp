@@ -91,8 +91,8 @@ enum VelocityIndex : int {
 /// θ′ = 1 − |Q| cos 2x + 0.8 (|Q|²/g)(2 cos² 2x − 1): symmetric about the axis, finest on
 /// its flanks (cos 2x = g/(3.2 |Q|); at |Q| = g = 0.5, 26° in θ either side of the axis,
 /// spacing 0.52 of uniform), 0.9 of uniform on the axis and coarsest (1.9) 90° away;
-/// positive for every g < 1. The
-/// grading fades to uniform as the piston nears concentric and is smooth in the state.
+/// positive for every g < 1. The grading fades to uniform as the piston nears concentric
+/// and is smooth in the state.
 /// theta has n + 1 entries; theta[0] = 0 and theta[n] = 2π. grading g ∈ [0, 1).
 void circumferential_columns(double grading, double clearance, std::complex<double> e_outer,
                              std::complex<double> e_inner, std::vector<double>& theta);
