@@ -170,32 +170,26 @@ void FilmSolver::place_columns(const FilmState& s) {
 
 void FilmSolver::set_column_tables() {
   const int nt = fem_.n_theta();
-  if (graded_columns_) {
-    for (int i = 0; i < nt; ++i)
-      col_x_[static_cast<std::size_t>(i)] = radius_ * theta_[static_cast<std::size_t>(i)];
-    fem_.set_columns(col_x_);
-  }
+  for (int i = 0; i < nt; ++i)
+    col_x_[static_cast<std::size_t>(i)] = radius_ * theta_[static_cast<std::size_t>(i)];
+  fem_.set_columns(col_x_);
   // Edge rule: 3-point Gauss–Legendre on each θ segment.
   const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
   constexpr double kGlW[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
-  // Uniform columns keep the closed-form angles (i + ξ) 2π/n, the same to the last bit as
-  // before columns could move.
   for (int i = 0; i < nt; ++i) {
     const double t0 = theta_[static_cast<std::size_t>(i)];
     const double dt = theta_[static_cast<std::size_t>(i) + 1] - t0;
-    auto angle = [&](double xi) { return graded_columns_ ? t0 + xi * dt : (i + xi) * kTwoPi / nt; };
     for (int k = 0; k < 2; ++k) {
       for (int q = 0; q < 3; ++q) {
         const double xi = k == 0 ? bary_[q][1] + bary_[q][2] : bary_[q][1];
-        const double theta = angle(xi);
+        const double theta = t0 + xi * dt;
         const auto idx = static_cast<std::size_t>((i * 2 + k) * 3 + q);
         sin_q_[idx] = std::sin(theta);
         cos_q_[idx] = std::cos(theta);
       }
     }
     for (int g = 0; g < 3; ++g) {
-      const double theta = graded_columns_ ? t0 + (0.5 + 0.5 * gl_x[g]) * dt
-                                           : (i + 0.5 + 0.5 * gl_x[g]) * kTwoPi / nt;
+      const double theta = t0 + (0.5 + 0.5 * gl_x[g]) * dt;
       const auto idx = static_cast<std::size_t>(i * 3 + g);
       edge_sin_[idx] = std::sin(theta);
       edge_cos_[idx] = std::cos(theta);
