@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "fem/band_ldlt.hpp"
 #include "film/film_solver.hpp"
@@ -15,14 +16,17 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// The baseline case at n × n elements, on its own (mapped, graded) mesh; PG_BENCH_MESH=snapped
+// for the paper's snapped mesh (ungraded, as that mesh requires).
 pg::io::Case bench_case(int n) {
-  return pg::io::load_case(
-             PG_SOURCE_DIR "/cases/zhao2021_baseline.toml",
-             {std::string("film.mesh=") +
-                  (std::getenv("PG_BENCH_MESH") ? std::getenv("PG_BENCH_MESH") : "\"snapped\""),
-              "film.elements_circumferential=" + std::to_string(n),
-              "film.elements_axial=" + std::to_string(n)})
-      .value;
+  std::vector<std::string> sets = {"film.elements_circumferential=" + std::to_string(n),
+                                   "film.elements_axial=" + std::to_string(n)};
+  const char* mesh = std::getenv("PG_BENCH_MESH");
+  if (mesh && std::string(mesh) == "snapped") {
+    sets.insert(sets.end(),
+                {"film.mesh=\"snapped\"", "film.edge_grading=0", "film.circumferential_grading=0"});
+  }
+  return pg::io::load_case(PG_SOURCE_DIR "/cases/zhao2021_baseline.toml", sets).value;
 }
 
 // A pose without cavitation (the example pose) and one with an active set.

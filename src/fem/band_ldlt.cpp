@@ -1,6 +1,8 @@
 #include "fem/band_ldlt.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 
 namespace pg::fem {
 
@@ -41,40 +43,123 @@ void BandLdlt::analyze(const Eigen::SparseMatrix<double>& a) {
   d_ = Eigen::VectorXd::Zero(n_);
 }
 
+// Rows are factorised in blocks of kBlock. Row i's left-looking update is a chain of short
+// dot products (each needs the previous one's result), so one row at a time is bound by
+// the latency of the additions. The rows of a block update their columns left of the block
+// together: for each column k < i0 the kBlock dots share the row L(k, ·) and are
+// independent, which keeps kBlock chains in flight. The columns inside the block, and the
+// division by the pivots, follow row by row.
+namespace {
+constexpr int kBlock = 4;
+
+// Two doubles, a GCC/Clang vector extension: SSE2 on any x86-64, NEON on AArch64.
+using Pair = double __attribute__((vector_size(16)));
+Pair load_pair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// out[j] = Σ_t a[j][t] q[t] for the kBlock rows: one pair accumulator per row (kBlock
+// independent chains), then the odd element left over.
+void dot_block(const double* q, const std::array<const double*, kBlock>& a, int len,
+               std::array<double, kBlock>& out) {
+  std::array<Pair, kBlock> acc{};
+  int t = 0;
+  for (; t + 2 <= len; t += 2) {
+    const Pair qt = load_pair(q + t);
+    for (std::size_t j = 0; j < kBlock; ++j) acc[j] += load_pair(a[j] + t) * qt;
+  }
+  for (std::size_t j = 0; j < kBlock; ++j) {
+    double r = acc[j][0] + acc[j][1];
+    if (t < len) r += a[j][t] * q[t];
+    out[j] = r;
+  }
+}
+}  // namespace
+
 bool BandLdlt::factorize(const Eigen::SparseMatrix<double>& a, int first_row) {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* values = a.valuePtr();
-  for (int i = std::max(0, first_row); i < n_; ++i) {
-    double* li = row(i);
-    const int oi = i - b_;  // column of li[0]
-    std::fill(li, li + b_, 0.0);
+  std::array<double, kBlock> diag{};
+  // Blocks start at multiples of kBlock, so that a partial refactorisation repeats exactly
+  // the arithmetic of a full one.
+  for (int i0 = std::max(0, first_row) / kBlock * kBlock; i0 < n_; i0 += kBlock) {
+    const int nb = std::min(kBlock, n_ - i0);
     // Row i left of the diagonal = column i above it (a is stored symmetric).
-    double diag = 0.0;
-    for (int k = outer[i]; k < outer[i + 1]; ++k) {
-      const int r = inner[k];
-      if (r < i) {
-        li[r - oi] = values[k];
-      } else if (r == i) {
-        diag = values[k];
+    for (int j = 0; j < nb; ++j) {
+      const int i = i0 + j;
+      double* li = row(i);
+      const int oi = i - b_;  // column of li[0]
+      std::fill(li, li + b_, 0.0);
+      diag[static_cast<std::size_t>(j)] = 0.0;
+      for (int k = outer[i]; k < outer[i + 1]; ++k) {
+        const int r = inner[k];
+        if (r < i) {
+          li[r - oi] = values[k];
+        } else if (r == i) {
+          diag[static_cast<std::size_t>(j)] = values[k];
+        }
       }
     }
-    // Left-looking: li[k − oi] becomes w_k = L(i,k) d_k = A(i,k) − Σ_{m<k} w_m L(k,m).
-    const int k0 = std::max(0, oi);
-    for (int k = k0; k < i; ++k) {
+    // Left-looking: li[k − oi] becomes w_k = L(i,k) d_k = A(i,k) − Σ_{m<k} w_m L(k,m), here
+    // for the columns k < i0 left of the block. Row j takes part from k = i0 + j − b on and
+    // sums over m ≥ s_j = max(0, i0 + j − b).
+    const int last = i0 + nb - 1;
+    const int s_last = std::max(0, last - b_);
+    for (int k = std::max(0, i0 - b_); k < i0; ++k) {
       const double* lk = row(k);
-      li[k - oi] -= dot(li + (k0 - oi), lk + (k0 - (k - b_)), k - k0);
+      const int ok = k - b_;  // column of lk[0]
+      if (nb == kBlock && k >= last - b_) {
+        // Every row takes part: the joint sum over m ∈ [s_last, k), then each row's few
+        // terms m ∈ [s_j, s_last).
+        std::array<const double*, kBlock> rows{};
+        for (int j = 0; j < kBlock; ++j) {
+          rows[static_cast<std::size_t>(j)] = row(i0 + j) + (s_last - (i0 + j - b_));
+        }
+        std::array<double, kBlock> sums{};
+        dot_block(lk + (s_last - ok), rows, k - s_last, sums);
+        for (int j = 0; j < kBlock; ++j) {
+          const int i = i0 + j;
+          double* li = row(i);
+          const int oi = i - b_;
+          double sum = sums[static_cast<std::size_t>(j)];
+          for (int m = std::max(0, oi); m < s_last; ++m) sum += li[m - oi] * lk[m - ok];
+          li[k - oi] -= sum;
+        }
+      } else {
+        for (int j = 0; j < nb; ++j) {
+          const int i = i0 + j;
+          const int oi = i - b_;
+          if (k < oi) continue;
+          double* li = row(i);
+          const int sj = std::max(0, oi);
+          li[k - oi] -= dot(li + (sj - oi), lk + (sj - ok), k - sj);
+        }
+      }
     }
-    // d_i = A(i,i) − Σ w_k² / d_k and L(i,k) = w_k / d_k.
-    double sum = 0.0;
-    for (int k = k0; k < i; ++k) {
-      const double w = li[k - oi];
-      const double l = w / d_[k];
-      sum += w * l;
-      li[k - oi] = l;
+    // The columns inside the block and the pivots, row by row.
+    for (int j = 0; j < nb; ++j) {
+      const int i = i0 + j;
+      double* li = row(i);
+      const int oi = i - b_;
+      const int k0 = std::max(0, oi);
+      for (int k = std::max(i0, k0); k < i; ++k) {
+        const double* lk = row(k);
+        li[k - oi] -= dot(li + (k0 - oi), lk + (k0 - (k - b_)), k - k0);
+      }
+      // d_i = A(i,i) − Σ w_k² / d_k and L(i,k) = w_k / d_k.
+      double sum = 0.0;
+      for (int k = k0; k < i; ++k) {
+        const double w = li[k - oi];
+        const double l = w / d_[k];
+        sum += w * l;
+        li[k - oi] = l;
+      }
+      d_[i] = diag[static_cast<std::size_t>(j)] - sum;
+      if (!(d_[i] > 0.0)) return false;
     }
-    d_[i] = diag - sum;
-    if (!(d_[i] > 0.0)) return false;
   }
   return true;
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "fem/strip_fem.hpp"
@@ -97,6 +98,46 @@ TEST(BandLdlt, PartialRefactorisationEqualsAFullOne) {
   full.solve_in_place(b);
   EXPECT_EQ(a, b);
   EXPECT_DOUBLE_EQ(a[34], 1.0);  // the identity row
+}
+
+TEST(BandLdlt, MatchesSparseLdltForEveryBlockRemainderAndNarrowBands) {
+  // The factorisation works on blocks of rows (fem/band_ldlt.cpp): sizes that leave 1, 2
+  // and 3 rows in the last block, and bands narrower than, equal to and wider than a block.
+  for (const auto& [nt, nr] : std::vector<std::pair<int, int>>{
+           {1, 9}, {2, 7}, {3, 5}, {4, 6}, {5, 5}, {7, 3}, {9, 4}, {11, 3}}) {
+    SCOPED_TRACE(::testing::Message() << nt << " x " << nr);
+    const SpMat k = strip_matrix(nt, nr, 5);
+    fem::BandLdlt band;
+    band.analyze(k);
+    ASSERT_TRUE(band.factorize(k));
+    Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ref(k);
+    ASSERT_EQ(ref.info(), Eigen::Success);
+    // Same ordering, so the same D; round-off apart (condition number of order 10²).
+    EXPECT_LT((band.vectorD() - ref.vectorD()).cwiseAbs().maxCoeff(),
+              1e-12 * ref.vectorD().cwiseAbs().maxCoeff());
+    const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(k.rows(), -1.0, 2.0);
+    Eigen::VectorXd x = f;
+    band.solve_in_place(x);
+    EXPECT_LT((k * x - f).cwiseAbs().maxCoeff(), 1e-12 * f.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(BandLdlt, PartialRefactorisationFromAnyRowEqualsAFullOne) {
+  // A first changed row inside a block: the partial refactorisation restarts at the
+  // block's first row, so it repeats a full factorisation's arithmetic exactly.
+  for (int changed : {0, 1, 13, 22, 23, 41, 59}) {
+    SCOPED_TRACE(changed);
+    SpMat k = strip_matrix(10, 6, 6);
+    fem::BandLdlt partial;
+    partial.analyze(k);
+    ASSERT_TRUE(partial.factorize(k));
+    make_identity(k, changed);
+    ASSERT_TRUE(partial.factorize(k, changed));
+    fem::BandLdlt full;
+    full.analyze(k);
+    ASSERT_TRUE(full.factorize(k));
+    EXPECT_EQ(partial.vectorD(), full.vectorD());
+  }
 }
 
 TEST(BandLdlt, NonPositivePivotIsReported) {
