@@ -6,3 +6,10 @@ add_executable(pg_bench_film film_bench.cpp)
 target_link_libraries(pg_bench_film PRIVATE pg_film benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(pg_bench_film PRIVATE PG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pg_target_defaults(pg_bench_film)
+
+# The benchmarks must keep running as the code changes: each is run once, briefly, under
+# ctest (label e2e). Nothing is timed or compared here; `pistongap bench` and these
+# executables are what measure (docs/performance.md).
+add_test(NAME BenchSmoke.Tribology COMMAND pg_bench_tribology --benchmark_min_time=0.001)
+add_test(NAME BenchSmoke.Film COMMAND pg_bench_film --benchmark_filter=/20/ --benchmark_min_time=0.001)
+set_tests_properties(BenchSmoke.Tribology BenchSmoke.Film PROPERTIES LABELS e2e)
