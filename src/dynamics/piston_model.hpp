@@ -50,7 +50,8 @@ class PistonModel {
   /// Evaluates the model at a state and returns the record (film solve inside).
   const PistonSnapshot& evaluate(double t, const double* y);
 
-  /// Absolute-tolerance scales per state (c for eccentricities, c/L_p for tilts, …).
+  /// Absolute-tolerance scales per state (c for eccentricities, c/L_p for tilts, …; the
+  /// dynamic model's six rates, after its six positions, ω times those).
   void state_scales(double* scale) const;
 
   /// Eccentricities and tilts of a state, relative to the bore axis at the COM.

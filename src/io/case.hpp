@@ -99,9 +99,10 @@ struct DynamicsSpec {
   double baumgarte_chi = 0;    // χ [1/s]
   double baumgarte_kappa = 0;  // κ [1/s]
   double relative_tolerance = 0;
-  double absolute_tolerance = 0;  // relative to the clearance scale, see docs
-  double min_step = 0;            // [s]
-  double max_step = 0;            // [rad] of shaft angle; 0: unbounded
+  double absolute_tolerance = 0;       // of the positions, relative to their scale, see docs
+  double rate_absolute_tolerance = 0;  // of the rates (dynamic model), relative to ω × scale
+  double min_step = 0;                 // [s]
+  double max_step = 0;                 // [rad] of shaft angle; 0: unbounded
   int max_order = 0;
   int max_restarts = 0;
   int creep_steps = 0;

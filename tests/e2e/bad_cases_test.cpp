@@ -97,6 +97,13 @@ std::vector<BadCase> catalogue() {
        [](auto& b, const P&) { return edit(b, "edge_grading = 0.9", "edge_grading = 1.0"); },
        "",
        {"film.edge_grading: 1 is out of range"}},
+      {"RateToleranceOutOfRange",
+       [](auto& b, const P&) {
+         return edit(b, "model = \"dynamic\"",
+                     "model = \"dynamic\"\nrate_absolute_tolerance = 0.5");
+       },
+       "",
+       {"dynamics.rate_absolute_tolerance: 0.5 is out of range"}},
       {"FloorOutOfRange",
        [](auto& b, const P&) {
          return edit(b, "cavitation = \"reynolds\"",

@@ -63,7 +63,10 @@ TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
                 0.5 * defaults.relative_tolerance);
   std::snprintf(atol, sizeof atol, "dynamics.absolute_tolerance=%.17g",
                 0.5 * defaults.absolute_tolerance);
-  const Means b = run({rtol, atol});
+  char rate_atol[64];
+  std::snprintf(rate_atol, sizeof rate_atol, "dynamics.rate_absolute_tolerance=%.17g",
+                0.5 * defaults.rate_absolute_tolerance);
+  const Means b = run({rtol, atol, rate_atol});
   ASSERT_EQ(b.result.status, "converged");
   constexpr double kToleranceSensitivity = 0.005;  // the 0.5 %
   EXPECT_LT(rel(a.friction_power, b.friction_power), kToleranceSensitivity);
@@ -72,6 +75,26 @@ TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
   std::printf("tolerances halved: friction power %.3e, leakage %.3e, min MOFT %.3e (relative)\n",
               rel(a.friction_power, b.friction_power), rel(a.leakage, b.leakage),
               rel(a.moft_min, b.moft_min));
+}
+
+TEST(PumpSimulation, RateToleranceLoosensOnlyTheDynamicModelsRates) {
+  // dynamics.rate_absolute_tolerance applies to the dynamic model's six rate states: a
+  // tighter one takes more steps (measured 16 × 10: see the printout); the quasistatic
+  // model, whose four states are positions, is untouched, bit for bit.
+  const Means loose = run({"dynamics.rate_absolute_tolerance=1e-3"});
+  const Means tight = run({"dynamics.rate_absolute_tolerance=1e-4"});
+  ASSERT_EQ(loose.result.status, "converged") << loose.result.failure;
+  ASSERT_EQ(tight.result.status, "converged") << tight.result.failure;
+  const double steps_loose = static_cast<double>(loose.result.integrator.steps);
+  const double steps_tight = static_cast<double>(tight.result.integrator.steps);
+  std::printf("rate tolerance 1e-3: %.0f steps, 1e-4: %.0f steps\n", steps_loose, steps_tight);
+  EXPECT_LT(steps_loose, steps_tight);
+  const Means qs_loose =
+      run({"dynamics.model=\"quasistatic\"", "dynamics.rate_absolute_tolerance=1e-2"});
+  const Means qs_tight =
+      run({"dynamics.model=\"quasistatic\"", "dynamics.rate_absolute_tolerance=1e-5"});
+  EXPECT_EQ(qs_loose.result.integrator.steps, qs_tight.result.integrator.steps);
+  EXPECT_EQ(qs_loose.friction_power, qs_tight.friction_power);
 }
 
 TEST(PumpSimulation, CoarseStartReachesThePeriodicStateInFewerRevolutions) {
