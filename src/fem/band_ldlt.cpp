@@ -7,6 +7,8 @@
 namespace pg::fem {
 
 namespace {
+constexpr int kBlock = 4;  // rows factorised together (BandLdlt::factorize)
+
 // Σ a[t] q[t] with four partial sums, so that the compiler can pipeline the products
 // without reassociating a single sum (which it may not do under strict IEEE semantics).
 double dot(const double* a, const double* q, int len) {
@@ -41,17 +43,19 @@ void BandLdlt::analyze(const Eigen::SparseMatrix<double>& a) {
   b_ = std::max(1, half_bandwidth(a));
   l_.assign(static_cast<std::size_t>(n_) * static_cast<std::size_t>(b_), 0.0);
   d_ = Eigen::VectorXd::Zero(n_);
+  d_inv_ = Eigen::VectorXd::Zero(n_);
+  block_.assign(static_cast<std::size_t>(b_ + kBlock) * kBlock, 0.0);
 }
 
-// Rows are factorised in blocks of kBlock. Row i's left-looking update is a chain of short
-// dot products (each needs the previous one's result), so one row at a time is bound by
-// the latency of the additions. The rows of a block update their columns left of the block
-// together: for each column k < i0 the kBlock dots share the row L(k, ·) and are
-// independent, which keeps kBlock chains in flight. The columns inside the block, and the
-// division by the pivots, follow row by row.
+// Rows are factorised in blocks of kBlock = 4. Row i's left-looking update is a chain of
+// short dot products (each needs the previous one's result), so one row at a time is bound
+// by the latency of the additions. A block's rows are instead gathered into a workspace
+// transposed to column-major, blk[(c − c0) kBlock + j] = w of row i0 + j at column c
+// (c0 = i0 − b, zero outside each row's band), so that updating column k for all four rows
+// is one broadcast multiply-add of L(k, m) into four lanes per m, with no horizontal sums;
+// even and odd m accumulate separately (four independent chains). Pivots are kept with
+// their reciprocals, so the finalisation multiplies instead of dividing.
 namespace {
-constexpr int kBlock = 4;
-
 // Two doubles, a GCC/Clang vector extension: SSE2 on any x86-64, NEON on AArch64.
 using Pair = double __attribute__((vector_size(16)));
 Pair load_pair(const double* p) {
@@ -59,22 +63,31 @@ Pair load_pair(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
+void store_pair(double* p, Pair v) { std::memcpy(p, &v, sizeof v); }
 
-// out[j] = Σ_t a[j][t] q[t] for the kBlock rows: one pair accumulator per row (kBlock
-// independent chains), then the odd element left over.
-void dot_block(const double* q, const std::array<const double*, kBlock>& a, int len,
-               std::array<double, kBlock>& out) {
-  std::array<Pair, kBlock> acc{};
+// col[0..3] −= Σ_t l[t] w[t kBlock .. t kBlock + 3]: column k of the four rows, from row k
+// of L (l) and the rows' values at the columns before k (w, column-major). (Eight chains
+// instead of four, over four t per pass, measured no faster.)
+void update_column(const double* l, const double* w, int len, double* col) {
+  Pair lo0{}, hi0{}, lo1{}, hi1{};
   int t = 0;
   for (; t + 2 <= len; t += 2) {
-    const Pair qt = load_pair(q + t);
-    for (std::size_t j = 0; j < kBlock; ++j) acc[j] += load_pair(a[j] + t) * qt;
+    const Pair l0 = {l[t], l[t]};
+    const Pair l1 = {l[t + 1], l[t + 1]};
+    const double* w0 = w + static_cast<std::ptrdiff_t>(t) * kBlock;
+    lo0 += l0 * load_pair(w0);
+    hi0 += l0 * load_pair(w0 + 2);
+    lo1 += l1 * load_pair(w0 + kBlock);
+    hi1 += l1 * load_pair(w0 + kBlock + 2);
   }
-  for (std::size_t j = 0; j < kBlock; ++j) {
-    double r = acc[j][0] + acc[j][1];
-    if (t < len) r += a[j][t] * q[t];
-    out[j] = r;
+  if (t < len) {
+    const Pair l0 = {l[t], l[t]};
+    const double* w0 = w + static_cast<std::ptrdiff_t>(t) * kBlock;
+    lo0 += l0 * load_pair(w0);
+    hi0 += l0 * load_pair(w0 + 2);
   }
+  store_pair(col, load_pair(col) - (lo0 + lo1));
+  store_pair(col + 2, load_pair(col + 2) - (hi0 + hi1));
 }
 }  // namespace
 
@@ -83,82 +96,59 @@ bool BandLdlt::factorize(const Eigen::SparseMatrix<double>& a, int first_row) {
   const int* inner = a.innerIndexPtr();
   const double* values = a.valuePtr();
   std::array<double, kBlock> diag{};
+  double* blk = block_.data();
   // Blocks start at multiples of kBlock, so that a partial refactorisation repeats exactly
   // the arithmetic of a full one.
   for (int i0 = std::max(0, first_row) / kBlock * kBlock; i0 < n_; i0 += kBlock) {
     const int nb = std::min(kBlock, n_ - i0);
+    const int c0 = i0 - b_;  // column of the workspace's first entry
+    auto at = [&](int c) { return blk + static_cast<std::ptrdiff_t>(c - c0) * kBlock; };
+    std::fill(block_.begin(), block_.end(), 0.0);
     // Row i left of the diagonal = column i above it (a is stored symmetric).
     for (int j = 0; j < nb; ++j) {
       const int i = i0 + j;
-      double* li = row(i);
-      const int oi = i - b_;  // column of li[0]
-      std::fill(li, li + b_, 0.0);
       diag[static_cast<std::size_t>(j)] = 0.0;
       for (int k = outer[i]; k < outer[i + 1]; ++k) {
         const int r = inner[k];
         if (r < i) {
-          li[r - oi] = values[k];
+          at(r)[j] = values[k];
         } else if (r == i) {
           diag[static_cast<std::size_t>(j)] = values[k];
         }
       }
     }
-    // Left-looking: li[k − oi] becomes w_k = L(i,k) d_k = A(i,k) − Σ_{m<k} w_m L(k,m), here
-    // for the columns k < i0 left of the block. Row j takes part from k = i0 + j − b on and
-    // sums over m ≥ s_j = max(0, i0 + j − b).
-    const int last = i0 + nb - 1;
-    const int s_last = std::max(0, last - b_);
-    for (int k = std::max(0, i0 - b_); k < i0; ++k) {
-      const double* lk = row(k);
-      const int ok = k - b_;  // column of lk[0]
-      if (nb == kBlock && k >= last - b_) {
-        // Every row takes part: the joint sum over m ∈ [s_last, k), then each row's few
-        // terms m ∈ [s_j, s_last).
-        std::array<const double*, kBlock> rows{};
-        for (int j = 0; j < kBlock; ++j) {
-          rows[static_cast<std::size_t>(j)] = row(i0 + j) + (s_last - (i0 + j - b_));
-        }
-        std::array<double, kBlock> sums{};
-        dot_block(lk + (s_last - ok), rows, k - s_last, sums);
-        for (int j = 0; j < kBlock; ++j) {
-          const int i = i0 + j;
-          double* li = row(i);
-          const int oi = i - b_;
-          double sum = sums[static_cast<std::size_t>(j)];
-          for (int m = std::max(0, oi); m < s_last; ++m) sum += li[m - oi] * lk[m - ok];
-          li[k - oi] -= sum;
-        }
-      } else {
-        for (int j = 0; j < nb; ++j) {
-          const int i = i0 + j;
-          const int oi = i - b_;
-          if (k < oi) continue;
-          double* li = row(i);
-          const int sj = std::max(0, oi);
-          li[k - oi] -= dot(li + (sj - oi), lk + (sj - ok), k - sj);
-        }
-      }
+    // Left-looking: w_k = L(i,k) d_k = A(i,k) − Σ_{m<k} w_m L(k,m), first for the columns
+    // k < i0 left of the block (row k of L final), for the four rows at once. A row's
+    // entries left of its band are zero and stay zero.
+    const int m0 = std::max(0, c0);
+    for (int k = m0; k < i0; ++k) {
+      update_column(row(k) + (m0 - (k - b_)), at(m0), k - m0, at(k));
     }
-    // The columns inside the block and the pivots, row by row.
+    // Then row by row: finalise row i0 + j (L = w / d, the pivot), and update column
+    // i0 + j of the rows after it with the new row of L. The update also writes into the
+    // lanes of rows up to i0 + j, at or right of their diagonals, which are never read.
     for (int j = 0; j < nb; ++j) {
       const int i = i0 + j;
       double* li = row(i);
-      const int oi = i - b_;
-      const int k0 = std::max(0, oi);
-      for (int k = std::max(i0, k0); k < i; ++k) {
-        const double* lk = row(k);
-        li[k - oi] -= dot(li + (k0 - oi), lk + (k0 - (k - b_)), k - k0);
-      }
-      // d_i = A(i,i) − Σ w_k² / d_k and L(i,k) = w_k / d_k.
+      const int oi = i - b_;  // column of li[0]
       double sum = 0.0;
-      for (int k = k0; k < i; ++k) {
-        const double w = li[k - oi];
-        const double l = w / d_[k];
+      for (int c = oi; c < i; ++c) {
+        if (c < 0) {
+          li[c - oi] = 0.0;
+          continue;
+        }
+        const double w = at(c)[j];
+        const double l = w * d_inv_[c];
         sum += w * l;
-        li[k - oi] = l;
+        li[c - oi] = l;
       }
       d_[i] = diag[static_cast<std::size_t>(j)] - sum;
       if (!(d_[i] > 0.0)) return false;
+      d_inv_[i] = 1.0 / d_[i];
+      if (j + 1 < nb) {
+        const int k0 = std::max(0, oi);
+        update_column(li + (k0 - oi), at(k0), i - k0, at(i));
+      }
     }
   }
   return true;
@@ -171,7 +161,7 @@ void BandLdlt::solve_in_place(Eigen::VectorXd& x) const {
     const int k0 = std::max(0, oi);
     x[i] -= dot(row(i) + (k0 - oi), x.data() + k0, i - k0);
   }
-  for (int i = 0; i < n_; ++i) x[i] /= d_[i];
+  for (int i = 0; i < n_; ++i) x[i] *= d_inv_[i];
   for (int i = n_ - 1; i >= 0; --i) {
     const int oi = i - b_;
     const int k0 = std::max(0, oi);

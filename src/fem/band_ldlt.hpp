@@ -46,6 +46,8 @@ class BandLdlt {
   int b_ = 0;
   std::vector<double> l_;
   Eigen::VectorXd d_;
+  Eigen::VectorXd d_inv_;      // 1 / d_
+  std::vector<double> block_;  // the rows of one block, column-major (band_ldlt.cpp)
 };
 
 }  // namespace pg::fem
