@@ -72,6 +72,28 @@ void PistonModel::initial_state(double, double* y) const {
   for (int i = 0; i < state_size(); ++i) y[i] = 0.0;  // concentric, aligned, nominal
 }
 
+// y = q − q_nom: x_O − R sin ωt = e_x, y_O − R cos ωt = e_y, z_O from Φ_1 = 0, φ = ωt; the
+// rates likewise (φ̇ = ω, so ė_x = ẋ_O − ẋ_nom).
+void PistonModel::state_from_micro(const std::array<double, 4>& position,
+                                   const std::array<double, 4>& velocity, double* y) const {
+  if (quasistatic_) {
+    for (int i = 0; i < 4; ++i) y[i] = position[static_cast<std::size_t>(i)];
+    return;
+  }
+  y[0] = position[0];
+  y[1] = position[1];
+  y[2] = -(position[1] + l_hc_ * position[2]) * tan_tilt_;
+  y[3] = position[2];
+  y[4] = position[3];
+  y[5] = 0.0;
+  y[6] = velocity[0];
+  y[7] = velocity[1];
+  y[8] = -(velocity[1] + l_hc_ * velocity[2]) * tan_tilt_;
+  y[9] = velocity[2];
+  y[10] = velocity[3];
+  y[11] = 0.0;
+}
+
 namespace {
 struct Nominal {
   Vec6 q, qdot, qddot;
@@ -120,11 +142,14 @@ Vec6 PistonModel::generalised_forces(const film::FilmLoads& l, double chamber_pr
           0.0};
 }
 
+std::array<double, 2> PistonModel::constraints(double t, const Vec6& q) const {
+  return {q[2] - l_hc_ + (q[1] + l_hc_ * q[3]) * tan_tilt_, q[5] - omega_ * t};
+}
+
 // [M Φ_qᵀ; Φ_q 0] [q̈; λ] = [Q; −2χΦ̇ − κ²Φ]  (γ_c = 0: the constraints are linear in q).
 void PistonModel::accelerations(double t, const double* q, const double* qdot, const Vec6& Q,
                                 double* qddot, double* lambda) const {
-  const double phi1 = q[2] - l_hc_ + (q[1] + l_hc_ * q[3]) * tan_tilt_;
-  const double phi2 = q[5] - omega_ * t;
+  const auto [phi1, phi2] = constraints(t, {q[0], q[1], q[2], q[3], q[4], q[5]});
   double dphi[2] = {0.0, -omega_};
   for (int i = 0; i < 6; ++i) {
     dphi[0] += phi_q_[0][i] * qdot[i];
@@ -175,7 +200,7 @@ const PistonSnapshot& PistonModel::evaluate(double t, const double* y) {
   // −Φ_qᵀλ is the reaction on the piston: its z part is −λ_1.
   snap_.swash_reaction_normal = -lambda[0];
   snap_.shaft_torque = -lambda[1];
-  snap_.constraint_residual = std::abs(q[2] - l_hc_ + (q[1] + l_hc_ * q[3]) * tan_tilt_);
+  snap_.constraint_residual = std::abs(constraints(t, q)[0]);
   snap_.quasistatic_residual = 0.0;
   // Keep the accelerations for rhs().
   for (int i = 0; i < 6; ++i)

@@ -40,6 +40,12 @@ class PistonModel {
   /// Initial state: concentric, aligned, on the nominal motion at t (MODEL.md §8).
   void initial_state(double t, double* y) const;
 
+  /// The state of this model for given eccentricities and tilts at the COM and their rates
+  /// (micro_position / micro_velocity order) at shaft angle ωt, on the swash-plate and
+  /// shaft-speed constraints: how a quasistatic state starts the dynamic model.
+  void state_from_micro(const std::array<double, 4>& position,
+                        const std::array<double, 4>& velocity, double* y) const;
+
   /// ẏ = f(t, y) (film solve inside). Fills `snapshot` with the evaluation's details.
   void rhs(double t, const double* y, double* ydot);
 
@@ -57,6 +63,12 @@ class PistonModel {
   /// Eccentricities and tilts of a state, relative to the bore axis at the COM.
   std::array<double, 4> micro_position(double t, const double* y) const;
   std::array<double, 4> micro_velocity(double t, const double* y) const;
+
+  /// The two constraints at (t, q) (MODEL.md §8): Φ_1 = z_O − l_hc + (y_O + l_hc θ_x) tanγ
+  /// (head on the swash plate) [m] and Φ_2 = φ − ωt (shaft speed) [rad].
+  std::array<double, 2> constraints(double t, const Vec6& q) const;
+  /// Φ_q, constant because both constraints are linear in q (rows Φ_1, Φ_2).
+  const std::array<Vec6, 2>& constraint_jacobian() const { return phi_q_; }
 
   double omega() const { return omega_; }
   const pump::Kinematics& kinematics() const { return kinematics_; }

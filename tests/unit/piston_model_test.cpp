@@ -1,0 +1,116 @@
+// The multibody model's Jacobians (MODEL.md §8): the constraint Jacobian Φ_q and the
+// right-hand side's Jacobian ∂f/∂y that the stiff integrator is given, both against central
+// finite differences.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "dynamics/piston_model.hpp"
+#include "film/film_solver.hpp"
+#include "io/loader.hpp"
+#include "test_support.hpp"
+
+namespace dyn = pg::dynamics;
+
+namespace {
+
+pg::io::Case coarse_baseline() {
+  return pg::io::load_case(pg::testing::baseline_case(),
+                           {"film.elements_circumferential=24", "film.elements_axial=16"})
+      .value;
+}
+
+}  // namespace
+
+TEST(PistonModel, ConstraintJacobianMatchesFiniteDifferences) {
+  const pg::io::Case c = coarse_baseline();
+  pg::film::FilmSolver film(c);
+  const dyn::PistonModel model(c, film);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double t = 0.011;  // s, about 100° of shaft angle
+  for (int trial = 0; trial < 5; ++trial) {
+    dyn::Vec6 q{};
+    for (auto& v : q) v = 0.05 * u(gen);
+    const auto& phi_q = model.constraint_jacobian();
+    for (std::size_t j = 0; j < 6; ++j) {
+      const double h = 1e-4;
+      dyn::Vec6 qp = q;
+      dyn::Vec6 qm = q;
+      qp[j] += h;
+      qm[j] -= h;
+      const auto fp = model.constraints(t, qp);
+      const auto fm = model.constraints(t, qm);
+      for (std::size_t a = 0; a < 2; ++a) {
+        // Both constraints are linear in q, so the central difference is exact up to the
+        // round-off of Φ (values of order 0.1 m differenced over 2e-4): 1e-9 absolute.
+        EXPECT_NEAR((fp[a] - fm[a]) / (2 * h), phi_q[a][j], 1e-9) << "row " << a << ", q_" << j;
+      }
+    }
+  }
+  // The constraints hold on the nominal motion: head on the plate, φ = ωt.
+  const double phi = model.omega() * t;
+  const double r = c.pump.pitch_radius;
+  const dyn::Vec6 nominal = {r * std::sin(phi),
+                             r * std::cos(phi),
+                             c.piston.head_to_com - r * std::tan(c.pump.tilt) * std::cos(phi),
+                             0.0,
+                             0.0,
+                             phi};
+  const auto f = model.constraints(t, nominal);
+  EXPECT_NEAR(f[0], 0.0, 1e-15);  // m
+  EXPECT_NEAR(f[1], 0.0, 1e-15);  // rad
+}
+
+TEST(PistonModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
+  // A full-film state in the pumping stroke (no cavitation, no contact), so that the loads
+  // are smooth in the state: the Jacobian's velocity columns come from the film's
+  // sensitivities, its position columns from forward differences of film solves, and the
+  // constraint terms from Φ_q; all against central differences of the right-hand side.
+  const pg::io::Case c = coarse_baseline();
+  pg::film::FilmSolver film(c);
+  dyn::PistonModel model(c, film);
+  const double t = 60.0 * std::numbers::pi / 180.0 / model.omega();
+  std::array<double, 12> y{};
+  model.state_from_micro({1.5e-6, -2.5e-6, 3e-5, -2e-5}, {2e-4, -1e-4, 2e-3, 1e-3}, y.data());
+  const auto& base = model.evaluate(t, y.data());
+  ASSERT_EQ(base.loads.cavitated_area_fraction, 0.0);
+  ASSERT_EQ(base.loads.contact_force, 0.0);
+  std::array<double, 144> jac{};
+  model.jacobian(t, y.data(), jac.data());
+  std::array<double, 12> scale{};
+  model.state_scales(scale.data());
+  double worst = 0.0;
+  for (int j = 0; j < 12; ++j) {
+    const double h = 1e-3 * scale[static_cast<std::size_t>(j)];
+    std::array<double, 12> yp = y;
+    std::array<double, 12> ym = y;
+    yp[static_cast<std::size_t>(j)] += h;
+    ym[static_cast<std::size_t>(j)] -= h;
+    std::array<double, 12> fp{};
+    std::array<double, 12> fm{};
+    model.rhs(t, yp.data(), fp.data());
+    model.rhs(t, ym.data(), fm.data());
+    double norm = 0.0;
+    double err = 0.0;
+    for (int i = 0; i < 12; ++i) {
+      const double fd =
+          (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * h);
+      const double an = jac[static_cast<std::size_t>(i + 12 * j)];
+      norm = std::max(norm, std::abs(fd));
+      err = std::max(err, std::abs(fd - an));
+    }
+    // Relative to the column's largest entry. The velocity columns are exact at a fixed
+    // active set (affine loads); the position columns are forward differences with a step of
+    // 1e-4 of the scale against central ones with 1e-3, so they agree to the curvature of the
+    // loads over that step: 1e-3 of the column (measured 2.5e-4).
+    EXPECT_LE(err, 1e-3 * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
+    worst = std::max(worst, err / (norm + 1e-300));
+  }
+  std::printf("worst column error, relative to the column: %.2e\n", worst);
+}
