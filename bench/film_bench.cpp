@@ -51,10 +51,17 @@ void BM_FilmSolve(benchmark::State& state) {
   const bool cavitating = state.range(1) != 0;
   pg::film::FilmSolver solver(bench_case(n));
   const auto s = pose(solver, cavitating);
-  solver.solve(s);  // warm start: the active set of the previous solve is reused
+  // Two poses 1 nm apart, alternately: every iteration is a new geometry (an identical state
+  // would reuse the last factorisation and the per-point caches), with the active set of
+  // the previous solve as the warm start, as in a time step.
+  pg::film::FilmState other = s;
+  other.ecc_x += 1e-9;
+  solver.solve(s);
   int factorizations = 0;
+  bool flip = false;
   for (auto _ : state) {
-    const auto& loads = solver.solve(s);
+    flip = !flip;
+    const auto& loads = solver.solve(flip ? other : s);
     factorizations += loads.factorizations;
     benchmark::DoNotOptimize(loads.force_y);
   }
