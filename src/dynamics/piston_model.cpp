@@ -80,18 +80,17 @@ void PistonModel::state_from_micro(const std::array<double, 4>& position,
     for (int i = 0; i < 4; ++i) y[i] = position[static_cast<std::size_t>(i)];
     return;
   }
-  y[0] = position[0];
-  y[1] = position[1];
-  y[2] = -(position[1] + l_hc_ * position[2]) * tan_tilt_;
-  y[3] = position[2];
-  y[4] = position[3];
-  y[5] = 0.0;
-  y[6] = velocity[0];
-  y[7] = velocity[1];
-  y[8] = -(velocity[1] + l_hc_ * velocity[2]) * tan_tilt_;
-  y[9] = velocity[2];
-  y[10] = velocity[3];
-  y[11] = 0.0;
+  // The same linear map for the positions (y[0..5]) and the rates (y[6..11]).
+  for (int half = 0; half < 2; ++half) {
+    const std::array<double, 4>& v = half == 0 ? position : velocity;
+    double* out = y + 6 * half;
+    out[0] = v[0];
+    out[1] = v[1];
+    out[2] = -(v[1] + l_hc_ * v[2]) * tan_tilt_;
+    out[3] = v[2];
+    out[4] = v[3];
+    out[5] = 0.0;
+  }
 }
 
 namespace {

@@ -57,16 +57,13 @@ void make_identity(SpMat& k, int a) {
 }
 }  // namespace
 
-TEST(BandLdlt, MatchesSparseLdltOnAStripMatrix) {
-  const SpMat k = strip_matrix(12, 7, 1);
-  fem::BandLdlt band;
-  band.analyze(k);
-  EXPECT_EQ(band.bandwidth(), 12 + 1);  // (i, j) couples to (i + 1, j + 1)
-  ASSERT_TRUE(band.factorize(k));
+namespace {
+// The band factor of k against Eigen's sparse LDLᵀ in the same (natural) ordering: the same
+// D, and a solve with a small residual. Both are backward stable on these well-conditioned
+// matrices (condition number of order 10²), so agreement to 1e-12 relative is round-off.
+void expect_matches_sparse_ldlt(const SpMat& k, const fem::BandLdlt& band) {
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ref(k);
   ASSERT_EQ(ref.info(), Eigen::Success);
-  // Same ordering, so the same D; both backward stable on a well-conditioned matrix:
-  // agreement to 1e-12 relative is round-off.
   EXPECT_LT((band.vectorD() - ref.vectorD()).cwiseAbs().maxCoeff(),
             1e-12 * ref.vectorD().cwiseAbs().maxCoeff());
   const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(k.rows(), -1.0, 2.0);
@@ -75,6 +72,16 @@ TEST(BandLdlt, MatchesSparseLdltOnAStripMatrix) {
   const Eigen::VectorXd x_ref = ref.solve(f);
   EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-12 * x_ref.cwiseAbs().maxCoeff());
   EXPECT_LT((k * x - f).cwiseAbs().maxCoeff(), 1e-12 * f.cwiseAbs().maxCoeff());
+}
+}  // namespace
+
+TEST(BandLdlt, MatchesSparseLdltOnAStripMatrix) {
+  const SpMat k = strip_matrix(12, 7, 1);
+  fem::BandLdlt band;
+  band.analyze(k);
+  EXPECT_EQ(band.bandwidth(), 12 + 1);  // (i, j) couples to (i + 1, j + 1)
+  ASSERT_TRUE(band.factorize(k));
+  expect_matches_sparse_ldlt(k, band);
 }
 
 TEST(BandLdlt, PartialRefactorisationEqualsAFullOne) {
@@ -110,15 +117,7 @@ TEST(BandLdlt, MatchesSparseLdltForEveryBlockRemainderAndNarrowBands) {
     fem::BandLdlt band;
     band.analyze(k);
     ASSERT_TRUE(band.factorize(k));
-    Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::NaturalOrdering<int>> ref(k);
-    ASSERT_EQ(ref.info(), Eigen::Success);
-    // Same ordering, so the same D; round-off apart (condition number of order 10²).
-    EXPECT_LT((band.vectorD() - ref.vectorD()).cwiseAbs().maxCoeff(),
-              1e-12 * ref.vectorD().cwiseAbs().maxCoeff());
-    const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(k.rows(), -1.0, 2.0);
-    Eigen::VectorXd x = f;
-    band.solve_in_place(x);
-    EXPECT_LT((k * x - f).cwiseAbs().maxCoeff(), 1e-12 * f.cwiseAbs().maxCoeff());
+    expect_matches_sparse_ldlt(k, band);
   }
 }
 
