@@ -42,7 +42,7 @@ class PistonModel {
 
   /// The state of this model for given eccentricities and tilts at the COM and their rates
   /// (micro_position / micro_velocity order) at shaft angle ωt, on the swash-plate and
-  /// shaft-speed constraints: how a quasistatic state starts the dynamic model.
+  /// shaft-speed constraints (e.g. to start the dynamic model from a quasistatic state).
   void state_from_micro(const std::array<double, 4>& position,
                         const std::array<double, 4>& velocity, double* y) const;
 

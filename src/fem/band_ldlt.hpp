@@ -2,10 +2,10 @@
 // the periodic strip). Numbered row by row along the gap, the strip's matrix has half
 // bandwidth n_theta + 1 and its factor fills that band completely, so a dense band with
 // contiguous rows beats a general sparse LDLᵀ at the mesh sizes of interest (measured in
-// docs/performance.md, bench/film_bench.cpp BM_BareFactorizeSolve: factorise + solve 350 µs
-// against 632 µs for Eigen's SimplicialLDLT with AMD at 40 × 40). Rows are computed
-// left-looking, each from the rows above it, in blocks of four rows whose dot products are
-// independent (band_ldlt.cpp), so a matrix that differs from the factorised one only from
+// docs/performance.md, bench/film_bench.cpp BM_BareFactorizeSolve: factorise + solve 270 µs
+// against 707 µs for Eigen's SimplicialLDLT with AMD at 40 × 40). Rows are computed
+// left-looking, each from the rows above it, four at a time through a small column-major
+// workspace (band_ldlt.cpp), so a matrix that differs from the factorised one only from
 // row m on is refactorised from the block holding row m on: the cavitation active set
 // changes a few rows at a time.
 #pragma once

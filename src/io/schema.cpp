@@ -442,14 +442,15 @@ std::vector<Field> build_schema() {
   f.push_back(number(
       Spec{"dynamics.absolute_tolerance", P::kDefaulted, "1e-4",
            "Absolute tolerance of the integrator for the positions, as a fraction of each "
-           "one's scale: c for eccentricities and the axial and angular constraint "
-           "coordinates, c/L_p for tilts. The dynamic model's rates have "
+           "one's scale: c for the eccentricities and z_O, c/L_p for tilts, c/R_pitch for "
+           "the block angle φ. The dynamic model's rates have "
            "dynamics.rate_absolute_tolerance."},
       open(0.0, 0.1), [](auto& c) -> auto& { return c.dynamics.absolute_tolerance; }));
   f.push_back(number(
       Spec{"dynamics.rate_absolute_tolerance", P::kDefaulted, "1e-3",
            "Absolute tolerance of the dynamic model's rates (q̇), as a fraction of ω times the "
-           "position's scale (ω c, ω c/L_p). The film loads depend on the positions through "
+           "position's scale (ω c, ω c/L_p, ω c/R_pitch). The film loads depend on the positions "
+           "through "
            "the thickness and on the rates only linearly, so the rates need less: 1e-3 "
            "instead of 1e-4 halves the steps and moves the baseline's means by ≤ 0.1 % "
            "(docs/performance.md). Not used by the quasistatic model, whose states are "
