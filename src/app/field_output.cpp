@@ -17,7 +17,8 @@ std::string fields_csv(const film::FilmFields& f) {
                  "theta [rad],zeta [m],h [m],p [Pa],p_contact [Pa],p_total [Pa],cavitated [1]\n");
   for (int j = 0; j < f.n_rows; ++j) {
     for (int i = 0; i < f.n_theta; ++i) {
-      const auto k = static_cast<std::size_t>(j * f.n_theta + i);
+      const auto k = static_cast<std::size_t>(j) * static_cast<std::size_t>(f.n_theta) +
+                     static_cast<std::size_t>(i);
       fmt::format_to(out, "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
                      f.theta[static_cast<std::size_t>(i)], f.zeta[static_cast<std::size_t>(j)],
                      f.h[k], f.p[k], f.p_contact[k], f.p[k] + f.p_contact[k],
@@ -46,7 +47,8 @@ void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& 
       } else {
         points.insert(points.end(), {radius * theta, zeta, 0.0});
       }
-      const auto k = static_cast<std::size_t>(j * f.n_theta + i);
+      const auto k = static_cast<std::size_t>(j) * static_cast<std::size_t>(f.n_theta) +
+                     static_cast<std::size_t>(i);
       data[0].values.push_back(f.h[k]);
       data[1].values.push_back(f.p[k]);
       data[2].values.push_back(f.p_contact[k]);

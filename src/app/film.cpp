@@ -176,8 +176,9 @@ int run_film(const FilmOptions& options) {
     io::write_text_atomically(dir / "results.json", json_text);
     io::write_text_atomically(dir / "fields.csv", fields_csv(fields));
     write_field_vtu(dir / "film_unwrapped.vtu", fields, c.piston.radius, false);
-    if (options.wrapped_vtu)
+    if (options.wrapped_vtu) {
       write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
+    }
     io::write_text_atomically(
         dir / "case.resolved.toml",
         io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),

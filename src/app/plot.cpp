@@ -18,11 +18,13 @@ namespace pg::app {
 namespace {
 
 std::string python_package_dir() {
-  if (const char* env = std::getenv("PISTONGAP_PYTHONPATH"); env != nullptr && *env != '\0')
+  if (const char* env = std::getenv("PISTONGAP_PYTHONPATH"); env != nullptr && *env != '\0') {
     return env;
+  }
   for (const char* dir : {kPythonSourceDir, kPythonInstallDir}) {
-    if (std::filesystem::exists(std::filesystem::path(dir) / "pistongap_plot" / "__main__.py"))
+    if (std::filesystem::exists(std::filesystem::path(dir) / "pistongap_plot" / "__main__.py")) {
       return dir;
+    }
   }
   throw SolverError(fmt::format(
       "the plotting package pistongap_plot is in neither {} nor {}; set PISTONGAP_PYTHONPATH",
@@ -46,8 +48,9 @@ int run_plot(const PlotOptions& options) {
   const std::string python =
       env_python != nullptr && *env_python != '\0' ? env_python : "/usr/bin/python3";
   std::string path = python_package_dir();
-  if (const char* old = std::getenv("PYTHONPATH"); old != nullptr && *old != '\0')
+  if (const char* old = std::getenv("PYTHONPATH"); old != nullptr && *old != '\0') {
     path += std::string(":") + old;
+  }
   ::setenv("PYTHONPATH", path.c_str(), 1);
   ::setenv("MPLBACKEND", "Agg", 1);
   std::vector<std::string> args = {python, "-m", "pistongap_plot", options.folder};

@@ -88,12 +88,14 @@ std::string timeseries_csv(const std::vector<Snapshot>& samples) {
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
   const auto& cols = columns();
-  for (std::size_t i = 0; i < cols.size(); ++i)
+  for (std::size_t i = 0; i < cols.size(); ++i) {
     fmt::format_to(out, "{}{} [{}]", i ? "," : "", cols[i].name, cols[i].unit);
+  }
   fmt::format_to(out, "\n");
   for (const auto& s : samples) {
-    for (std::size_t i = 0; i < cols.size(); ++i)
+    for (std::size_t i = 0; i < cols.size(); ++i) {
       fmt::format_to(out, "{}{:.10g}", i ? "," : "", cols[i].value(s));
+    }
     fmt::format_to(out, "\n");
   }
   return fmt::to_string(b);
@@ -177,8 +179,9 @@ class ProgressPrinter {
     const double last = history_.back();
     const double ratio = last / history_[history_.size() - 2];
     double remaining = 1.0;
-    if (last > tol_ && ratio > 0 && ratio < 1)
+    if (last > tol_ && ratio > 0 && ratio < 1) {
       remaining = std::ceil(std::log(tol_ / last) / std::log(ratio));
+    }
     const double left = (remaining - p.shaft_angle_deg / 360.0) * per_rev;
     return fmt::format("change {:.2g}, ETA ~{:.0f} s", last, std::max(left, 0.0));
   }
@@ -290,8 +293,9 @@ int run_simulation(const RunOptions& options) {
         {"unit", "W"}};
   }
   ordered_json mixed = ordered_json::array();
-  for (const auto& [a, b] : mixed_intervals(r.samples, c.output.sample_interval * kRadToDeg))
+  for (const auto& [a, b] : mixed_intervals(r.samples, c.output.sample_interval * kRadToDeg)) {
     mixed.push_back({a, b});
+  }
   summary["mixed_lubrication_intervals_deg"] = mixed;
   const double revs = std::max(r.revolutions, 1);
   summary["solver"] = {{"integrator", "SUNDIALS CVODE BDF, dense Newton"},

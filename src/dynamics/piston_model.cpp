@@ -83,7 +83,7 @@ void PistonModel::state_from_micro(const std::array<double, 4>& position,
   // The same linear map for the positions (y[0..5]) and the rates (y[6..11]).
   for (int half = 0; half < 2; ++half) {
     const std::array<double, 4>& v = half == 0 ? position : velocity;
-    double* out = y + 6 * half;
+    double* out = y + static_cast<std::ptrdiff_t>(6) * half;
     out[0] = v[0];
     out[1] = v[1];
     out[2] = -(v[1] + l_hc_ * v[2]) * tan_tilt_;
@@ -162,8 +162,9 @@ void PistonModel::accelerations(double t, const double* q, const double* qdot, c
   }
   const double lam[2] = {s_inv_[0][0] * b[0] + s_inv_[0][1] * b[1],
                          s_inv_[1][0] * b[0] + s_inv_[1][1] * b[1]};
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < 6; ++i) {
     qddot[i] = m_inv_[i] * (Q[i] - phi_q_[0][i] * lam[0] - phi_q_[1][i] * lam[1]);
+  }
   if (lambda) {
     lambda[0] = lam[0];
     lambda[1] = lam[1];
@@ -192,8 +193,6 @@ const PistonSnapshot& PistonModel::evaluate(double t, const double* y) {
   snap_.shaft_angle = q[5];
   snap_.q = q;
   snap_.qdot = qdot;
-  for (int i = 0; i < 6; ++i)
-    snap_.qdot[static_cast<std::size_t>(i)] = qdot[static_cast<std::size_t>(i)];
   snap_.film = s;
   snap_.loads = loads;
   // −Φ_qᵀλ is the reaction on the piston: its z part is −λ_1.
@@ -202,8 +201,9 @@ const PistonSnapshot& PistonModel::evaluate(double t, const double* y) {
   snap_.constraint_residual = std::abs(constraints(t, q)[0]);
   snap_.quasistatic_residual = 0.0;
   // Keep the accelerations for rhs().
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < 6; ++i) {
     qs_accel_[static_cast<std::size_t>(i)] = qddot[i] - n.qddot[static_cast<std::size_t>(i)];
+  }
   return snap_;
 }
 

@@ -53,7 +53,7 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
         const int* begin = k_full_.innerIndexPtr() + k_full_.outerIndexPtr()[v[b]];
         const int* end = k_full_.innerIndexPtr() + k_full_.outerIndexPtr()[v[b] + 1];
         const int* pos = std::lower_bound(begin, end, v[a]);
-        value_index_[static_cast<std::size_t>(t * 9 + a * 3 + b)] =
+        value_index_[static_cast<std::size_t>(t) * 9 + static_cast<std::size_t>(a * 3 + b)] =
             static_cast<int>(pos - k_full_.innerIndexPtr());
       }
     }
@@ -171,7 +171,7 @@ void PeriodicStripFem::assemble() {
   for (int t = t_begin; t < t_end; ++t) {
     const int band = triangle_band(t, n_theta_);
     const double dy =
-        row_y_[static_cast<std::size_t>(band + 1)] - row_y_[static_cast<std::size_t>(band)];
+        row_y_[static_cast<std::size_t>(band) + 1] - row_y_[static_cast<std::size_t>(band)];
     const auto g = gradients(t % 2, dx(triangle_column(t, n_theta_)), dy);
     const TriangleInput& in = inputs_[static_cast<std::size_t>(t)];
     const int* idx = &value_index_[static_cast<std::size_t>(t) * 9];
@@ -298,8 +298,9 @@ void PeriodicStripFem::solve_complementarity(double p_cav, int max_iterations) {
     }
     const double p_tol = 1e-12 * p_scale;
     double k_scale = 0.0;
-    for (Eigen::Index k = 0; k < k_full_.nonZeros(); ++k)
+    for (Eigen::Index k = 0; k < k_full_.nonZeros(); ++k) {
       k_scale = std::max(k_scale, std::abs(k_full_.valuePtr()[k]));
+    }
     const double r_tol = 1e-12 * (f_scale + k_scale * p_scale);
     bool changed = false;
     int cavitated = 0;

@@ -170,8 +170,9 @@ void FilmSolver::place_columns(const FilmState& s) {
 
 void FilmSolver::set_column_tables() {
   const int nt = fem_.n_theta();
-  for (int i = 0; i < nt; ++i)
+  for (int i = 0; i < nt; ++i) {
     col_x_[static_cast<std::size_t>(i)] = radius_ * theta_[static_cast<std::size_t>(i)];
+  }
   fem_.set_columns(col_x_);
   // Edge rule: 3-point Gauss–Legendre on each θ segment.
   const double gl_x[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
@@ -183,14 +184,14 @@ void FilmSolver::set_column_tables() {
       for (int q = 0; q < 3; ++q) {
         const double xi = k == 0 ? bary_[q][1] + bary_[q][2] : bary_[q][1];
         const double theta = t0 + xi * dt;
-        const auto idx = static_cast<std::size_t>((i * 2 + k) * 3 + q);
+        const auto idx = static_cast<std::size_t>(i * 2 + k) * 3 + static_cast<std::size_t>(q);
         sin_q_[idx] = std::sin(theta);
         cos_q_[idx] = std::cos(theta);
       }
     }
     for (int g = 0; g < 3; ++g) {
       const double theta = t0 + (0.5 + 0.5 * gl_x[g]) * dt;
-      const auto idx = static_cast<std::size_t>(i * 3 + g);
+      const auto idx = static_cast<std::size_t>(i) * 3 + static_cast<std::size_t>(g);
       edge_sin_[idx] = std::sin(theta);
       edge_cos_[idx] = std::cos(theta);
       edge_w_[idx] = 0.5 * kGlW[g] * fem_.dx(i);
@@ -246,7 +247,7 @@ void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) co
   const auto& y = fem_.row_y();
   for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
     const double y0 = y[static_cast<std::size_t>(j)];
-    const double dy = y[static_cast<std::size_t>(j + 1)] - y0;
+    const double dy = y[static_cast<std::size_t>(j) + 1] - y0;
     for (int i = 0; i < nt; ++i) {
       for (int k = 0; k < 2; ++k) {
         TriangleView tri;
@@ -257,7 +258,7 @@ void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) co
         tri.w = fem_.dx(i) * dy / 6.0;
         on_triangle(tri);
         for (int q = 0; q < 3; ++q) {
-          const auto tq = static_cast<std::size_t>((i * 2 + k) * 3 + q);
+          const auto tq = static_cast<std::size_t>(i * 2 + k) * 3 + static_cast<std::size_t>(q);
           PointView pt;
           pt.q = q;
           pt.qi = static_cast<std::size_t>(tri.t) * 3 + static_cast<std::size_t>(q);
@@ -548,8 +549,9 @@ void FilmSolver::build_derivative_weights() {
         for (int a = 0; a < 3; ++a) {
           const auto node = static_cast<Eigen::Index>(tri.nodes[static_cast<std::size_t>(a)]);
           const double wb = w * bary_[static_cast<std::size_t>(pt.q)][static_cast<std::size_t>(a)];
-          for (int k = 0; k < kNumVelocities; ++k)
+          for (int k = 0; k < kNumVelocities; ++k) {
             dsource_[static_cast<std::size_t>(k)][node] -= wb * dpsi[k];
+          }
           // Normal load of the pressure at the point, −p n dA, and the shear of its gradient,
           // −Φfp (h_f/2) ∇p, in the components of compute_loads().
           const double gx = -w * sp * tri.grad[0][static_cast<std::size_t>(a)];
@@ -628,8 +630,9 @@ FilmFields FilmSolver::fields() const {
   f.n_theta = nt;
   f.n_rows = fem_.row_hi() - fem_.row_lo() + 1;
   f.theta.assign(theta_.begin(), theta_.end() - 1);
-  for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j)
+  for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
     f.zeta.push_back(fem_.row_y()[static_cast<std::size_t>(j)]);
+  }
   const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
   for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
     const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];

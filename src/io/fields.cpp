@@ -29,9 +29,10 @@ void write_text_atomically(const std::filesystem::path& file, const std::string&
   }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec)
+  if (ec) {
     throw SolverError(fmt::format("cannot rename \"{}\" to \"{}\": {}", tmp.string(), file.string(),
                                   ec.message()));
+  }
 }
 
 void write_vtu(const std::filesystem::path& file, const std::vector<double>& points,

@@ -153,13 +153,14 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
         const long steps_now = integ.steps();
         interval_steps[static_cast<std::size_t>(k)] = steps_now - steps_so_far;
         steps_so_far = steps_now;
-        std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k * n));
+        std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k) * n);
         stored = k + 1;
         if (!model_.quasistatic()) {
           const auto v = model_.micro_velocity(t, y.data());
-          for (int i = 0; i < 4; ++i)
+          for (int i = 0; i < 4; ++i) {
             vmax[static_cast<std::size_t>(i)] = std::max(vmax[static_cast<std::size_t>(i)],
                                                          std::abs(v[static_cast<std::size_t>(i)]));
+          }
         }
         if (on_progress) {
           progress.revolution = rev;

@@ -28,6 +28,14 @@ using ordered_json = nlohmann::ordered_json;
 
 namespace {
 
+// The index column of a summary statistic: "<column>_<statistic>".
+std::string statistic_key(const std::string& column, const std::string& statistic) {
+  std::string key = column;
+  key += '_';
+  key += statistic;
+  return key;
+}
+
 // Index columns from each case's summary.json statistics: (column, statistic).
 const std::vector<std::pair<std::string, std::string>>& index_statistics() {
   static const std::vector<std::pair<std::string, std::string>> cols = {
@@ -79,11 +87,12 @@ std::string reason_from_log(const fs::path& log) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     last = line;
-    if (line.rfind("error:", 0) == 0)
+    if (line.rfind("error:", 0) == 0) {
       error = line.substr(7);
-    else if (!error.empty() && line.rfind("  ", 0) == 0 &&
-             line.find("partial results") == std::string::npos)
+    } else if (!error.empty() && line.rfind("  ", 0) == 0 &&
+               line.find("partial results") == std::string::npos) {
       error += " " + line.substr(line.find_first_not_of(' '));
+    }
   }
   return error.empty() ? last : error;
 }
@@ -149,6 +158,7 @@ pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::strin
       ::close(fd);
     }
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     ::execv(exe.c_str(), argv.data());
@@ -264,8 +274,9 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
       pump::validate_geometry(checked);
     } catch (const InputError& e) {
       std::string reason = e.what();  // one line for the index: "…:\n  a\n  b" → "…: a; b"
-      for (std::size_t p = reason.find("\n  "); p != std::string::npos; p = reason.find("\n  "))
+      for (std::size_t p = reason.find("\n  "); p != std::string::npos; p = reason.find("\n  ")) {
         reason.replace(p, 3, p > 0 && reason[p - 1] == ':' ? " " : "; ");
+      }
       write_case_record(ch.tmp, s, c, ch.overrides, "invalid", reason, 3, 0.0);
       finish_case(ch.tmp, case_dir(o.out_dir, c));
       ++tally.done;
@@ -315,9 +326,10 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
   std::vector<std::string> header = {"id"};
   for (const auto& p : s.parameters) header.push_back(p.key);
   for (const char* h : {"status", "reason", "revolutions", "mean_leakage [m^3/s]",
-                        "mean_friction_power [W]", "mixed_lubrication_deg"})
+                        "mean_friction_power [W]", "mixed_lubrication_deg"}) {
     header.emplace_back(h);
-  for (const auto& [col, stat] : index_statistics()) header.push_back(col + "_" + stat);
+  }
+  for (const auto& [col, stat] : index_statistics()) header.push_back(statistic_key(col, stat));
   header.emplace_back("wall_time [s]");
   std::string csv;
   auto csv_cell = [](const std::string& v) {
@@ -336,8 +348,9 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
     ordered_json sum = ordered_json::object();
     try {
       rec = ordered_json::parse(io::read_text_file(dir / "sweep_case.json", "sweep"));
-      if (fs::exists(dir / "summary.json"))
+      if (fs::exists(dir / "summary.json")) {
         sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "sweep"));
+      }
     } catch (const std::exception& e) {
       rec["status"] = "failed";
       rec["reason"] = fmt::format("unreadable case record: {}", e.what());
@@ -361,7 +374,9 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
     ordered_json stats = ordered_json::object();
     if (sum.contains("statistics")) {
       for (const auto& [col, stat] : index_statistics()) {
-        if (sum["statistics"].contains(col)) stats[col + "_" + stat] = sum["statistics"][col][stat];
+        if (sum["statistics"].contains(col)) {
+          stats[statistic_key(col, stat)] = sum["statistics"][col][stat];
+        }
       }
     }
     row["statistics"] = stats;
@@ -385,7 +400,7 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
     }
     cells.push_back(mixed);
     for (const auto& [col, stat] : index_statistics()) {
-      const std::string k = col + "_" + stat;
+      const std::string k = statistic_key(col, stat);
       cells.push_back(stats.contains(k) ? num(stats[k]) : std::string());
     }
     cells.push_back(fmt::format("{:.2f}", row["wall_time_s"].get<double>()));

@@ -18,8 +18,9 @@ FactorTable::FactorTable(const FactorCoefficients& c)
       const Factors f = exact((k + ts[s]) * step);
       const double v[kFunctions] = {f.phi_x, f.phi_y,  f.phi_c, f.dphi_s,
                                     f.phi_f, f.phi_fs, f.phi_fp};
-      for (int fn = 0; fn < kFunctions; ++fn)
+      for (int fn = 0; fn < kFunctions; ++fn) {
         samples[static_cast<std::size_t>(fn)][static_cast<std::size_t>(s)] = v[fn];
+      }
     }
     // Cubic through the four samples (Newton divided differences), expanded in t.
     for (int fn = 0; fn < kFunctions; ++fn) {
