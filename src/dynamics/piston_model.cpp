@@ -68,6 +68,15 @@ void PistonModel::state_scales(double* scale) const {
   }
 }
 
+void PistonModel::absolute_tolerances(double position_tolerance, double rate_tolerance,
+                                      double* atol) const {
+  state_scales(atol);
+  const int positions = quasistatic_ ? 4 : 6;  // the dynamic model's rates follow
+  for (int i = 0; i < state_size(); ++i) {
+    atol[i] *= i < positions ? position_tolerance : rate_tolerance;
+  }
+}
+
 void PistonModel::initial_state(double, double* y) const {
   for (int i = 0; i < state_size(); ++i) y[i] = 0.0;  // concentric, aligned, nominal
 }

@@ -60,6 +60,11 @@ class PistonModel {
   /// dynamic model's six rates, after its six positions, ω times those).
   void state_scales(double* scale) const;
 
+  /// The integrator's absolute tolerances: each state's scale times position_tolerance for
+  /// the positions and rate_tolerance for the dynamic model's rates
+  /// (dynamics.absolute_tolerance, dynamics.rate_absolute_tolerance).
+  void absolute_tolerances(double position_tolerance, double rate_tolerance, double* atol) const;
+
   /// Eccentricities and tilts of a state, relative to the bore axis at the COM.
   std::array<double, 4> micro_position(double t, const double* y) const;
   std::array<double, 4> micro_velocity(double t, const double* y) const;

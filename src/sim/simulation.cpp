@@ -85,15 +85,10 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
 
   dynamics::IntegratorOptions opts;
   opts.relative_tolerance = case_.dynamics.relative_tolerance;
-  std::vector<double> scale(static_cast<std::size_t>(n));
-  model_.state_scales(scale.data());
-  // Positions first, then (dynamic model) the rates, each relative to its scale.
-  for (int i = 0; i < n; ++i) {
-    const bool rate = !model_.quasistatic() && i >= n / 2;
-    opts.absolute_tolerance.push_back(
-        (rate ? case_.dynamics.rate_absolute_tolerance : case_.dynamics.absolute_tolerance) *
-        scale[static_cast<std::size_t>(i)]);
-  }
+  opts.absolute_tolerance.resize(static_cast<std::size_t>(n));
+  model_.absolute_tolerances(case_.dynamics.absolute_tolerance,
+                             case_.dynamics.rate_absolute_tolerance,
+                             opts.absolute_tolerance.data());
   opts.min_step = case_.dynamics.min_step;
   opts.max_order = case_.dynamics.max_order;
   opts.max_restarts = case_.dynamics.max_restarts;

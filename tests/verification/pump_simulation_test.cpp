@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "io/loader.hpp"
 #include "pump_run_means.hpp"
@@ -57,16 +58,15 @@ TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
   const Means a = run({});
   // Half the defaults, whatever they are.
   const auto defaults = pg::io::load_case(pg::testing::baseline_case(), {}).value.dynamics;
-  char rtol[64];
-  char atol[64];
-  std::snprintf(rtol, sizeof rtol, "dynamics.relative_tolerance=%.17g",
-                0.5 * defaults.relative_tolerance);
-  std::snprintf(atol, sizeof atol, "dynamics.absolute_tolerance=%.17g",
-                0.5 * defaults.absolute_tolerance);
-  char rate_atol[64];
-  std::snprintf(rate_atol, sizeof rate_atol, "dynamics.rate_absolute_tolerance=%.17g",
-                0.5 * defaults.rate_absolute_tolerance);
-  const Means b = run({rtol, atol, rate_atol});
+  auto halved = [](const char* key, double value) {
+    char text[96];
+    std::snprintf(text, sizeof text, "%s=%.17g", key, 0.5 * value);
+    return std::string(text);
+  };
+  const Means b =
+      run({halved("dynamics.relative_tolerance", defaults.relative_tolerance),
+           halved("dynamics.absolute_tolerance", defaults.absolute_tolerance),
+           halved("dynamics.rate_absolute_tolerance", defaults.rate_absolute_tolerance)});
   ASSERT_EQ(b.result.status, "converged");
   constexpr double kToleranceSensitivity = 0.005;  // the 0.5 %
   EXPECT_LT(rel(a.friction_power, b.friction_power), kToleranceSensitivity);
