@@ -1,5 +1,5 @@
 // Cost of the roughness and contact factors, evaluated per quadrature point in the film
-// solver (MODEL.md §4–5).
+// solver (docs/model.md §4–5).
 #include <benchmark/benchmark.h>
 
 #include "tribology/contact.hpp"

@@ -28,7 +28,7 @@ int run(int argc, char** argv) {
                         "Also write the resolved case (TOML) to this file");
 
   pg::app::FilmOptions film;
-  auto* film_cmd = app.add_subcommand("film", "Solve the gap for one piston pose (MODEL.md §2-6)");
+  auto* film_cmd = app.add_subcommand("film", "Solve the gap for one piston pose (docs/model.md §2-6)");
   film_cmd->add_option("case", film.case_path, "Case file (TOML)")->required();
   film_cmd->add_option("pose", film.pose_path, "Pose file (TOML with a [pose] table)")->required();
   film_cmd->add_option("--set", film.overrides,

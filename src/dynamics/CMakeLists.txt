@@ -1,4 +1,4 @@
-# dynamics: the SUNDIALS CVODE wrapper (MODEL.md §8); the multibody model follows (issue 4).
+# dynamics: the SUNDIALS CVODE wrapper (docs/model.md §8); the multibody model follows (issue 4).
 add_library(pg_dynamics STATIC
   stiff_integrator.cpp
   piston_model.cpp

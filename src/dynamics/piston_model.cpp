@@ -140,7 +140,7 @@ void PistonModel::film_state_dynamic(double, const double* q, const double* qdot
   s.tilt_y_rate = qdot[4];
 }
 
-// MODEL.md §8: Q = (F_x + F_fx, F_y + F_fy, F_fz − p_DC A_p, M_x + M_fx, M_y + M_fy, 0) + m g.
+// docs/model.md §8: Q = (F_x + F_fx, F_y + F_fy, F_fz − p_DC A_p, M_x + M_fx, M_y + M_fy, 0) + m g.
 Vec6 PistonModel::generalised_forces(const film::FilmLoads& l, double chamber_pressure) const {
   return {l.force_x + l.friction_force_x + mass_ * gravity_[0],
           l.force_y + l.friction_force_y + mass_ * gravity_[1],

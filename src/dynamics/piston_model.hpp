@@ -1,4 +1,4 @@
-// The piston's multibody model (MODEL.md §8): generalised coordinates
+// The piston's multibody model (docs/model.md §8): generalised coordinates
 // q = (x_O, y_O, z_O, θ_x, θ_y, φ), mass matrix diag(m, m, m, J_px, J_py, J_cz), the
 // swash-plate and shaft-speed constraints with Baumgarte stabilisation, and the film,
 // friction, gravity and chamber-pressure generalised forces. Two micro-motion models:
@@ -37,7 +37,7 @@ class PistonModel {
   bool quasistatic() const { return quasistatic_; }
   int state_size() const { return quasistatic_ ? 4 : 12; }
 
-  /// Initial state: concentric, aligned, on the nominal motion at t (MODEL.md §8).
+  /// Initial state: concentric, aligned, on the nominal motion at t (docs/model.md §8).
   void initial_state(double t, double* y) const;
 
   /// The state of this model for given eccentricities and tilts at the COM and their rates
@@ -69,7 +69,7 @@ class PistonModel {
   std::array<double, 4> micro_position(double t, const double* y) const;
   std::array<double, 4> micro_velocity(double t, const double* y) const;
 
-  /// The two constraints at (t, q) (MODEL.md §8): Φ_1 = z_O − l_hc + (y_O + l_hc θ_x) tanγ
+  /// The two constraints at (t, q) (docs/model.md §8): Φ_1 = z_O − l_hc + (y_O + l_hc θ_x) tanγ
   /// (head on the swash plate) [m] and Φ_2 = φ − ωt (shaft speed) [rad].
   std::array<double, 2> constraints(double t, const Vec6& q) const;
   /// Φ_q, constant because both constraints are linear in q (rows Φ_1, Φ_2).

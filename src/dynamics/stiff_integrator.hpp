@@ -1,5 +1,5 @@
 // The one wrapper around SUNDIALS CVODE (variable-order BDF, Newton with a dense direct
-// linear solver), MODEL.md §8. Every return flag is checked; failures become
+// linear solver), docs/model.md §8. Every return flag is checked; failures become
 // pg::SolverError naming the time (or what the caller maps it to) and CVODE's reason.
 #pragma once
 

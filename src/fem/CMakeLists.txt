@@ -1,4 +1,4 @@
-# fem: periodic structured P1 mesh, fixed-pattern assembly, Cholesky, cavitation (MODEL.md §3.2, §9).
+# fem: periodic structured P1 mesh, fixed-pattern assembly, Cholesky, cavitation (docs/model.md §3.2, §9).
 add_library(pg_fem STATIC
   band_ldlt.cpp
   strip_fem.cpp

@@ -1,4 +1,4 @@
-// Dense-band LDLᵀ factorisation of a symmetric matrix (MODEL.md §9: the Reynolds matrix of
+// Dense-band LDLᵀ factorisation of a symmetric matrix (docs/model.md §9: the Reynolds matrix of
 // the periodic strip). Numbered row by row along the gap, the strip's matrix has half
 // bandwidth n_theta + 1 and its factor fills that band completely, so a dense band with
 // contiguous rows beats a general sparse LDLᵀ at the mesh sizes of interest (measured in

@@ -131,6 +131,14 @@ void PeriodicStripFem::set_columns(const std::vector<double>& x) {
   }
 }
 
+void PeriodicStripFem::prepare_band(int interior_rows) {
+  if (interior_rows < 1 || interior_rows > n_rows_ - 2) {
+    throw SolverError(
+        fmt::format("FEM band with {} interior rows invalid for {} rows", interior_rows, n_rows_));
+  }
+  band_system(interior_rows);
+}
+
 void PeriodicStripFem::set_band(int row_lo, int row_hi, double p_lo, double p_hi) {
   if (row_lo < 0 || row_hi >= n_rows_ || row_hi - row_lo < 2) {
     throw SolverError(

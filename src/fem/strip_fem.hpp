@@ -1,9 +1,9 @@
-// Linear-triangle FEM on a structured periodic strip (MODEL.md §9): the unwrapped gap,
+// Linear-triangle FEM on a structured periodic strip (docs/model.md §9): the unwrapped gap,
 // x ∈ [0, circumference) periodic, node columns at x_i and node rows at y_j, both chosen
 // per solve (uniform columns unless the caller moves them). Solves
 //   ∇·(A ∇p) = ψ   (A = diag(a_x, a_y)),  weak form  ∫∇N·A∇p dA = −∫ N ψ dA,
 // with Dirichlet rows, inactive rows outside the band, and optionally p ≥ p_cav as a
-// complementarity problem (MODEL.md §3.2). Assembly uses one sparsity pattern over every
+// complementarity problem (docs/model.md §3.2). Assembly uses one sparsity pattern over every
 // node, fixed for the object's life. The factorised system holds only the band's interior
 // rows (Dirichlet rows are eliminated, cavitated nodes become identity rows); since the
 // structured pattern is the same for every band of the same height, its symbolic
@@ -78,6 +78,10 @@ class PeriodicStripFem {
   /// pressures p_lo and p_hi, rows outside inactive. Keeps a previous cavitated set inside
   /// the band for warm starts (clear_cavitation() to drop it).
   void set_band(int row_lo, int row_hi, double p_lo, double p_hi);
+  /// Builds the system (pattern, symbolic factorisation, vectors) for bands with this many
+  /// interior rows now, so that a later set_band() of that height allocates nothing. Bands
+  /// of a height not prepared are built on first use.
+  void prepare_band(int interior_rows);
   void clear_cavitation();
   int row_lo() const { return row_lo_; }
   int row_hi() const { return row_hi_; }
@@ -118,7 +122,7 @@ class PeriodicStripFem {
   NodeStatus status(int node) const { return status_[static_cast<std::size_t>(node)]; }
 
   /// Residual (K p − F)_i of the unconstrained system summed over a node row: the
-  /// consistent boundary flux ∮ N (A∇p)·n_out ds through that row (MODEL.md §6).
+  /// consistent boundary flux ∮ N (A∇p)·n_out ds through that row (docs/model.md §6).
   double row_reaction(int row) const;
 
   /// (K p − F)_i at one node: the complementarity multiplier at cavitated nodes.

@@ -1,4 +1,4 @@
-# film: the gap for one pose — geometry, average Reynolds, cavitation, loads (MODEL.md §2–6).
+# film: the gap for one pose — geometry, average Reynolds, cavitation, loads (docs/model.md §2–6).
 add_library(pg_film STATIC
   film_solver.cpp
 )

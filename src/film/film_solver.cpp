@@ -1,5 +1,7 @@
 #include "film/film_solver.hpp"
 
+#include <set>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -20,11 +22,12 @@ constexpr int kCavitationMaxIterations = 200;
 constexpr double kFlankGrading = 0.8;
 // Edges may sit on the piston ends to within round-off of the kinematics.
 constexpr double kEdgeSlack = 1e-12;
+// Shaft angles at which the nominal revolution's band heights are sampled.
+constexpr int kHeightSamples = 720;
 
-int rows_for_case(const io::Case& c) {
+int rows_for_case(const io::Case& c, const pump::Kinematics& k) {
   if (c.film.mesh == io::MeshMethod::kMapped) return c.film.elements_axial + 1;
   // Snapped: the shortest nominal gap holds elements_axial elements.
-  const pump::Kinematics k(c);
   double shortest = 1e300;
   for (int i = 0; i < 720; ++i) shortest = std::min(shortest, k.edges(kTwoPi * i / 720).length);
   const double step = shortest / c.film.elements_axial;
@@ -55,10 +58,9 @@ struct TriangleField {
 
 }  // namespace
 
-FilmSolver::FilmSolver(const io::Case& c)
+FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump)
     : case_(c),
-      kinematics_(c),
-      chamber_(c.chamber),
+      pump_(pump ? std::move(pump) : pump::make_pump_model(c)),
       coeffs_(&tribology::coefficients(c.surfaces.peklenik)),
       factors_(*coeffs_),
       radius_(c.piston.radius),
@@ -73,29 +75,61 @@ FilmSolver::FilmSolver(const io::Case& c)
       smooth_(sigma_ <= 0.0),
       snapped_(c.film.mesh == io::MeshMethod::kSnapped),
       graded_columns_(c.film.circumferential_grading > 0.0),
-      n_axial_(c.film.elements_axial),
+      n_theta_(c.film.elements_circumferential),
+      n_rows_(rows_for_case(c, pump_->kinematics())),
       body_start_(-c.piston.head_to_com),
-      body_step_(0.0),
-      fem_(c.film.elements_circumferential, rows_for_case(c), kTwoPi * c.piston.radius) {
-  body_step_ = c.piston.length / (fem_.n_rows() - 1);
-  // Interior 3-point rule (degree 2): barycentric (2/3, 1/6, 1/6) and permutations.
+      body_step_(c.piston.length / (n_rows_ - 1)) {
   bary_ = {{{2.0 / 3, 1.0 / 6, 1.0 / 6}, {1.0 / 6, 2.0 / 3, 1.0 / 6}, {1.0 / 6, 1.0 / 6, 2.0 / 3}}};
   // Vertex ζ fractions: kind 0 (i,j),(i+1,j),(i+1,j+1) → (0,0,1); kind 1 → (0,1,1).
-  // Vertex θ fractions: kind 0 → (0,1,1); kind 1 → (0,1,0).
-  const int nt = fem_.n_theta();
-  sin_q_.resize(static_cast<std::size_t>(nt) * 6);
-  cos_q_.resize(sin_q_.size());
-  edge_sin_.resize(static_cast<std::size_t>(nt) * 3);
-  edge_cos_.resize(edge_sin_.size());
-  edge_w_.resize(edge_sin_.size());
-  theta_.resize(static_cast<std::size_t>(nt) + 1);
-  col_x_.resize(static_cast<std::size_t>(nt));
   for (int q = 0; q < 3; ++q) {
     eta_[0][static_cast<std::size_t>(q)] = bary_[q][2];
     eta_[1][static_cast<std::size_t>(q)] = bary_[q][1] + bary_[q][2];
   }
+  // The band heights of the nominal revolution (the micro-motion moves z_O by O(c), so the
+  // snapped edges stay within a row of their nominal ones).
+  std::set<int> heights;
+  if (snapped_) {
+    const pump::Kinematics& k = pump_->kinematics();
+    for (int i = 0; i < kHeightSamples; ++i) {
+      const pump::GapEdges e = k.edges(kTwoPi * i / kHeightSamples);
+      const int lo = static_cast<int>(std::lround((e.outer - body_start_) / body_step_));
+      const int hi = static_cast<int>(std::lround((e.inner - body_start_) / body_step_));
+      for (int d = -1; d <= 1; ++d) {
+        const int interior = hi - lo - 1 + d;
+        if (interior >= 1 && interior <= n_rows_ - 2) heights.insert(interior);
+      }
+    }
+  } else {
+    heights.insert(n_rows_ - 2);
+  }
+  band_heights_.assign(heights.begin(), heights.end());
+}
+
+FilmState FilmModel::nominal_state(double shaft_angle) const {
+  FilmState s;
+  const pump::Kinematics& k = pump_->kinematics();
+  const pump::GapEdges e = k.edges(shaft_angle);
+  s.outer_edge = e.outer;
+  s.inner_edge = e.inner;
+  s.axial_velocity = k.axial_velocity(shaft_angle);
+  s.sliding_velocity = k.sliding_velocity();
+  s.chamber_pressure = pump_->chamber_pressure(shaft_angle);
+  return s;
+}
+
+FilmWorkspace::FilmWorkspace(const FilmModel& m)
+    : model_(&m),
+      fem_(m.n_theta_, m.n_rows_, kTwoPi * m.radius_),
+      theta_(static_cast<std::size_t>(m.n_theta_) + 1, 0.0),
+      col_x_(static_cast<std::size_t>(m.n_theta_), 0.0),
+      sin_q_(static_cast<std::size_t>(m.n_theta_) * 6, 0.0),
+      cos_q_(sin_q_.size(), 0.0),
+      edge_sin_(static_cast<std::size_t>(m.n_theta_) * 3, 0.0),
+      edge_cos_(edge_sin_.size(), 0.0),
+      edge_w_(edge_sin_.size(), 0.0) {
+  const int nt = fem_.n_theta();
   for (int i = 0; i <= nt; ++i) theta_[static_cast<std::size_t>(i)] = kTwoPi * i / nt;
-  set_column_tables();
+  set_column_tables(m);
   const auto n_points = static_cast<std::size_t>(fem_.num_triangles()) * 3;
   h_q_.assign(n_points, 0.0);
   phi_c_q_.assign(n_points, 1.0);
@@ -107,23 +141,13 @@ FilmSolver::FilmSolver(const io::Case& c)
   for (auto& d : dpressure_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
   for (auto& g : load_weight_) g = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
+  for (const int h : m.band_heights_) fem_.prepare_band(h);
 }
 
-FilmState FilmSolver::nominal_state(double shaft_angle) const {
-  FilmState s;
-  const pump::GapEdges e = kinematics_.edges(shaft_angle);
-  s.outer_edge = e.outer;
-  s.inner_edge = e.inner;
-  s.axial_velocity = kinematics_.axial_velocity(shaft_angle);
-  s.sliding_velocity = kinematics_.sliding_velocity();
-  s.chamber_pressure = chamber_(shaft_angle);
-  return s;
-}
-
-// MODEL.md §2.2: h = c − e_x(ζ) sin θ − e_y(ζ) cos θ.
-double FilmSolver::film_thickness(const FilmState& s, double sin_t, double cos_t,
-                                  double zeta) const {
-  return clearance_ - (s.ecc_x + zeta * s.tilt_y) * sin_t - (s.ecc_y - zeta * s.tilt_x) * cos_t;
+void FilmWorkspace::check_model(const FilmModel& m) const {
+  if (&m != model_) {
+    throw std::logic_error("film workspace used with a model it was not built for");
+  }
 }
 
 void circumferential_columns(double grading, double clearance, std::complex<double> e_outer,
@@ -158,20 +182,20 @@ void circumferential_columns(double grading, double clearance, std::complex<doub
   theta[static_cast<std::size_t>(n)] = kTwoPi;
 }
 
-void FilmSolver::place_columns(const FilmState& s) {
+void FilmWorkspace::place_columns(const FilmModel& m, const FilmState& s) {
   const auto edge = [&](double zeta) {
     // E = e_y + i e_x: its argument is θ of the thinnest film (θ from +y towards +x).
     return std::complex<double>(s.ecc_y - zeta * s.tilt_x, s.ecc_x + zeta * s.tilt_y);
   };
-  circumferential_columns(case_.film.circumferential_grading, clearance_, edge(s.outer_edge),
+  circumferential_columns(m.case_.film.circumferential_grading, m.clearance_, edge(s.outer_edge),
                           edge(s.inner_edge), theta_);
-  set_column_tables();
+  set_column_tables(m);
 }
 
-void FilmSolver::set_column_tables() {
+void FilmWorkspace::set_column_tables(const FilmModel& m) {
   const int nt = fem_.n_theta();
   for (int i = 0; i < nt; ++i) {
-    col_x_[static_cast<std::size_t>(i)] = radius_ * theta_[static_cast<std::size_t>(i)];
+    col_x_[static_cast<std::size_t>(i)] = m.radius_ * theta_[static_cast<std::size_t>(i)];
   }
   fem_.set_columns(col_x_);
   // Edge rule: 3-point Gauss–Legendre on each θ segment.
@@ -182,7 +206,7 @@ void FilmSolver::set_column_tables() {
     const double dt = theta_[static_cast<std::size_t>(i) + 1] - t0;
     for (int k = 0; k < 2; ++k) {
       for (int q = 0; q < 3; ++q) {
-        const double xi = k == 0 ? bary_[q][1] + bary_[q][2] : bary_[q][1];
+        const double xi = k == 0 ? m.bary_[q][1] + m.bary_[q][2] : m.bary_[q][1];
         const double theta = t0 + xi * dt;
         const auto idx = static_cast<std::size_t>(i * 2 + k) * 3 + static_cast<std::size_t>(q);
         sin_q_[idx] = std::sin(theta);
@@ -199,30 +223,31 @@ void FilmSolver::set_column_tables() {
   }
 }
 
-void FilmSolver::place_rows(const FilmState& s) {
-  const double body_end = body_start_ + case_.piston.length;
-  if (!(s.outer_edge >= body_start_ - kEdgeSlack) || !(s.inner_edge <= body_end + kEdgeSlack) ||
+void FilmWorkspace::place_rows(const FilmModel& m, const FilmState& s) {
+  const double body_end = m.body_start_ + m.case_.piston.length;
+  if (!(s.outer_edge >= m.body_start_ - kEdgeSlack) || !(s.inner_edge <= body_end + kEdgeSlack) ||
       !(s.inner_edge > s.outer_edge)) {
     throw InputError(
         fmt::format("film edges ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm must satisfy {:.4f} mm ≤ "
                     "ζ_OLE < ζ_ILE ≤ {:.4f} "
                     "mm (the piston body)",
-                    s.outer_edge * 1e3, s.inner_edge * 1e3, body_start_ * 1e3, body_end * 1e3));
+                    s.outer_edge * 1e3, s.inner_edge * 1e3, m.body_start_ * 1e3, body_end * 1e3));
   }
   auto& y = fem_.row_y();
   const int n_rows = fem_.n_rows();
   int lo = 0;
   int hi = n_rows - 1;
-  if (snapped_) {
-    for (int j = 0; j < n_rows; ++j) y[static_cast<std::size_t>(j)] = body_start_ + j * body_step_;
-    lo = std::clamp(static_cast<int>(std::lround((s.outer_edge - body_start_) / body_step_)), 0,
+  if (m.snapped_) {
+    for (int j = 0; j < n_rows; ++j)
+      y[static_cast<std::size_t>(j)] = m.body_start_ + j * m.body_step_;
+    lo = std::clamp(static_cast<int>(std::lround((s.outer_edge - m.body_start_) / m.body_step_)), 0,
                     n_rows - 1);
-    hi = std::clamp(static_cast<int>(std::lround((s.inner_edge - body_start_) / body_step_)), 0,
+    hi = std::clamp(static_cast<int>(std::lround((s.inner_edge - m.body_start_) / m.body_step_)), 0,
                     n_rows - 1);
     if (hi - lo < 2) {
       throw SolverError(
           fmt::format("gap of {:.4f} mm is shorter than two mesh rows ({:.4f} mm each)",
-                      (s.inner_edge - s.outer_edge) * 1e3, body_step_ * 1e3));
+                      (s.inner_edge - s.outer_edge) * 1e3, m.body_step_ * 1e3));
     }
     y[static_cast<std::size_t>(lo)] = s.outer_edge;
     y[static_cast<std::size_t>(hi)] = s.inner_edge;
@@ -230,7 +255,7 @@ void FilmSolver::place_rows(const FilmState& s) {
     // Rows mapped onto the gap, clustered towards both edges by β (film.edge_grading):
     // ζ(s) = ζ_OLE + L ((1 − β) s + β (1 − cos πs)/2), s = j/N.
     const double length = s.inner_edge - s.outer_edge;
-    const double beta = case_.film.edge_grading;
+    const double beta = m.case_.film.edge_grading;
     for (int j = 0; j < n_rows; ++j) {
       const double u = static_cast<double>(j) / (n_rows - 1);
       y[static_cast<std::size_t>(j)] =
@@ -242,7 +267,8 @@ void FilmSolver::place_rows(const FilmState& s) {
 }
 
 template <class OnTriangle, class OnPoint>
-void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) const {
+void FilmWorkspace::for_each_point(const FilmModel& m, OnTriangle&& on_triangle,
+                                   OnPoint&& on_point) const {
   const int nt = fem_.n_theta();
   const auto& y = fem_.row_y();
   for (int j = fem_.row_lo(); j < fem_.row_hi(); ++j) {
@@ -264,7 +290,7 @@ void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) co
           pt.qi = static_cast<std::size_t>(tri.t) * 3 + static_cast<std::size_t>(q);
           pt.sin_t = sin_q_[tq];
           pt.cos_t = cos_q_[tq];
-          pt.zeta = y0 + eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
+          pt.zeta = y0 + m.eta_[static_cast<std::size_t>(k)][static_cast<std::size_t>(q)] * dy;
           on_point(tri, pt);
         }
       }
@@ -272,17 +298,18 @@ void FilmSolver::for_each_point(OnTriangle&& on_triangle, OnPoint&& on_point) co
   }
 }
 
-// MODEL.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
+// docs/model.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
 //   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
 //   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
-void FilmSolver::assemble_inputs(const FilmState& s, bool same_geometry) {
+void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool same_geometry) {
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
-  const double inv12mu = 1.0 / (12.0 * viscosity_);
+  const double inv12mu = 1.0 / (12.0 * m.viscosity_);
   auto& inputs = fem_.inputs();
   // same_geometry: only the velocities changed, so h, the flow factors and the element
   // stiffness are those of the last solve (cached per point); only the loads are rebuilt.
   for_each_point(
+      m,
       [&](const TriangleView& tri) {
         auto& in = inputs[static_cast<std::size_t>(tri.t)];
         if (same_geometry) {
@@ -300,40 +327,40 @@ void FilmSolver::assemble_inputs(const FilmState& s, bool same_geometry) {
         const double ey = s.ecc_y - zeta * s.tilt_x;
         const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
                             (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
-        const double dhdx = (-ex * ct + ey * st) / radius_;
+        const double dhdx = (-ex * ct + ey * st) / m.radius_;
         const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
         if (!same_geometry) {
-          const double h = clearance_ - ex * st - ey * ct;
+          const double h = m.clearance_ - ex * st - ey * ct;
           h_q_[pt.qi] = h;
-          const double hf = std::max(h, h_floor_);
+          const double hf = std::max(h, m.h_floor_);
           double phi_x = 1.0;
           double phi_y = 1.0;
           double phi_c = 1.0;
           double dphis = 0.0;
-          // Viscous shear on the piston (Patir–Cheng 1979, MODEL.md §6), per unit velocity
+          // Viscous shear on the piston (Patir–Cheng 1979, docs/model.md §6), per unit velocity
           // and pressure gradient; used by compute_loads(). Below H = 0.5, outside the fits,
           // the Couette stress is held at its H = 0.5 value (docs/theory.md).
           double couette = 1.0;  // (Φf − φfs)
           double fp = 1.0;       // Φfp
           double h_couette = hf;
-          if (!smooth_) {
-            const double H = hf / sigma_;
-            const tribology::Factors fac = factors_.at(H);
+          if (!m.smooth_) {
+            const double H = hf / m.sigma_;
+            const tribology::Factors fac = m.factors_.at(H);
             phi_x = fac.phi_x;
             phi_y = fac.phi_y;
             phi_c = fac.phi_c;
-            dphis = variance_diff_ * fac.dphi_s;
+            dphis = m.variance_diff_ * fac.dphi_s;
             // The shear fits' clamp; with the default floor (0.5 σ) H is above it already.
             const double H_shear = std::max(H, tribology::kShearFitMinH);
-            const tribology::Factors shear = H_shear == H ? fac : factors_.at(H_shear);
-            couette = shear.phi_f - variance_diff_ * shear.phi_fs;
+            const tribology::Factors shear = H_shear == H ? fac : m.factors_.at(H_shear);
+            couette = shear.phi_f - m.variance_diff_ * shear.phi_fs;
             fp = shear.phi_fp;
-            h_couette = H_shear * sigma_;
+            h_couette = H_shear * m.sigma_;
           }
           phi_c_q_[pt.qi] = phi_c;
           dphis_q_[pt.qi] = dphis;
-          shear_p_q_[pt.qi] = fp * 0.5 * hf;                     // Φfp h_f / 2
-          shear_v_q_[pt.qi] = viscosity_ * couette / h_couette;  // μ (Φf − φfs)/h_c
+          shear_p_q_[pt.qi] = fp * 0.5 * hf;                       // Φfp h_f / 2
+          shear_v_q_[pt.qi] = m.viscosity_ * couette / h_couette;  // μ (Φf − φfs)/h_c
           const double h3 = hf * hf * hf * inv12mu;
           in.kx += tri.w * phi_x * h3;
           in.ky += tri.w * phi_y * h3;
@@ -343,30 +370,25 @@ void FilmSolver::assemble_inputs(const FilmState& s, bool same_geometry) {
         const double psi = phi_c * (0.5 * u * dhdx - 0.5 * v * dhdy + dhdt) +
                            dphis * (-0.5 * u * dhdx + 0.5 * v * dhdy);
         for (int k = 0; k < 3; ++k) {
-          in.f[static_cast<std::size_t>(k)] -= tri.w * bary_[pt.q][k] * psi;
+          in.f[static_cast<std::size_t>(k)] -= tri.w * m.bary_[pt.q][k] * psi;
         }
       });
 }
 
-const FilmLoads& FilmSolver::solve(const FilmState& s) {
+const FilmLoads& FilmWorkspace::solve(const FilmModel& m, const FilmState& s) {
   ++solve_count_;
   // A state that differs from the last solved one only in its velocities has the same
-  // mesh, film thickness and stiffness matrix (MODEL.md §8: the loads are affine in the
+  // mesh, film thickness and stiffness matrix (docs/model.md §8: the loads are affine in the
   // velocities); the per-point factors are then reused and the FEM reuses its factorisation.
-  const bool same_geometry = geometry_valid_ && s.outer_edge == last_state_.outer_edge &&
-                             s.inner_edge == last_state_.inner_edge &&
-                             s.ecc_x == last_state_.ecc_x && s.ecc_y == last_state_.ecc_y &&
-                             s.tilt_x == last_state_.tilt_x && s.tilt_y == last_state_.tilt_y &&
-                             s.case_pressure == last_state_.case_pressure &&
-                             s.chamber_pressure == last_state_.chamber_pressure;
+  const bool same_geometry = geometry_valid_ && s.same_geometry(last_state_);
   geometry_valid_ = false;  // until this solve has completed
   if (!same_geometry) ++geometry_count_;
-  if (!same_geometry && graded_columns_) place_columns(s);
-  place_rows(s);
-  assemble_inputs(s, same_geometry);
+  if (!same_geometry && m.graded_columns_) place_columns(m, s);
+  place_rows(m, s);
+  assemble_inputs(m, s, same_geometry);
   fem_.assemble();
-  const double p_cav = case_.film.cavitation_pressure;
-  switch (case_.film.cavitation) {
+  const double p_cav = m.case_.film.cavitation_pressure;
+  switch (m.case_.film.cavitation) {
     case io::Cavitation::kNone:
       fem_.solve_linear();
       break;
@@ -385,22 +407,23 @@ const FilmLoads& FilmSolver::solve(const FilmState& s) {
       break;
   }
   last_state_ = s;
-  compute_loads(s, same_geometry);
+  compute_loads(m, s, same_geometry);
   geometry_valid_ = true;
   return loads_;
 }
 
-// MODEL.md §6.
-void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
+// docs/model.md §6.
+void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool same_geometry) {
   FilmLoads L;
   const auto& p = fem_.pressure();
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
-  const double ke = case_.surfaces.contact_modulus;
-  const double mu_f = case_.surfaces.friction_coefficient;
-  const auto f52_form = case_.surfaces.f52;
+  const double ke = m.case_.surfaces.contact_modulus;
+  const double mu_f = m.case_.surfaces.friction_coefficient;
+  const auto f52_form = m.case_.surfaces.f52;
   const double speed = std::hypot(u, v);
-  const bool componentwise = case_.surfaces.contact_friction == io::ContactFriction::kComponentwise;
+  const bool componentwise =
+      m.case_.surfaces.contact_friction == io::ContactFriction::kComponentwise;
   // Unit direction of the contact shear on the piston: along the bore's motion (u, −v_p).
   double cdir_x = 0.0;
   double cdir_y = 0.0;
@@ -411,7 +434,7 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
     cdir_x = u / speed;
     cdir_y = -v / speed;
   }
-  const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  const bool clip_mode = m.case_.film.cavitation == io::Cavitation::kClip;
   double area = 0.0;
   double contact_area = 0.0;
   double cavitated_area = 0.0;
@@ -432,11 +455,11 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
     const double ct = pt.cos_t;
     const double zeta = pt.zeta;
     const double h = h_q_[pt.qi];
-    const double pq = pf.at(bary_[static_cast<std::size_t>(pt.q)]);
+    const double pq = pf.at(m.bary_[static_cast<std::size_t>(pt.q)]);
     const double dpdx = pf.dx;
     const double dpdy = pf.dy;
     const double pc =
-        same_geometry ? pc_q_[pt.qi] : tribology::asperity_pressure(h, sigma_, ke, f52_form);
+        same_geometry ? pc_q_[pt.qi] : tribology::asperity_pressure(h, m.sigma_, ke, f52_form);
     const double total = pq + pc;
     // Normal load: dF = −(p + p_c) n dA, n = (sin θ, cos θ, 0).
     L.force_x -= w * total * st;
@@ -462,8 +485,8 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
     L.friction_axial_viscous += w * tau_y;
     L.friction_axial_contact += w * tc_y;
     // r × dF with r = ζ ẑ + R n: (τ_x ζ sin θ + τ_y R cos θ, τ_x ζ cos θ − τ_y R sin θ).
-    L.friction_moment_x += w * (sx * zeta * st + sy * radius_ * ct);
-    L.friction_moment_y += w * (sx * zeta * ct - sy * radius_ * st);
+    L.friction_moment_x += w * (sx * zeta * st + sy * m.radius_ * ct);
+    L.friction_moment_y += w * (sx * zeta * ct - sy * m.radius_ * st);
     // P_f = −∫ τ·V_rel dA, V_rel = (−u, v_p).
     L.power_loss_viscous += w * (tau_x * u - tau_y * v);
     L.power_loss_contact += w * (tc_x * u - tc_y * v);
@@ -471,23 +494,24 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
     area += w;
     if (pc > 0) contact_area += w;
   };
-  for_each_point(on_triangle, on_point);
+  for_each_point(m, on_triangle, on_point);
   L.friction_force_axial = L.friction_axial_viscous + L.friction_axial_contact;
   L.contact_area_fraction = area > 0 ? contact_area / area : 0.0;
   L.cavitated_area_fraction = area > 0 ? cavitated_area / area : 0.0;
 
-  // Leakage (MODEL.md §6): Poiseuille by the consistent reaction, Couette by its formula.
+  // Leakage (docs/model.md §6): Poiseuille by the consistent reaction, Couette by its formula.
   L.leakage_outer_poiseuille = -fem_.row_reaction(fem_.row_lo());
   L.leakage_inner_poiseuille = fem_.row_reaction(fem_.row_hi());
   auto couette_flux = [&](double zeta) {
     double sum = 0.0;
     for (std::size_t g = 0; g < edge_w_.size(); ++g) {
-      const double h = film_thickness(s, edge_sin_[g], edge_cos_[g], zeta);
+      const double h = m.film_thickness(s, edge_sin_[g], edge_cos_[g], zeta);
       double mean_gap = std::max(h, 0.0);
-      if (!smooth_) {
-        const double H = h / sigma_;
-        mean_gap = sigma_ * (tribology::mean_gap_ratio(H) +
-                             variance_diff_ * tribology::shear_flow(std::max(H, 0.0), *coeffs_));
+      if (!m.smooth_) {
+        const double H = h / m.sigma_;
+        mean_gap =
+            m.sigma_ * (tribology::mean_gap_ratio(H) +
+                        m.variance_diff_ * tribology::shear_flow(std::max(H, 0.0), *m.coeffs_));
       }
       sum += edge_w_[g] * mean_gap;
     }
@@ -504,7 +528,7 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
   const double eo = std::hypot(eo_x, eo_y);
   const double ei = std::hypot(ei_x, ei_y);
   const bool outer = eo >= ei;
-  L.moft = clearance_ - std::max(eo, ei);
+  L.moft = m.clearance_ - std::max(eo, ei);
   double theta = outer ? std::atan2(eo_x, eo_y) : std::atan2(ei_x, ei_y);
   if (theta < 0) theta += kTwoPi;
   L.moft_theta = theta;
@@ -519,36 +543,37 @@ void FilmSolver::compute_loads(const FilmState& s, bool same_geometry) {
   L.factorizations = fem_.stats().factorizations;
   L.active_set_iterations = fem_.stats().active_set_iterations;
   loads_ = L;
-  (void)kPi;
 }
 
-// Per geometry (built on the first call after a new geometry, MODEL.md §8): the
+// Per geometry (built on the first call after a new geometry, docs/model.md §8): the
 // sensitivity sources ∂f/∂(velocity k), which depend on the film thickness only, the nodal
 // weights of the nine load components that are linear in the pressure, and the integrals of
 // the Couette shear and the asperity pressure that make the explicit v_p terms.
-void FilmSolver::build_derivative_weights() {
+void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
   const FilmState& s = last_state_;
   for (auto& d : dsource_) d.setZero();
   for (auto& g : load_weight_) g.setZero();
   shear_v_moments_ = {};
   contact_moments_ = {};
-  const double r = radius_;
+  const double r = m.radius_;
   for_each_point(
-      [](const TriangleView&) {},
+      m, [](const TriangleView&) {},
       [&](const TriangleView& tri, const PointView& pt) {
         const double w = tri.w;
         const double st = pt.sin_t;
         const double ct = pt.cos_t;
         const double zeta = pt.zeta;
         // ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
-        const double pc = phi_c_q_[pt.qi];
+        const double phi_c = phi_c_q_[pt.qi];
         const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
-        const double dpsi[kNumVelocities] = {-pc * st, -pc * ct, pc * zeta * ct, -pc * zeta * st,
-                                             (-0.5 * pc + 0.5 * dphis_q_[pt.qi]) * dhdy};
+        const double dpsi[kNumVelocities] = {-phi_c * st, -phi_c * ct, phi_c * zeta * ct,
+                                             -phi_c * zeta * st,
+                                             (-0.5 * phi_c + 0.5 * dphis_q_[pt.qi]) * dhdy};
         const double sp = shear_p_q_[pt.qi];
         for (int a = 0; a < 3; ++a) {
           const auto node = static_cast<Eigen::Index>(tri.nodes[static_cast<std::size_t>(a)]);
-          const double wb = w * bary_[static_cast<std::size_t>(pt.q)][static_cast<std::size_t>(a)];
+          const double wb =
+              w * m.bary_[static_cast<std::size_t>(pt.q)][static_cast<std::size_t>(a)];
           for (int k = 0; k < kNumVelocities; ++k) {
             dsource_[static_cast<std::size_t>(k)][node] -= wb * dpsi[k];
           }
@@ -567,18 +592,19 @@ void FilmSolver::build_derivative_weights() {
           load_weight_[kWeightFrictionMomentY][node] += gx * zeta * ct - gy * r * st;
         }
         const double basis[5] = {w * ct, w * st, w, w * zeta * st, w * zeta * ct};
-        for (int m = 0; m < 5; ++m) {
-          shear_v_moments_[static_cast<std::size_t>(m)] += shear_v_q_[pt.qi] * basis[m];
-          contact_moments_[static_cast<std::size_t>(m)] += pc_q_[pt.qi] * basis[m];
+        for (int b = 0; b < 5; ++b) {
+          shear_v_moments_[static_cast<std::size_t>(b)] += shear_v_q_[pt.qi] * basis[b];
+          contact_moments_[static_cast<std::size_t>(b)] += pc_q_[pt.qi] * basis[b];
         }
       });
   derivative_geometry_ = geometry_count_;
 }
 
-const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivatives() {
+const std::array<LoadDerivative, kNumVelocities>& FilmWorkspace::velocity_derivatives(
+    const FilmModel& m) {
   const FilmState& s = last_state_;
-  if (derivative_geometry_ != geometry_count_) build_derivative_weights();
-  const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  if (derivative_geometry_ != geometry_count_) build_derivative_weights(m);
+  const bool clip_mode = m.case_.film.cavitation == io::Cavitation::kClip;
   std::array<LoadDerivative, kNumVelocities> d{};
   for (int k = 0; k < kNumVelocities; ++k) {
     auto& dp = dpressure_[static_cast<std::size_t>(k)];
@@ -600,31 +626,31 @@ const std::array<LoadDerivative, kNumVelocities>& FilmSolver::velocity_derivativ
     dk.friction_moment_y = load_weight_[kWeightFrictionMomentY].dot(dp);
   }
   // v_p also enters the shear explicitly: τ_y ∋ −μ v_p (Φf − φfs)/h_c, and with vector
-  // contact friction the direction (u, −v_p)/|·| of μ_f p_c (MODEL.md §7).
+  // contact friction the direction (u, −v_p)/|·| of μ_f p_c (docs/model.md §7).
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
   const double speed = std::hypot(u, v);
   double ax = 0.0;  // ∂(contact shear x)/∂v_p per unit p_c
   double ay = 0.0;  // ∂(contact shear y)/∂v_p per unit p_c
-  if (case_.surfaces.contact_friction == io::ContactFriction::kVector && speed > 0) {
+  if (m.case_.surfaces.contact_friction == io::ContactFriction::kVector && speed > 0) {
     const double inv3 = 1.0 / (speed * speed * speed);
-    ax = case_.surfaces.friction_coefficient * (-u * v * inv3);
-    ay = case_.surfaces.friction_coefficient * (-u * u * inv3);
+    ax = m.case_.surfaces.friction_coefficient * (-u * v * inv3);
+    ay = m.case_.surfaces.friction_coefficient * (-u * u * inv3);
   }
   const auto& sv = shear_v_moments_;  // ∫ μ(Φf − φfs)/h_c × {cos θ, sin θ, 1, ζ sin θ, ζ cos θ}
-  const auto& pc = contact_moments_;  // ∫ p_c × the same
+  const auto& cm = contact_moments_;  // ∫ p_c × the same
   // Per point: sx ∋ ax p_c, sy ∋ −shear_v + ay p_c.
   LoadDerivative& da = d[kAxialVelocity];
-  da.friction_force_x += ax * pc[0];
-  da.friction_force_y -= ax * pc[1];
-  da.friction_force_axial += -sv[2] + ay * pc[2];
-  da.friction_moment_x += ax * pc[3] + radius_ * (-sv[0] + ay * pc[0]);
-  da.friction_moment_y += ax * pc[4] - radius_ * (-sv[1] + ay * pc[1]);
+  da.friction_force_x += ax * cm[0];
+  da.friction_force_y -= ax * cm[1];
+  da.friction_force_axial += -sv[2] + ay * cm[2];
+  da.friction_moment_x += ax * cm[3] + m.radius_ * (-sv[0] + ay * cm[0]);
+  da.friction_moment_y += ax * cm[4] - m.radius_ * (-sv[1] + ay * cm[1]);
   derivatives_ = d;
   return derivatives_;
 }
 
-FilmFields FilmSolver::fields() const {
+FilmFields FilmWorkspace::fields(const FilmModel& m) const {
   FilmFields f;
   const int nt = fem_.n_theta();
   f.n_theta = nt;
@@ -633,23 +659,39 @@ FilmFields FilmSolver::fields() const {
   for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
     f.zeta.push_back(fem_.row_y()[static_cast<std::size_t>(j)]);
   }
-  const bool clip_mode = case_.film.cavitation == io::Cavitation::kClip;
+  const bool clip_mode = m.case_.film.cavitation == io::Cavitation::kClip;
   for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
     const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
     for (int i = 0; i < nt; ++i) {
       const int n = fem_.node(i, j);
       const double theta = theta_[static_cast<std::size_t>(i)];
-      const double h = film_thickness(last_state_, std::sin(theta), std::cos(theta), zeta);
+      const double h = m.film_thickness(last_state_, std::sin(theta), std::cos(theta), zeta);
       f.h.push_back(h);
       f.p.push_back(fem_.pressure()[n]);
-      f.p_contact.push_back(tribology::asperity_pressure(h, sigma_, case_.surfaces.contact_modulus,
-                                                         case_.surfaces.f52));
+      f.p_contact.push_back(tribology::asperity_pressure(
+          h, m.sigma_, m.case_.surfaces.contact_modulus, m.case_.surfaces.f52));
       const bool cav = fem_.status(n) == fem::NodeStatus::kCavitated ||
                        (clip_mode && clipped_[static_cast<std::size_t>(n)]);
       f.cavitated.push_back(cav ? 1.0 : 0.0);
     }
   }
   return f;
+}
+
+const FilmLoads& solve(const FilmModel& model, FilmWorkspace& workspace, const FilmState& state) {
+  workspace.check_model(model);
+  return workspace.solve(model, state);
+}
+
+const std::array<LoadDerivative, kNumVelocities>& velocity_derivatives(const FilmModel& model,
+                                                                       FilmWorkspace& workspace) {
+  workspace.check_model(model);
+  return workspace.velocity_derivatives(model);
+}
+
+FilmFields fields(const FilmModel& model, const FilmWorkspace& workspace) {
+  workspace.check_model(model);
+  return workspace.fields(model);
 }
 
 }  // namespace pg::film

@@ -1,4 +1,4 @@
-// The immutable description of a run (MODEL.md §10 lists what the paper's case holds).
+// The immutable description of a run (docs/model.md §10 lists what the paper's case holds).
 // Every value is SI. Built only by io::load_case(); never modified afterwards.
 #pragma once
 
@@ -31,7 +31,7 @@ struct PistonSpec {
 struct BoreSpec {
   double clearance = 0;        // c = R_c − R_p [m]
   double cylinder_length = 0;  // L_cyl, guiding length of the bushing [m]
-  // Block position: exactly one of the two is given (MODEL.md §2.1, §10).
+  // Block position: exactly one of the two is given (docs/model.md §2.1, §10).
   std::optional<double> min_overlap;     // L_min at ODC at the case's tilt [m]
   std::optional<double> block_position;  // z_case, case-side bushing edge [m]
 };

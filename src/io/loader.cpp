@@ -342,7 +342,7 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
   if (!c.piston.inertia_x_given || !c.piston.inertia_y_given) {
     const double R = c.piston.radius;
     const double L = c.piston.length;
-    const double solid = c.piston.mass * (3.0 * R * R + L * L) / 12.0;  // MODEL.md §8
+    const double solid = c.piston.mass * (3.0 * R * R + L * L) / 12.0;  // docs/model.md §8
     if (!c.piston.inertia_x_given) {
       c.piston.inertia_x = solid;
       out.origin["piston.inertia_x"] = Origin::kDerived;

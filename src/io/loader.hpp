@@ -32,7 +32,7 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
                           const std::filesystem::path& base_dir,
                           const std::vector<std::string>& overrides = {});
 
-/// Reads a chamber-pressure CSV (MODEL.md §7 `table`). Throws pg::InputError naming `key`,
+/// Reads a chamber-pressure CSV (docs/model.md §7 `table`). Throws pg::InputError naming `key`,
 /// the file and the line.
 PressureTable read_pressure_table(const std::filesystem::path& file, std::string_view key);
 

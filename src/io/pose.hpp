@@ -1,4 +1,4 @@
-// Pose files for `pistongap film`: one piston pose and its velocities (MODEL.md §1).
+// Pose files for `pistongap film`: one piston pose and its velocities (docs/model.md §1).
 #pragma once
 
 #include <filesystem>

@@ -141,24 +141,24 @@ std::vector<Field> build_schema() {
 
   // [piston]
   f.push_back(quantity(
-      Spec{"piston.radius", P::kRequired, "\"8 mm\"", "Piston radius R_p (MODEL.md §1)."},
+      Spec{"piston.radius", P::kRequired, "\"8 mm\"", "Piston radius R_p (docs/model.md §1)."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.piston.radius; }));
   f.push_back(quantity(
-      Spec{"piston.length", P::kRequired, "\"66 mm\"", "Piston length L_p (MODEL.md §1)."},
+      Spec{"piston.length", P::kRequired, "\"66 mm\"", "Piston length L_p (docs/model.md §1)."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.piston.length; }));
   f.push_back(quantity(
       Spec{"piston.head_to_com", P::kRequired, "\"33 mm\"",
            "Distance l_hc from the head (ball centre, swash-plate end) to the centre of mass; "
-           "must lie inside the piston length (MODEL.md §1)."},
+           "must lie inside the piston length (docs/model.md §1)."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.piston.head_to_com; }));
   f.push_back(quantity(
-      Spec{"piston.mass", P::kRequired, "\"7.05e-2 kg\"", "Piston mass m_p (MODEL.md §8)."},
+      Spec{"piston.mass", P::kRequired, "\"7.05e-2 kg\"", "Piston mass m_p (docs/model.md §8)."},
       u::kMass, "kg", positive(), [](auto& c) -> auto& { return c.piston.mass; }));
   {
     Field jx = quantity(
         Spec{"piston.inertia_x", P::kOptional, "\"2.67e-5 kg m^2\"",
              "Moment of inertia J_px about the COM, about x. Default: solid cylinder "
-             "m (3 R_p² + L_p²)/12 (MODEL.md §8)."},
+             "m (3 R_p² + L_p²)/12 (docs/model.md §8)."},
         u::kMomentOfInertia, "kg m^2", positive(),
         [](auto& c) -> auto& { return c.piston.inertia_x; });
     jx.presence = P::kOptional;
@@ -170,7 +170,7 @@ std::vector<Field> build_schema() {
     Field jy = jx;
     jy.key = "piston.inertia_y";
     jy.doc =
-        "Moment of inertia J_py about the COM, about y. Default: solid cylinder (MODEL.md §8).";
+        "Moment of inertia J_py about the COM, about y. Default: solid cylinder (docs/model.md §8).";
     jy.bind = [](Case& c, const Value& v) {
       c.piston.inertia_y = v.number;
       c.piston.inertia_y_given = true;
@@ -184,42 +184,42 @@ std::vector<Field> build_schema() {
   // [bore]
   f.push_back(quantity(
       Spec{"bore.clearance", P::kRequired, "\"0.015 mm\"",
-           "Radial clearance c = R_c − R_p (MODEL.md §2.2); must be below 5 % of the piston "
+           "Radial clearance c = R_c − R_p (docs/model.md §2.2); must be below 5 % of the piston "
            "radius (the gap model is first order in c/R_p)."},
       u::kLength, "um", left_open(0.0, 1e-3), [](auto& c) -> auto& { return c.bore.clearance; }));
   f.push_back(quantity(
       Spec{"bore.cylinder_length", P::kRequired, "\"66 mm\"",
-           "Guiding length L_cyl of the bore (the paper's cylinder, MODEL.md §2.1)."},
+           "Guiding length L_cyl of the bore (the paper's cylinder, docs/model.md §2.1)."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.bore.cylinder_length; }));
   f.push_back(optional_quantity(
       Spec{"bore.min_overlap", P::kOptional, "\"30 mm\"",
            "Block position given as L_min, the piston/bore overlap at ODC with the piston end "
-           "inside the bore, at this case's tilt (MODEL.md §2.1). Give this or "
+           "inside the bore, at this case's tilt (docs/model.md §2.1). Give this or "
            "bore.block_position, not both."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.bore.min_overlap; }));
   f.push_back(optional_quantity(
       Spec{"bore.block_position", P::kOptional, "\"27.498 mm\"",
            "Block position given as z_case, the axial coordinate of the bore's case-side edge "
-           "in the world frame (MODEL.md §2.1); held fixed when the tilt changes. Give this or "
+           "in the world frame (docs/model.md §2.1); held fixed when the tilt changes. Give this or "
            "bore.min_overlap, not both."},
       u::kLength, "mm", any(), [](auto& c) -> auto& { return c.bore.block_position; }));
 
   // [pump]
   f.push_back(quantity(
       Spec{"pump.pitch_radius", P::kRequired, "\"40 mm\"",
-           "Pitch radius R_pitch of the bores on the cylinder block (MODEL.md §1)."},
+           "Pitch radius R_pitch of the bores on the cylinder block (docs/model.md §1)."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.pump.pitch_radius; }));
   f.push_back(quantity(
-      Spec{"pump.tilt", P::kRequired, "\"12 deg\"", "Swash-plate tilt angle γ (MODEL.md §1)."},
+      Spec{"pump.tilt", P::kRequired, "\"12 deg\"", "Swash-plate tilt angle γ (docs/model.md §1)."},
       u::kAngle, "deg", left_open(0.0, 30.0 * kDeg), [](auto& c) -> auto& { return c.pump.tilt; }));
   f.push_back(quantity(
       Spec{"pump.shaft_speed", P::kRequired, "\"1500 rpm\"",
-           "Shaft speed ω, constant (MODEL.md §1)."},
+           "Shaft speed ω, constant (docs/model.md §1)."},
       u::kAngularVelocity, "rpm", left_open(0.0, 2.0 * std::numbers::pi * 1000.0),
       [](auto& c) -> auto& { return c.pump.shaft_speed; }));
   f.push_back(quantity(
       Spec{"pump.block_inertia", P::kDefaulted, "\"0.01 kg m^2\"",
-           "Polar moment of inertia J_cz of the cylinder block in the mass matrix (MODEL.md §8). "
+           "Polar moment of inertia J_cz of the cylinder block in the mass matrix (docs/model.md §8). "
            "The shaft angle is prescribed, so it only enters the shaft-torque reaction."},
       u::kMomentOfInertia, "kg m^2", positive(),
       [](auto& c) -> auto& { return c.pump.block_inertia; }));
@@ -227,59 +227,59 @@ std::vector<Field> build_schema() {
   // [fluid]
   f.push_back(quantity(
       Spec{"fluid.viscosity", P::kRequired, "\"0.03 Pa s\"",
-           "Dynamic viscosity μ, constant (MODEL.md §3)."},
+           "Dynamic viscosity μ, constant (docs/model.md §3)."},
       u::kViscosity, "Pa s", left_open(0.0, 100.0),
       [](auto& c) -> auto& { return c.fluid.viscosity; }));
 
   // [surfaces]
   f.push_back(quantity(
       Spec{"surfaces.piston_roughness", P::kRequired, "\"0.165 um\"",
-           "RMS roughness σ_1 of the piston (MODEL.md §3). 0 on both surfaces: smooth (all "
+           "RMS roughness σ_1 of the piston (docs/model.md §3). 0 on both surfaces: smooth (all "
            "factors 1, no asperity contact)."},
       u::kLength, "um", closed(0.0, 1e-4),
       [](auto& c) -> auto& { return c.surfaces.piston_roughness; }));
   f.push_back(quantity(
       Spec{"surfaces.bore_roughness", P::kRequired, "\"0.815 um\"",
-           "RMS roughness σ_2 of the bore (MODEL.md §3)."},
+           "RMS roughness σ_2 of the bore (docs/model.md §3)."},
       u::kLength, "um", closed(0.0, 1e-4),
       [](auto& c) -> auto& { return c.surfaces.bore_roughness; }));
   f.push_back(number(
       Spec{"surfaces.peklenik", P::kDefaulted, "1",
            "Peklenik number γ_s of the roughness: one of 1/9, 1/6, 1/3, 1, 3, 6, 9 "
-           "(give 0.1111 for 1/9; MODEL.md §4)."},
+           "(give 0.1111 for 1/9; docs/model.md §4)."},
       positive(), [](auto& c) -> auto& { return c.surfaces.peklenik; }));
   f.push_back(material(
       Spec{"surfaces.piston_youngs_modulus", P::kDefaulted, "\"210 GPa\"",
-           "Young's modulus E_1 of the piston (steel; MODEL.md §5)."},
+           "Young's modulus E_1 of the piston (steel; docs/model.md §5)."},
       u::kPressure, "GPa", positive(),
       [](auto& c) -> auto& { return c.surfaces.piston_youngs_modulus; }));
   f.push_back(material(
       Spec{"surfaces.piston_poisson", P::kDefaulted, "0.3",
-           "Poisson ratio ν_1 of the piston (MODEL.md §5)."},
+           "Poisson ratio ν_1 of the piston (docs/model.md §5)."},
       u::kDimensionless, "", right_open(0.0, 0.5),
       [](auto& c) -> auto& { return c.surfaces.piston_poisson; }));
   f.back().kind = Kind::kNumber;
   f.push_back(material(
       Spec{"surfaces.bore_youngs_modulus", P::kDefaulted, "\"100 GPa\"",
-           "Young's modulus E_2 of the bore (brass bushing; MODEL.md §5)."},
+           "Young's modulus E_2 of the bore (brass bushing; docs/model.md §5)."},
       u::kPressure, "GPa", positive(),
       [](auto& c) -> auto& { return c.surfaces.bore_youngs_modulus; }));
   f.push_back(material(
       Spec{"surfaces.bore_poisson", P::kDefaulted, "0.34",
-           "Poisson ratio ν_2 of the bore (MODEL.md §5)."},
+           "Poisson ratio ν_2 of the bore (docs/model.md §5)."},
       u::kDimensionless, "", right_open(0.0, 0.5),
       [](auto& c) -> auto& { return c.surfaces.bore_poisson; }));
   f.back().kind = Kind::kNumber;
   f.push_back(material(
       Spec{"surfaces.asperity_coefficient", P::kDefaulted, "1.198e-4",
-           "Greenwood–Tripp coefficient K, dimensionless (MODEL.md §5)."},
+           "Greenwood–Tripp coefficient K, dimensionless (docs/model.md §5)."},
       u::kDimensionless, "", positive(),
       [](auto& c) -> auto& { return c.surfaces.asperity_coefficient; }));
   f.back().kind = Kind::kNumber;
   {
     Field ke = quantity(
         Spec{"surfaces.contact_modulus", P::kOptional, "\"18 MPa\"",
-             "K·E' of the contact law given directly (MODEL.md §5). When given, the materials "
+             "K·E' of the contact law given directly (docs/model.md §5). When given, the materials "
              "and surfaces.asperity_coefficient must not be."},
         u::kPressure, "MPa", positive(),
         [](auto& c) -> auto& { return c.surfaces.contact_modulus; });
@@ -296,24 +296,24 @@ std::vector<Field> build_schema() {
   }
   f.push_back(number(
       Spec{"surfaces.friction_coefficient", P::kDefaulted, "0.13",
-           "Asperity (Coulomb) friction coefficient μ_f (MODEL.md §5)."},
+           "Asperity (Coulomb) friction coefficient μ_f (docs/model.md §5)."},
       closed(0.0, 2.0), [](auto& c) -> auto& { return c.surfaces.friction_coefficient; }));
   f.push_back(choice(
       Spec{"surfaces.f52", P::kDefaulted, "\"fit\"",
            "F_5/2 of the contact law: the paper's fit, or the exact integral "
-           "(MODEL.md §5)."},
+           "(docs/model.md §5)."},
       {"fit", "exact"}, [](auto& c) -> auto& { return c.surfaces.f52; }));
   f.push_back(choice(
       Spec{"surfaces.contact_friction", P::kDefaulted, "\"vector\"",
            "Direction of asperity friction: opposing the sliding velocity "
-           "(vector), or the paper's per-component form (componentwise; MODEL.md §5)."},
+           "(vector), or the paper's per-component form (componentwise; docs/model.md §5)."},
       {"vector", "componentwise"}, [](auto& c) -> auto& { return c.surfaces.contact_friction; }));
 
   // [chamber]
   f.push_back(choice(
       Spec{"chamber.model", P::kDefaulted, "\"profile\"",
            "Displacement-chamber pressure p_DC(φ): smooth profile or periodic CSV "
-           "table (MODEL.md §7)."},
+           "table (docs/model.md §7)."},
       {"profile", "table"}, [](auto& c) -> auto& { return c.chamber.model; }));
   f.push_back(quantity(
       Spec{"chamber.low_pressure", P::kDefaulted, "\"0.1 MPa\"",
@@ -364,38 +364,38 @@ std::vector<Field> build_schema() {
   f.push_back(choice(
       Spec{"film.mesh", P::kDefaulted, "\"snapped\"",
            "Mesh method: the paper's fixed piston mesh with rows snapped to the "
-           "lubrication edges, or a mesh mapped onto the current gap (MODEL.md §9)."},
+           "lubrication edges, or a mesh mapped onto the current gap (docs/model.md §9)."},
       {"snapped", "mapped"}, [](auto& c) -> auto& { return c.film.mesh; }));
   f.push_back(integer(
       Spec{"film.elements_circumferential", P::kDefaulted, "40",
-           "Elements around the circumference in the lubricated domain (MODEL.md §9)."},
+           "Elements around the circumference in the lubricated domain (docs/model.md §9)."},
       closed(4, 4000), [](auto& c) -> auto& { return c.film.elements_circumferential; }));
   f.push_back(integer(
       Spec{"film.elements_axial", P::kDefaulted, "40",
-           "Elements along the lubricated length (MODEL.md §9)."},
+           "Elements along the lubricated length (docs/model.md §9)."},
       closed(2, 4000), [](auto& c) -> auto& { return c.film.elements_axial; }));
   f.push_back(choice(
       Spec{"film.cavitation", P::kDefaulted, "\"reynolds\"",
            "Cavitation model: none (linear), clip (half-Sommerfeld), reynolds "
-           "(Swift–Stieber complementarity; MODEL.md §3.2)."},
+           "(Swift–Stieber complementarity; docs/model.md §3.2)."},
       {"none", "clip", "reynolds"}, [](auto& c) -> auto& { return c.film.cavitation; }));
   f.push_back(quantity(
       Spec{"film.cavitation_pressure", P::kDefaulted, "\"0 MPa\"",
-           "Cavitation pressure p_cav (gauge; MODEL.md §3.2)."},
+           "Cavitation pressure p_cav (gauge; docs/model.md §3.2)."},
       u::kPressure, "MPa", closed(-101325.0, 1e6),
       [](auto& c) -> auto& { return c.film.cavitation_pressure; }));
   f.push_back(number(
       Spec{"film.thickness_floor", P::kDefaulted, "1e-3",
            "Floor h_floor/c on the film thickness in the Reynolds coefficients (the larger "
            "of this and film.thickness_floor_roughness σ applies); asperity contact uses the "
-           "true h (MODEL.md §2.2)."},
+           "true h (docs/model.md §2.2)."},
       open(0.0, 0.5), [](auto& c) -> auto& { return c.film.thickness_floor; }));
   f.push_back(number(
       Spec{"film.thickness_floor_roughness", P::kDefaulted, "0.5",
            "Floor on the film thickness in the Reynolds coefficients as a multiple H_floor of "
            "the composite roughness σ: h_floor = max(film.thickness_floor · c, H_floor σ). "
            "0.5 is the lower validity bound of the isotropic Patir–Cheng fits, where φx and "
-           "the shear factors are clamped already (MODEL.md §4), so the flow factor and h³ "
+           "the shear factors are clamped already (docs/model.md §4), so the flow factor and h³ "
            "use the same clamp. Where the rigid piston penetrates the bore it sets the film's "
            "conductance there (docs/theory.md). 0: the c-relative floor alone."},
       closed(0.0, 3.0), [](auto& c) -> auto& { return c.film.thickness_floor_roughness; }));
@@ -421,16 +421,16 @@ std::vector<Field> build_schema() {
   f.push_back(choice(
       Spec{"dynamics.model", P::kDefaulted, "\"dynamic\"",
            "Micro-motion model: the paper's multibody dynamics, or the quasi-static "
-           "force balance (MODEL.md §8)."},
+           "force balance (docs/model.md §8)."},
       {"dynamic", "quasistatic"}, [](auto& c) -> auto& { return c.dynamics.model; }));
   f.push_back(quantity(
       Spec{"dynamics.baumgarte_chi", P::kDefaulted, "\"1500 1/s\"",
-           "Baumgarte damping parameter χ (MODEL.md §8, Table 2)."},
+           "Baumgarte damping parameter χ (docs/model.md §8, Table 2)."},
       u::kFrequency, "1/s", non_negative(),
       [](auto& c) -> auto& { return c.dynamics.baumgarte_chi; }));
   f.push_back(quantity(
       Spec{"dynamics.baumgarte_kappa", P::kDefaulted, "\"1500 1/s\"",
-           "Baumgarte stiffness parameter κ (MODEL.md §8, Table 2)."},
+           "Baumgarte stiffness parameter κ (docs/model.md §8, Table 2)."},
       u::kFrequency, "1/s", non_negative(),
       [](auto& c) -> auto& { return c.dynamics.baumgarte_kappa; }));
   f.push_back(number(
@@ -502,7 +502,7 @@ std::vector<Field> build_schema() {
     g.default_toml = "[\"0 m/s^2\", \"-9.81 m/s^2\", \"0 m/s^2\"]";
     g.example = g.default_toml;
     g.range = closed(-1e4, 1e4);
-    g.doc = "Gravity vector (x, y, z) in the world frame W (MODEL.md §1, §8).";
+    g.doc = "Gravity vector (x, y, z) in the world frame W (docs/model.md §1, §8).";
     g.bind = [](Case& c, const Value& v) {
       std::copy(v.list.begin(), v.list.end(), c.dynamics.gravity.begin());
     };
@@ -515,7 +515,7 @@ std::vector<Field> build_schema() {
   // [periodic]
   f.push_back(number(
       Spec{"periodic.tolerance", P::kDefaulted, "0.01",
-           "Periodic convergence ε between successive revolutions (MODEL.md §8)."},
+           "Periodic convergence ε between successive revolutions (docs/model.md §8)."},
       open(0.0, 1.0), [](auto& c) -> auto& { return c.periodic.tolerance; }));
   f.push_back(integer(
       Spec{"periodic.max_revolutions", P::kDefaulted, "50",
@@ -594,15 +594,15 @@ const Field* find_field(std::string_view key) {
 const std::vector<Section>& case_sections() {
   static const std::vector<Section> sections = {
       {"case", "Name and description."},
-      {"piston", "The rigid piston (MODEL.md §1, §8)."},
-      {"bore", "The bore (bushing) and the block position (MODEL.md §2.1)."},
-      {"pump", "Pump kinematics (MODEL.md §1)."},
-      {"fluid", "The oil (MODEL.md §3)."},
-      {"surfaces", "Roughness, materials and asperity contact (MODEL.md §4, §5)."},
-      {"chamber", "Displacement-chamber pressure p_DC(φ) (MODEL.md §7)."},
-      {"film", "Film numerics (MODEL.md §3, §9)."},
-      {"dynamics", "Micro-motion model and integrator (MODEL.md §8)."},
-      {"periodic", "Periodic steady state (MODEL.md §8)."},
+      {"piston", "The rigid piston (docs/model.md §1, §8)."},
+      {"bore", "The bore (bushing) and the block position (docs/model.md §2.1)."},
+      {"pump", "Pump kinematics (docs/model.md §1)."},
+      {"fluid", "The oil (docs/model.md §3)."},
+      {"surfaces", "Roughness, materials and asperity contact (docs/model.md §4, §5)."},
+      {"chamber", "Displacement-chamber pressure p_DC(φ) (docs/model.md §7)."},
+      {"film", "Film numerics (docs/model.md §3, §9)."},
+      {"dynamics", "Micro-motion model and integrator (docs/model.md §8)."},
+      {"periodic", "Periodic steady state (docs/model.md §8)."},
       {"output", "What a run writes."},
   };
   return sections;

@@ -1,4 +1,4 @@
-// Displacement-chamber pressure p_DC(φ) (MODEL.md §7).
+// Displacement-chamber pressure p_DC(φ) (docs/model.md §7).
 #pragma once
 
 #include "io/case.hpp"

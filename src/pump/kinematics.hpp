@@ -1,4 +1,4 @@
-// Nominal pump kinematics and the variable-length lubricated domain (MODEL.md §1, §2.1).
+// Nominal pump kinematics and the variable-length lubricated domain (docs/model.md §1, §2.1).
 #pragma once
 
 #include "io/case.hpp"
@@ -14,7 +14,7 @@ struct GapEdges {
   bool inner_is_piston_end = false;  // the chamber-side piston end lies inside the bore
 };
 
-/// How the gap length varies over a revolution (MODEL.md §2.1).
+/// How the gap length varies over a revolution (docs/model.md §2.1).
 enum class Interface { kConstant, kPartlyVariable, kVariable };
 
 /// The pump's immutable kinematic model, built once from a case.
@@ -25,10 +25,10 @@ class Kinematics {
   double omega() const { return omega_; }
   double tan_tilt() const { return tan_tilt_; }
 
-  /// Stroke L_stroke = 2 R_pitch tan γ (MODEL.md §1).
+  /// Stroke L_stroke = 2 R_pitch tan γ (docs/model.md §1).
   double stroke() const { return 2.0 * pitch_radius_ * tan_tilt_; }
 
-  /// Nominal COM axial position z_O(φ) = l_hc − R_pitch tan γ cos φ (MODEL.md §1).
+  /// Nominal COM axial position z_O(φ) = l_hc − R_pitch tan γ cos φ (docs/model.md §1).
   double nominal_z(double shaft_angle) const;
 
   /// Nominal axial velocity v_p(φ) = ω R_pitch tan γ sin φ (> 0 in the pumping stroke).
@@ -37,21 +37,21 @@ class Kinematics {
   /// Peak nominal axial velocity ω R_pitch tan γ.
   double peak_axial_velocity() const { return omega_ * pitch_radius_ * tan_tilt_; }
 
-  /// Sliding velocity of the bore past the piston, u = ω R_p (MODEL.md §1).
+  /// Sliding velocity of the bore past the piston, u = ω R_p (docs/model.md §1).
   double sliding_velocity() const { return omega_ * piston_radius_; }
 
-  /// Case-side bore edge z_case in the world frame (given, or from L_min, MODEL.md §10).
+  /// Case-side bore edge z_case in the world frame (given, or from L_min, docs/model.md §10).
   double block_position() const { return z_case_; }
 
-  /// L_min: overlap at ODC measured with the piston end inside the bore (MODEL.md §2.1).
+  /// L_min: overlap at ODC measured with the piston end inside the bore (docs/model.md §2.1).
   double min_overlap() const;
 
-  /// Cylinder-length ratio α_L = (L_cyl − L_min)/L_stroke (MODEL.md §2.1).
+  /// Cylinder-length ratio α_L = (L_cyl − L_min)/L_stroke (docs/model.md §2.1).
   double cylinder_length_ratio() const;
 
   Interface interface_type() const;
 
-  /// Lubrication edges for a COM axial position z_O (MODEL.md §2.1).
+  /// Lubrication edges for a COM axial position z_O (docs/model.md §2.1).
   GapEdges edges_at_z(double z_com) const;
 
   /// Lubrication edges on the nominal motion at shaft angle φ.
@@ -68,7 +68,7 @@ class Kinematics {
   double z_case_;
 };
 
-/// z_case from L_min: z_case = l_hc − R_pitch tan γ + (L_p − l_hc) − L_min (MODEL.md §10).
+/// z_case from L_min: z_case = l_hc − R_pitch tan γ + (L_p − l_hc) − L_min (docs/model.md §10).
 double block_position_from_min_overlap(const io::Case& c, double min_overlap);
 
 /// Gap-geometry rules over a full revolution: the piston must overlap the bore at every

@@ -1,4 +1,4 @@
-# sim: revolution driver, periodic convergence, samples (MODEL.md §8).
+# sim: revolution driver, periodic convergence, samples (docs/model.md §8).
 add_library(pg_sim STATIC
   simulation.cpp
 )

@@ -167,7 +167,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       integ.advance_to(rev * period, y.data());
       result.revolutions = rev;
       result.final_state = y;
-      // Periodic convergence (MODEL.md §8): eccentricities relative to c, tilts relative to
+      // Periodic convergence (docs/model.md §8): eccentricities relative to c, tilts relative to
       // c/L_gap, velocities relative to their revolution maximum.
       const double c = case_.bore.clearance;
       const double l_gap = model_.kinematics().edges(0.0).length;

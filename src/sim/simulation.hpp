@@ -1,4 +1,4 @@
-// Revolutions until the motion is periodic (MODEL.md §8): samples at a fixed shaft-angle
+// Revolutions until the motion is periodic (docs/model.md §8): samples at a fixed shaft-angle
 // interval, the periodic-convergence history, solver statistics. A failure keeps what was
 // computed and says where and why.
 #pragma once
@@ -26,7 +26,7 @@ struct Progress {
 
 struct ConvergenceEntry {
   int revolution = 0;
-  double change = 0;  // max relative change of the state over the revolution (MODEL.md §8)
+  double change = 0;  // max relative change of the state over the revolution (docs/model.md §8)
   double wall_time_s = 0;
 };
 

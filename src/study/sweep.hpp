@@ -37,7 +37,7 @@ struct Sweep {
 };
 
 /// Derived parameters a sweep may set besides case keys.
-/// cylinder_length_ratio: α_L (MODEL.md §2.1); sets bore.cylinder_length = L_min + α_L L_stroke
+/// cylinder_length_ratio: α_L (docs/model.md §2.1); sets bore.cylinder_length = L_min + α_L L_stroke
 /// from the case with every other override applied.
 const std::vector<std::string>& derived_parameters();
 

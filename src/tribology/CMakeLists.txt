@@ -1,4 +1,4 @@
-# tribology: Patir–Cheng / Wu–Zheng factors and Greenwood–Tripp contact (MODEL.md §4–5).
+# tribology: Patir–Cheng / Wu–Zheng factors and Greenwood–Tripp contact (docs/model.md §4–5).
 add_library(pg_tribology STATIC
   flow_factors.cpp
   contact.cpp

@@ -1,11 +1,11 @@
-// Greenwood–Tripp asperity contact (MODEL.md §5).
+// Greenwood–Tripp asperity contact (docs/model.md §5).
 #pragma once
 
 #include <vector>
 
 namespace pg::tribology {
 
-/// F_5/2 of the paper's fit: 4.4086e−5 (4 − H)^6.804 for H < 4, else 0 (MODEL.md §5).
+/// F_5/2 of the paper's fit: 4.4086e−5 (4 − H)^6.804 for H < 4, else 0 (docs/model.md §5).
 double f52_fit(double H);
 
 /// Exact Greenwood–Tripp integral F_n(H) = (2π)^(−1/2) ∫_H^∞ (s−H)^n e^(−s²/2) ds, evaluated
@@ -24,10 +24,10 @@ enum class F52Form { kFit, kExact };
 
 double f52(double H, F52Form form);
 
-/// Composite elastic modulus E' = 2 / ((1−ν1²)/E1 + (1−ν2²)/E2) (MODEL.md §5).
+/// Composite elastic modulus E' = 2 / ((1−ν1²)/E1 + (1−ν2²)/E2) (docs/model.md §5).
 double composite_modulus(double E1, double nu1, double E2, double nu2);
 
-/// Asperity contact pressure p_c = K E' F_5/2(h/σ) (MODEL.md §5), in Pa; ≥ 0.
+/// Asperity contact pressure p_c = K E' F_5/2(h/σ) (docs/model.md §5), in Pa; ≥ 0.
 /// `contact_modulus` is the product K·E'. Uses the true film thickness h (may be ≤ 0).
 /// Zero when σ = 0 (smooth surfaces carry no asperity load).
 double asperity_pressure(double h, double sigma, double contact_modulus, F52Form form);

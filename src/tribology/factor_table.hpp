@@ -1,4 +1,4 @@
-// Tabulated roughness factors for the film solver's inner loop (MODEL.md §4): one lookup
+// Tabulated roughness factors for the film solver's inner loop (docs/model.md §4): one lookup
 // gives every factor the film needs at a quadrature point. Piecewise cubic in H on a grid
 // of step 1/32 that contains every switch point of the fits (0.5, 0.75, 1, 3, 5, 7, 12), so
 // each cubic interpolates one branch only and the fits' published jumps are kept exactly.

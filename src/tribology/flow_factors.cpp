@@ -11,7 +11,7 @@ namespace pg::tribology {
 
 namespace {
 
-// MODEL.md §4 table (Patir & Cheng 1978, 1979), one row per Peklenik number.
+// docs/model.md §4 table (Patir & Cheng 1978, 1979), one row per Peklenik number.
 constexpr std::array<FactorCoefficients, 7> kTable = {{
     {1.0 / 9.0, 1.48, 0.42, 1.0, 2.046, 1.12, 0.78, 0.03, 1.856, 14.1, 2.45, 2.30, 0.10, 1.51,
      0.52},
@@ -25,7 +25,7 @@ constexpr std::array<FactorCoefficients, 7> kTable = {{
     {9.0, 0.870, 1.5, 0.5, 1.011, 0.54, 1.07, 0.08, 0.295, 8.7, 2.15, 2.97, 0.18, 0.73, 0.91},
 }};
 
-// φx for the row's own γ_s (MODEL.md §4): 1 − C e^(−rH) for γ_s ≤ 1, 1 + C H^(−r) above.
+// φx for the row's own γ_s (docs/model.md §4): 1 − C e^(−rH) for γ_s ≤ 1, 1 + C H^(−r) above.
 double flow_factor_row(double H, const FactorCoefficients& c) {
   const double h = std::max(H, c.h_min_flow);
   if (c.gamma_s <= 1.0) return 1.0 - c.C * std::exp(-c.r * h);

@@ -33,7 +33,7 @@ TEST(Cli, CheckWithOverride) {
   const auto dir = scratch_dir("cli-set");
   const auto r = run_cli("check " + quoted(baseline_case()) + " --set pump.tilt=\"14 deg\"", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // 2 · 40 mm · tan 14° = 19.95 mm; the block stays put, so L_min shrinks (MODEL.md §10).
+  // 2 · 40 mm · tan 14° = 19.95 mm; the block stays put, so L_min shrinks (docs/model.md §10).
   EXPECT_NE(r.out.find("stroke L_stroke                    19.95 mm"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("tilt                       14 deg  (--set)"), std::string::npos) << r.out;
 }

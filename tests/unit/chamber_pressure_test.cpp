@@ -1,4 +1,4 @@
-// MODEL.md §7: chamber pressure profile and table.
+// docs/model.md §7: chamber pressure profile and table.
 #include "pump/chamber_pressure.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// MODEL.md §5: Greenwood–Tripp contact.
+// docs/model.md §5: Greenwood–Tripp contact.
 #include "tribology/contact.hpp"
 
 #include <gtest/gtest.h>
@@ -69,7 +69,7 @@ TEST(GreenwoodTripp, ExactF52AgainstIndependentQuadrature) {
 }
 
 TEST(GreenwoodTripp, FitIsLowAgainstTheExactIntegral) {
-  // MODEL.md §5: the fit is 35–100 % low for H > 2.5. Check the documented property.
+  // docs/model.md §5: the fit is 35–100 % low for H > 2.5. Check the documented property.
   for (double H : {2.6, 3.0, 3.5, 3.9}) {
     const double ratio = t::f52_fit(H) / t::f52_exact(H);
     EXPECT_LT(ratio, 0.65) << H;
@@ -78,7 +78,7 @@ TEST(GreenwoodTripp, FitIsLowAgainstTheExactIntegral) {
 }
 
 TEST(GreenwoodTripp, CompositeModulusAndContactPressure) {
-  // Steel on brass (MODEL.md §5): E' = 151.78 GPa, K E' ≈ 18.2 MPa.
+  // Steel on brass (docs/model.md §5): E' = 151.78 GPa, K E' ≈ 18.2 MPa.
   const double e_prime = t::composite_modulus(210e9, 0.3, 100e9, 0.34);
   EXPECT_NEAR(e_prime, 1.5178e11, 1e7);
   const double ke = 1.198e-4 * e_prime;

@@ -1,4 +1,4 @@
-// The film-thickness floor of the Reynolds coefficients (MODEL.md §2.2, docs/theory.md):
+// The film-thickness floor of the Reynolds coefficients (docs/model.md §2.2, docs/theory.md):
 // h_floor = max(film.thickness_floor · c, film.thickness_floor_roughness · σ), and what the
 // roughness-tied default does where the rigid piston penetrates the bore.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The analytic velocity Jacobian of the film loads (MODEL.md §8: affine in the rates)
+// The analytic velocity Jacobian of the film loads (docs/model.md §8: affine in the rates)
 // against central finite differences of full solves.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// MODEL.md §4: reference values, continuity at the switch points, clamps and limits.
+// docs/model.md §4: reference values, continuity at the switch points, clamps and limits.
 #include "tribology/flow_factors.hpp"
 
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@ namespace t = pg::tribology;
 
 namespace {
 
-// MODEL.md §4 tabulates to 5 decimals, so a correct implementation is within 5e-6 of each
+// docs/model.md §4 tabulates to 5 decimals, so a correct implementation is within 5e-6 of each
 // entry; 1e-5 leaves room for that rounding only.
 constexpr double kReferenceTol = 1e-5;
 
@@ -74,7 +74,7 @@ TEST(FlowFactors, ClampedBelowTheFitValidityBound) {
 }
 
 // Jumps of the published fits at their switch points. Each bound is the jump the fits
-// themselves have (computed from MODEL.md §4 coefficients) rounded up; pistongap keeps the
+// themselves have (computed from docs/model.md §4 coefficients) rounded up; pistongap keeps the
 // published fits and documents the jumps (docs/theory.md).
 TEST(FlowFactors, JumpsAtSwitchPointsAreBounded) {
   constexpr double eps = 1e-9;
@@ -129,7 +129,7 @@ TEST(FlowFactors, MeanGapRatio) {
 }
 
 TEST(FlowFactors, VarianceRatioOfThePapersSurfaces) {
-  // MODEL.md §3: σ_piston = 0.165 µm, σ_cyl = 0.815 µm give V_r1 − V_r2 = −0.921.
+  // docs/model.md §3: σ_piston = 0.165 µm, σ_cyl = 0.815 µm give V_r1 − V_r2 = −0.921.
   EXPECT_NEAR(t::variance_ratio_difference(0.165e-6, 0.815e-6), -0.921, 5e-4);
   EXPECT_NEAR(t::composite_roughness(0.165e-6, 0.815e-6), 0.83153e-6, 1e-11);
   EXPECT_EQ(t::variance_ratio_difference(0.0, 0.0), 0.0);

@@ -1,4 +1,4 @@
-// MODEL.md §1, §2.1: nominal kinematics and lubrication edges.
+// docs/model.md §1, §2.1: nominal kinematics and lubrication edges.
 #include "pump/kinematics.hpp"
 
 #include <gtest/gtest.h>
@@ -66,10 +66,10 @@ TEST(Kinematics, BlockPositionFromMinOverlapIsTheInverse) {
   const pump::Kinematics k(baseline({"bore.block_position=", "bore.min_overlap=30 mm"}));
   EXPECT_NEAR(k.block_position(), z, kLengthTol);
   EXPECT_NEAR(k.min_overlap(), 30e-3, kLengthTol);
-  EXPECT_NEAR(z, 27.49774e-3, 1e-8);  // MODEL.md §10: z_case = 27.498 mm
+  EXPECT_NEAR(z, 27.49774e-3, 1e-8);  // docs/model.md §10: z_case = 27.498 mm
 }
 
-// MODEL.md §10: L_cyl = L_min + α_L L_stroke for α_L ∈ {0, 0.5, 1}.
+// docs/model.md §10: L_cyl = L_min + α_L L_stroke for α_L ∈ {0, 0.5, 1}.
 class EdgesForCylinderLengthRatio : public ::testing::TestWithParam<double> {};
 
 TEST_P(EdgesForCylinderLengthRatio, GapLengthOverTheRevolution) {

@@ -44,7 +44,7 @@ TEST(Loader, BaselineInSI) {
   EXPECT_DOUBLE_EQ(c.dynamics.gravity[1], -9.81);
   ASSERT_TRUE(c.bore.block_position.has_value());
   EXPECT_FALSE(c.bore.min_overlap.has_value());
-  // Solid-cylinder inertia m (3R² + L²)/12 (MODEL.md §8).
+  // Solid-cylinder inertia m (3R² + L²)/12 (docs/model.md §8).
   EXPECT_NEAR(c.piston.inertia_x, 7.05e-2 * (3 * 64e-6 + 66e-3 * 66e-3) / 12.0, 1e-18);
 }
 

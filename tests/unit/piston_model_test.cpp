@@ -1,4 +1,4 @@
-// The multibody model's Jacobians (MODEL.md §8): the constraint Jacobian Φ_q and the
+// The multibody model's Jacobians (docs/model.md §8): the constraint Jacobian Φ_q and the
 // right-hand side's Jacobian ∂f/∂y that the stiff integrator is given, both against central
 // finite differences.
 #include <gtest/gtest.h>

@@ -59,7 +59,7 @@ TEST(Sweep, ZipStepsTheListsTogether) {
 }
 
 TEST(Sweep, CylinderLengthRatioSetsTheCylinderLengthFromLminAndStroke) {
-  // MODEL.md §10: at 12° with L_min = 30 mm, L_cyl = L_min + α_L L_stroke =
+  // docs/model.md §10: at 12° with L_min = 30 mm, L_cyl = L_min + α_L L_stroke =
   // 30.0, 34.25, 38.5, 42.75, 47.0 mm (stroke 2 R_pitch tan γ = 17.004 mm).
   const auto file = pg::testing::source_dir() / "cases" / "zhao2021_cylinder_length.toml";
   const auto s = study::load_sweep(file);
@@ -72,7 +72,7 @@ TEST(Sweep, CylinderLengthRatioSetsTheCylinderLengthFromLminAndStroke) {
     const pg::pump::Kinematics k(c);
     // The case's own α_L: exact up to the 9 significant digits of the override.
     EXPECT_NEAR(k.cylinder_length_ratio(), alpha[i], 1e-7) << i;
-    // MODEL.md's values are rounded to 0.01 mm (and z_case = 27.498 mm to 1 µm).
+    // docs/model.md's values are rounded to 0.01 mm (and z_case = 27.498 mm to 1 µm).
     EXPECT_NEAR(c.bore.cylinder_length * 1e3, paper_mm[i], 5e-3) << i;
   }
 }

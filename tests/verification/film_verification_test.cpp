@@ -106,7 +106,7 @@ TEST(FilmVerification, AxialSlidingCouetteLeakageAndFriction) {
   s.axial_velocity = v;
   s.ecc_x = eps * c;
   const film::FilmLoads r = solver.solve(s);  // a copy: the solver is reused below
-  // Block frame: the piston drags oil toward the chamber, leakage −πDcv/2 (MODEL.md §6).
+  // Block frame: the piston drags oil toward the chamber, leakage −πDcv/2 (docs/model.md §6).
   const double q_c = -kPi * D * c * v / 2;
   EXPECT_NEAR(r.leakage_outer_couette, q_c, kExactTol * std::abs(q_c));
   EXPECT_NEAR(r.leakage_inner_couette, q_c, kExactTol * std::abs(q_c));
@@ -300,7 +300,7 @@ TEST(FilmVerification, SqueezeFilmShortGapGradedRows) {
 }
 
 TEST(FilmVerification, TiltedPistonSideForce) {
-  // Linearised solution (MODEL.md §12, derived in docs/verification.md): a tilt α with the
+  // Linearised solution (docs/model.md §12, derived in docs/verification.md): a tilt α with the
   // gap narrow on +y at the pressurised end gives F_y = π R³ (3αΔp/(cL)) [L − 2R tanh(L/2R)].
   const double L = 30e-3;
   const double dp = 16e6;

@@ -1,4 +1,4 @@
-// Mesh convergence of the whole pump run (MODEL.md §9, pump-simulation issue): the baseline
+// Mesh convergence of the whole pump run (docs/model.md §9, pump-simulation issue): the baseline
 // on its graded mapped mesh (rows towards the edges, columns towards the thin film) at 20 × 20,
 // 40 × 40 and 80 × 80 elements, quasistatic model (equal to the dynamic one to 3e-4 on this
 // case, docs/results-baseline.md), so that the three runs take about a minute in a release

@@ -1,4 +1,4 @@
-// The pump simulation on the baseline case at a coarse mesh (MODEL.md §8): periodicity,
+// The pump simulation on the baseline case at a coarse mesh (docs/model.md §8): periodicity,
 // constraint residual, dynamic against quasistatic, integrator-tolerance sensitivity.
 // Coarse (16 × 10) so that the suite stays within CI time; the 20/40/80 mesh study is in
 // pump_mesh_convergence_test.cpp.
@@ -30,7 +30,7 @@ double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 TEST(PumpSimulation, DynamicModelIsPeriodicAndKeepsTheConstraint) {
   const Means d = run({});
   ASSERT_EQ(d.result.status, "converged") << d.result.failure;
-  EXPECT_LT(d.result.history.back().change, 0.01);  // periodic to ε (MODEL.md §8)
+  EXPECT_LT(d.result.history.back().change, 0.01);  // periodic to ε (docs/model.md §8)
   EXPECT_EQ(d.result.samples.size(), 720u);
   // The swash-plate constraint is linear in q and enforced at the acceleration level with
   // Baumgarte terms from a consistent start: it holds to round-off (measured 1e-17 m); the

@@ -1,4 +1,4 @@
-// The CVODE wrapper on a stiff linear system with a known solution (MODEL.md §8).
+// The CVODE wrapper on a stiff linear system with a known solution (docs/model.md §8).
 #include "dynamics/stiff_integrator.hpp"
 
 #include <gtest/gtest.h>

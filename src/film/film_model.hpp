@@ -1,0 +1,85 @@
+// The immutable description of the film (docs/model.md §2–6, §9): geometry, materials,
+// roughness factor tables, mesh topology and quadrature. Built once per case and shared
+// (std::shared_ptr) by every workspace that solves it; nothing in it changes during a run.
+#pragma once
+
+#include <array>
+#include <complex>
+#include <memory>
+#include <vector>
+
+#include "film/film_types.hpp"
+#include "io/case.hpp"
+#include "pump/pump_model.hpp"
+#include "tribology/factor_table.hpp"
+#include "tribology/flow_factors.hpp"
+
+namespace pg::film {
+
+class FilmWorkspace;
+
+/// Node columns clustered around the axis of the thin film (docs/theory.md, mesh):
+/// θ_i = θ(s0 + 2πi/n), θ(s) = s − ½ Im(Q e^{2is}) − ¼ Im(Q₄ e^{4is}), θ(s0) = 0, with
+/// D = E_O² + E_I², Q = g D̄/√(|D|² + (c²/4)²) and Q₄ = −0.8 Q²/g, where E = e_y + i e_x is
+/// the eccentricity of an edge (its argument is the θ of that edge's thinnest film). The
+/// axis is the direction arg(D)/2 and the one opposite, where the two edges' thin films lie
+/// when the piston is tilted across the bore. With x = s − arg(D)/2 (θ = s on the axis),
+/// θ′ = 1 − |Q| cos 2x + 0.8 (|Q|²/g)(2 cos² 2x − 1): symmetric about the axis, finest on
+/// its flanks (cos 2x = g/(3.2 |Q|); at |Q| = g = 0.5, 26° in θ either side of the axis,
+/// spacing 0.52 of uniform), 0.9 of uniform on the axis and coarsest (1.9) 90° away;
+/// positive for every g < 1. The grading fades to uniform as the piston nears concentric
+/// and is smooth in the state.
+/// theta has n + 1 entries; theta[0] = 0 and theta[n] = 2π. grading g ∈ [0, 1).
+void circumferential_columns(double grading, double clearance, std::complex<double> e_outer,
+                             std::complex<double> e_inner, std::vector<double>& theta);
+
+class FilmModel {
+ public:
+  /// For the snapped mesh the piston body is meshed so that the shortest gap of the nominal
+  /// revolution holds film.elements_axial elements. `pump` defaults to the case's own.
+  explicit FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump = nullptr);
+
+  /// The state on the nominal motion at shaft angle φ: edges, v_p, u and p_DC from the
+  /// case, piston concentric and aligned.
+  FilmState nominal_state(double shaft_angle) const;
+
+  /// Rigid film thickness h = c − e_x(ζ) sin θ − e_y(ζ) cos θ (docs/model.md §2.2). The one
+  /// place h is formed: the deformation of docs/model.md §13 adds to it here.
+  double film_thickness(const FilmState& s, double sin_t, double cos_t, double zeta) const {
+    return clearance_ - s.ecc_x_at(zeta) * sin_t - s.ecc_y_at(zeta) * cos_t;
+  }
+
+  const io::Case& case_description() const { return case_; }
+  const pump::PumpModel& pump() const { return *pump_; }
+  int n_theta() const { return n_theta_; }
+  int n_rows() const { return n_rows_; }  // node rows of the film mesh (snapped: the body)
+  bool snapped() const { return snapped_; }
+  /// The Reynolds coefficients' floor h_floor = max(f c, f_σ σ) (docs/theory.md).
+  double thickness_floor() const { return h_floor_; }
+  /// The band heights (interior node rows) the nominal revolution's gaps need (snapped
+  /// mesh; one height for the mapped mesh), widened by one row either side for the
+  /// micro-motion: the workspace prepares their systems before the time loop.
+  const std::vector<int>& expected_band_heights() const { return band_heights_; }
+
+ private:
+  friend class FilmWorkspace;
+
+  io::Case case_;
+  std::shared_ptr<const pump::PumpModel> pump_;
+  const tribology::FactorCoefficients* coeffs_;
+  tribology::FactorTable factors_;
+  double radius_, clearance_, viscosity_, sigma_, variance_diff_, h_floor_;
+  bool smooth_;
+  bool snapped_;
+  bool graded_columns_;
+  int n_theta_;
+  int n_rows_;
+  double body_start_, body_step_;
+  // Interior 3-point rule (degree 2): barycentric (2/3, 1/6, 1/6) and permutations, and the
+  // ζ fraction of point q in triangle kind k.
+  std::array<std::array<double, 3>, 3> bary_{};
+  std::array<std::array<double, 3>, 2> eta_{};
+  std::vector<int> band_heights_;
+};
+
+}  // namespace pg::film

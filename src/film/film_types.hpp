@@ -1,0 +1,88 @@
+// The film's inputs and outputs for one pose (docs/model.md §1, §6): plain data, SI.
+#pragma once
+
+#include <vector>
+
+namespace pg::film {
+
+/// Everything the film needs at one instant, in SI. Eccentricities and tilts are those of
+/// the piston axis relative to the bore axis at the COM (docs/model.md §1): e_x(ζ) = ecc_x + ζ θ_y,
+/// e_y(ζ) = ecc_y − ζ θ_x, and likewise for the rates.
+struct FilmState {
+  double outer_edge = 0;        // ζ_OLE [m]
+  double inner_edge = 0;        // ζ_ILE [m]
+  double axial_velocity = 0;    // v_p [m/s], > 0 in the pumping stroke
+  double sliding_velocity = 0;  // u = ω R_p [m/s]
+  double case_pressure = 0;     // p at the OLE [Pa] (gauge, 0)
+  double chamber_pressure = 0;  // p_DC at the ILE [Pa]
+  double ecc_x = 0, ecc_y = 0, tilt_x = 0, tilt_y = 0;
+  double ecc_x_rate = 0, ecc_y_rate = 0, tilt_x_rate = 0, tilt_y_rate = 0;
+
+  /// Eccentricity of the piston axis at ζ (docs/model.md §1): e_x(ζ), e_y(ζ) [m].
+  double ecc_x_at(double zeta) const { return ecc_x + zeta * tilt_y; }
+  double ecc_y_at(double zeta) const { return ecc_y - zeta * tilt_x; }
+  /// ė_x(ζ), ė_y(ζ) [m/s].
+  double ecc_x_rate_at(double zeta) const { return ecc_x_rate + zeta * tilt_y_rate; }
+  double ecc_y_rate_at(double zeta) const { return ecc_y_rate - zeta * tilt_x_rate; }
+  /// Whether two states have the same geometry (edges, pose, boundary pressures): they then
+  /// differ at most in their velocities, in which the film loads are affine (docs/model.md §8).
+  bool same_geometry(const FilmState& o) const {
+    return outer_edge == o.outer_edge && inner_edge == o.inner_edge && ecc_x == o.ecc_x &&
+           ecc_y == o.ecc_y && tilt_x == o.tilt_x && tilt_y == o.tilt_y &&
+           case_pressure == o.case_pressure && chamber_pressure == o.chamber_pressure;
+  }
+};
+
+/// Loads and diagnostics of one solve (docs/model.md §6), SI, signs as documented there.
+struct FilmLoads {
+  // Normal forces and moments on the piston about the COM: film pressure plus contact.
+  double force_x = 0, force_y = 0, moment_x = 0, moment_y = 0;
+  // The asperity-contact part of the above.
+  double contact_force_x = 0, contact_force_y = 0, contact_moment_x = 0, contact_moment_y = 0;
+  // Friction on the piston (viscous + contact): along x, y (world) and axial (+ζ).
+  double friction_force_x = 0, friction_force_y = 0, friction_force_axial = 0;
+  double friction_axial_viscous = 0, friction_axial_contact = 0;
+  double friction_moment_x = 0, friction_moment_y = 0;
+  // Leakage, positive from the chamber into the case, at both edges.
+  double leakage_outer_poiseuille = 0, leakage_outer_couette = 0;
+  double leakage_inner_poiseuille = 0, leakage_inner_couette = 0;
+  // Friction power loss P_f = −∫(τ + τ_c)·V_rel dA.
+  double power_loss_viscous = 0, power_loss_contact = 0;
+  // Film diagnostics.
+  double moft = 0, moft_theta = 0, moft_zeta = 0;
+  double contact_force = 0;  // ∫ p_c dA
+  double contact_area_fraction = 0, cavitated_area_fraction = 0;
+  double pressure_max = 0;
+  double gap_length = 0;
+  // Solver counts of this solve.
+  int factorizations = 0, active_set_iterations = 0;
+};
+
+/// Nodal fields of the last solve over the lubricated domain, for output.
+struct FilmFields {
+  int n_theta = 0;
+  int n_rows = 0;                                  // node rows inside the gap (edges included)
+  std::vector<double> theta;                       // [n_theta]
+  std::vector<double> zeta;                        // [n_rows]
+  std::vector<double> h, p, p_contact, cavitated;  // [n_rows × n_theta], row-major in ζ
+};
+
+/// Derivatives of the loads that enter the piston's generalised forces with respect to one
+/// velocity (docs/model.md §8).
+struct LoadDerivative {
+  double force_x = 0, force_y = 0, moment_x = 0, moment_y = 0;
+  double friction_force_x = 0, friction_force_y = 0, friction_force_axial = 0;
+  double friction_moment_x = 0, friction_moment_y = 0;
+};
+
+/// The velocities the film loads are affine in at a fixed active set, in this order.
+enum VelocityIndex : int {
+  kEccXRate = 0,
+  kEccYRate,
+  kTiltXRate,
+  kTiltYRate,
+  kAxialVelocity,
+  kNumVelocities
+};
+
+}  // namespace pg::film
