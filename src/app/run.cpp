@@ -244,7 +244,7 @@ int run_simulation(const RunOptions& options) {
       {"model", c.dynamics.model == io::DynamicsModel::kDynamic ? "dynamic" : "quasistatic"},
       {"elements_circumferential", c.film.elements_circumferential},
       {"elements_axial", c.film.elements_axial}};
-  summary["status"] = r.status;
+  summary["status"] = to_string(r.status);
   summary["failure"] = r.failure;
   summary["revolutions"] = r.revolutions;
   summary["samples"] = r.samples.size();
@@ -258,14 +258,15 @@ int run_simulation(const RunOptions& options) {
                                      ? "coarse"
                                      : "concentric"}};
   if (c.periodic.start == io::PeriodicStart::kCoarse) {
-    start["coarse_run"] = {{"used", cs.used},
-                           {"note", cs.note},
-                           {"elements_circumferential", cs.elements_circumferential},
-                           {"elements_axial", cs.elements_axial},
-                           {"status", cs.status},
-                           {"revolutions", cs.revolutions},
-                           {"film_solves", cs.film_solves},
-                           {"wall_time_s", cs.wall_time_s}};
+    start["coarse_run"] = {
+        {"used", cs.used},
+        {"note", cs.note},
+        {"elements_circumferential", cs.elements_circumferential},
+        {"elements_axial", cs.elements_axial},
+        {"status", cs.status ? std::string(to_string(*cs.status)) : std::string()},
+        {"revolutions", cs.revolutions},
+        {"film_solves", cs.film_solves},
+        {"wall_time_s", cs.wall_time_s}};
   }
   summary["periodic_convergence"] = {
       {"tolerance", c.periodic.tolerance}, {"start", start}, {"history", history}};
@@ -325,7 +326,7 @@ int run_simulation(const RunOptions& options) {
 
   // Field snapshots at the requested angles and at the minimum MOFT (paper Fig. 10, 12).
   ordered_json snaps = ordered_json::array();
-  if (!r.samples.empty() && r.status != "failed") {
+  if (!r.samples.empty() && r.status != RunStatus::kFailed) {
     std::filesystem::create_directories(dir / "snapshots");
     std::vector<std::pair<std::string, std::size_t>> wanted;
     for (double a : c.output.snapshot_angles) {
@@ -342,9 +343,10 @@ int run_simulation(const RunOptions& options) {
         "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
     std::string pvd = pvd_head;
     std::string pvd_wrapped = pvd_head;
+    film::FilmSolver snapshot_film(simulation.film_model());
     for (const auto& [label, k] : wanted) {
-      simulation.film().solve(r.samples[k].film);
-      const film::FilmFields fields = simulation.film().fields();
+      snapshot_film.solve(r.samples[k].film);
+      const film::FilmFields fields = snapshot_film.fields();
       const std::string stem = "film_" + label;
       io::write_text_atomically(dir / "snapshots" / (stem + ".csv"), fields_csv(fields));
       write_field_vtu(dir / "snapshots" / (stem + "_unwrapped.vtu"), fields, c.piston.radius,
@@ -373,7 +375,7 @@ int run_simulation(const RunOptions& options) {
                                  "command: " + options.command_line}));
   io::write_text_atomically(dir / "command.txt", options.command_line + "\n");
 
-  if (r.status == "converged") {
+  if (r.status == RunStatus::kConverged) {
     if (!options.quiet) {
       fmt::print(
           "converged after {} revolutions (change {:.3g} < ε = {}) in {:.1f} s; {} steps, {} film "
@@ -396,7 +398,7 @@ int run_simulation(const RunOptions& options) {
     return kExitOk;
   }
   fmt::print(stderr, "error: run {} after {} revolution(s): {}\n  partial results in {}\n",
-             r.status, r.revolutions, r.failure, dir.string());
+             to_string(r.status), r.revolutions, r.failure, dir.string());
   return kExitFailure;
 }
 
@@ -414,14 +416,15 @@ int run_bench(const RunOptions& options) {
   // The coarse start is part of the wall time; the per-revolution and per-solve figures are
   // of the case's own mesh.
   const double own_time = r.wall_time_s - cs.wall_time_s;
-  fmt::print("  status                     {} after {} revolutions\n", r.status, r.revolutions);
+  fmt::print("  status                     {} after {} revolutions\n", to_string(r.status),
+             r.revolutions);
   fmt::print("  wall time                  {:.2f} s\n", r.wall_time_s);
   if (cs.used) {
     fmt::print(
         "  coarse start               {:.2f} s ({} × {}, {} after {} revolutions, {} film "
         "solves)\n",
-        cs.wall_time_s, cs.elements_circumferential, cs.elements_axial, cs.status, cs.revolutions,
-        cs.film_solves);
+        cs.wall_time_s, cs.elements_circumferential, cs.elements_axial,
+        cs.status ? to_string(*cs.status) : "", cs.revolutions, cs.film_solves);
   } else {
     fmt::print("  coarse start               none{}\n",
                cs.note.empty() ? "" : " (" + cs.note + ")");
@@ -442,7 +445,7 @@ int run_bench(const RunOptions& options) {
   fmt::print(
       "  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
       r.film_solves > 0 ? 1e3 * own_time / static_cast<double>(r.film_solves) : 0.0);
-  if (r.status != "converged") {
+  if (r.status != RunStatus::kConverged) {
     fmt::print(stderr, "error: {}\n", r.failure);
     return kExitFailure;
   }

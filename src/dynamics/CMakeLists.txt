@@ -1,7 +1,9 @@
-# dynamics: the SUNDIALS CVODE wrapper (docs/model.md §8); the multibody model follows (issue 4).
+# dynamics: the SUNDIALS CVODE wrapper and the micro-motion models (docs/model.md §8).
 add_library(pg_dynamics STATIC
   stiff_integrator.cpp
-  piston_model.cpp
+  micro_motion.cpp
+  dynamic_model.cpp
+  quasistatic_model.cpp
 )
 target_link_libraries(pg_dynamics PUBLIC pg_core pg_film PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared fmt::fmt)

@@ -15,11 +15,15 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }
 
-Simulation::Simulation(const io::Case& c) : case_(c), film_(c), model_(c, film_) {}
+Simulation::Simulation(const io::Case& c)
+    : case_(c),
+      film_model_(std::make_shared<const film::FilmModel>(case_)),
+      model_(dynamics::make_micro_motion_model(case_, film_model_)),
+      workspace_(model_->make_workspace()) {}
 
 void Simulation::initial_state(double* y, RunResult& result,
                                const std::function<void(const Progress&)>& on_progress) {
-  model_.initial_state(0.0, y);
+  model_->initial_state(y);
   CoarseStart& cs = result.coarse_start;
   if (case_.periodic.start != io::PeriodicStart::kCoarse) return;
   if (case_.film.elements_circumferential <= kCoarseElementsCircumferential &&
@@ -44,7 +48,7 @@ void Simulation::initial_state(double* y, RunResult& result,
       on_progress(q);
     });
   } catch (const std::exception& e) {
-    r.status = "failed";
+    r.status = RunStatus::kFailed;
     r.failure = e.what();
   }
   cs.status = r.status;
@@ -54,8 +58,8 @@ void Simulation::initial_state(double* y, RunResult& result,
   // A coarse run that is not periodic within max_revolutions still ends nearer the orbit
   // than the concentric state; one that failed does not give a state.
   Progress done;
-  if (r.status == "failed" ||
-      r.final_state.size() != static_cast<std::size_t>(model_.state_size())) {
+  if (r.status == RunStatus::kFailed ||
+      r.final_state.size() != static_cast<std::size_t>(model_->state_size())) {
     cs.note = "the coarse run failed (" + r.failure + "); starting concentric";
     done.message = fmt::format("coarse start ({} × {}): {}", cs.elements_circumferential,
                                cs.elements_axial, cs.note);
@@ -65,7 +69,7 @@ void Simulation::initial_state(double* y, RunResult& result,
     done.message = fmt::format(
         "coarse start ({} × {}): {} after {} revolutions (change {:.3g}), {:.1f} s; the case's "
         "mesh starts from its state",
-        cs.elements_circumferential, cs.elements_axial, r.status, r.revolutions,
+        cs.elements_circumferential, cs.elements_axial, to_string(r.status), r.revolutions,
         r.history.empty() ? 0.0 : r.history.back().change, r.wall_time_s);
   }
   if (on_progress) on_progress(done);
@@ -77,8 +81,8 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const int n = model_.state_size();
-  const double omega = model_.omega();
+  const int n = model_->state_size();
+  const double omega = model_->omega();
   const double period = kTwoPi / omega;
   const int samples = static_cast<int>(std::lround(kTwoPi / case_.output.sample_interval));
   const double dt = period / samples;
@@ -86,9 +90,9 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   dynamics::IntegratorOptions opts;
   opts.relative_tolerance = case_.dynamics.relative_tolerance;
   opts.absolute_tolerance.resize(static_cast<std::size_t>(n));
-  model_.absolute_tolerances(case_.dynamics.absolute_tolerance,
-                             case_.dynamics.rate_absolute_tolerance,
-                             opts.absolute_tolerance.data());
+  model_->absolute_tolerances(case_.dynamics.absolute_tolerance,
+                              case_.dynamics.rate_absolute_tolerance,
+                              opts.absolute_tolerance.data());
   opts.min_step = case_.dynamics.min_step;
   opts.max_order = case_.dynamics.max_order;
   opts.max_restarts = case_.dynamics.max_restarts;
@@ -97,11 +101,14 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
   opts.max_step = case_.dynamics.max_step / omega;
   dynamics::StiffIntegrator::Jacobian jac;
-  if (!model_.quasistatic()) {
-    jac = [this](double t, const double* y, const double*, double* j) { model_.jacobian(t, y, j); };
+  if (model_->has_jacobian()) {
+    jac = [this](double t, const double* y, const double*, double* j) {
+      model_->jacobian(t, y, j, *workspace_);
+    };
   }
   dynamics::StiffIntegrator integ(
-      n, [this](double t, const double* y, double* ydot) { model_.rhs(t, y, ydot); }, jac, opts);
+      n, [this](double t, const double* y, double* ydot) { model_->rhs(t, y, ydot, *workspace_); },
+      jac, opts);
   integ.describe_time = [omega](double t) {
     const double deg = std::fmod(omega * t, kTwoPi) * 180.0 / std::numbers::pi;
     return fmt::format("revolution {}, shaft angle {:.2f} deg (t = {:.6e} s)",
@@ -127,14 +134,15 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
     if (!evaluate_samples_) return;
     result.samples.reserve(static_cast<std::size_t>(stored));
     for (int k = 0; k < stored; ++k) {
-      result.samples.push_back(
-          model_.evaluate(t_rev + k * dt, states.data() + static_cast<std::size_t>(k * n)));
+      result.samples.push_back(model_->evaluate(
+          t_rev + k * dt, states.data() + static_cast<std::size_t>(k * n), *workspace_));
       result.samples.back().shaft_angle = k * case_.output.sample_interval;
       result.samples.back().integrator_steps = interval_steps[static_cast<std::size_t>(k)];
     }
   };
   Progress progress;
   progress.max_revolutions = case_.periodic.max_revolutions;
+  bool converged = false;
   try {
     for (int rev = 1; rev <= case_.periodic.max_revolutions; ++rev) {
       const double t0 = (rev - 1) * period;
@@ -150,12 +158,8 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
         steps_so_far = steps_now;
         std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k) * n);
         stored = k + 1;
-        if (!model_.quasistatic()) {
-          const auto v = model_.micro_velocity(t, y.data());
-          for (int i = 0; i < 4; ++i) {
-            vmax[static_cast<std::size_t>(i)] = std::max(vmax[static_cast<std::size_t>(i)],
-                                                         std::abs(v[static_cast<std::size_t>(i)]));
-          }
+        if (const auto v = model_->micro_velocity(t, y.data())) {
+          for (std::size_t i = 0; i < 4; ++i) vmax[i] = std::max(vmax[i], std::abs((*v)[i]));
         }
         if (on_progress) {
           progress.revolution = rev;
@@ -170,9 +174,9 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       // Periodic convergence (docs/model.md §8): eccentricities relative to c, tilts relative to
       // c/L_gap, velocities relative to their revolution maximum.
       const double c = case_.bore.clearance;
-      const double l_gap = model_.kinematics().edges(0.0).length;
-      const auto p0 = model_.micro_position(t0, y_start.data());
-      const auto p1 = model_.micro_position(rev * period, y.data());
+      const double l_gap = model_->pump().kinematics().edges(0.0).length;
+      const auto p0 = model_->micro_position(t0, y_start.data());
+      const auto p1 = model_->micro_position(rev * period, y.data());
       double change = 0.0;
       for (int i = 0; i < 4; ++i) {
         const double s = i < 2 ? c : c / l_gap;
@@ -180,33 +184,31 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
             change,
             std::abs(p1[static_cast<std::size_t>(i)] - p0[static_cast<std::size_t>(i)]) / s);
       }
-      if (!model_.quasistatic()) {
-        const auto v0 = model_.micro_velocity(t0, y_start.data());
-        const auto v1 = model_.micro_velocity(rev * period, y.data());
-        for (int i = 0; i < 4; ++i) {
-          const double s = std::max(vmax[static_cast<std::size_t>(i)], 1e-30);
-          change = std::max(
-              change,
-              std::abs(v1[static_cast<std::size_t>(i)] - v0[static_cast<std::size_t>(i)]) / s);
+      const auto v0 = model_->micro_velocity(t0, y_start.data());
+      const auto v1 = model_->micro_velocity(rev * period, y.data());
+      if (v0 && v1) {
+        for (std::size_t i = 0; i < 4; ++i) {
+          change = std::max(change, std::abs((*v1)[i] - (*v0)[i]) / std::max(vmax[i], 1e-30));
         }
       }
       result.history.push_back({rev, change, elapsed()});
       progress.last_change = change;
       if (change < case_.periodic.tolerance && rev > 1) {
-        result.status = "converged";
+        result.status = RunStatus::kConverged;
+        converged = true;
         break;
       }
     }
     evaluate_samples();
-    if (result.status.empty()) {
-      result.status = "not periodic";
+    if (!converged) {
+      result.status = RunStatus::kNotPeriodic;
       result.failure = fmt::format(
           "the motion did not become periodic to ε = {} within {} revolutions (last change {:.3g})",
           case_.periodic.tolerance, case_.periodic.max_revolutions,
           result.history.empty() ? 0.0 : result.history.back().change);
     }
   } catch (const std::exception& e) {
-    result.status = "failed";
+    result.status = RunStatus::kFailed;
     result.failure = e.what();
     // Keep what this revolution computed before the failure: the samples whose film
     // evaluation succeeds, up to the first that does not.
@@ -217,8 +219,8 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
     }
   }
   result.integrator = integ.stats();
-  result.film_solves = film_.solve_count();
-  result.film_factorizations = film_.fem().total_factorizations();
+  result.film_solves = workspace_->film_solves();
+  result.film_factorizations = workspace_->film_factorizations();
   result.wall_time_s = elapsed();
   return result;
 }

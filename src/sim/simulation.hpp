@@ -4,10 +4,14 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "dynamics/piston_model.hpp"
+#include <memory>
+
+#include "core/run_status.hpp"
+#include "dynamics/micro_motion.hpp"
 #include "dynamics/stiff_integrator.hpp"
 #include "film/film_solver.hpp"
 #include "io/case.hpp"
@@ -36,7 +40,7 @@ struct CoarseStart {
   std::string note;   // why it was not used, if it was attempted
   int elements_circumferential = 0;
   int elements_axial = 0;
-  std::string status;  // of the coarse run
+  std::optional<RunStatus> status;  // of the coarse run, if it ran
   int revolutions = 0;
   long film_solves = 0;
   double wall_time_s = 0;
@@ -47,7 +51,7 @@ inline constexpr int kCoarseElementsCircumferential = 16;
 inline constexpr int kCoarseElementsAxial = 10;
 
 struct RunResult {
-  std::string status;   // "converged", "not periodic", "failed"
+  RunStatus status = RunStatus::kFailed;
   std::string failure;  // why it stopped, if it did
   int revolutions = 0;
   std::vector<dynamics::PistonSnapshot> samples;  // of the last (converged) revolution
@@ -62,24 +66,28 @@ struct RunResult {
 
 class Simulation {
  public:
+  /// Builds the film model, the case's micro-motion model and its workspace (the case is
+  /// copied: the simulation owns its description).
   explicit Simulation(const io::Case& c);
 
   /// Runs revolutions until periodic or periodic.max_revolutions. Never throws for a
   /// failing computation: the result says "failed" and why.
   RunResult run(const std::function<void(const Progress&)>& on_progress = {});
 
-  film::FilmSolver& film() { return film_; }
-  const dynamics::PistonModel& model() const { return model_; }
+  const io::Case& case_description() const { return case_; }
+  const std::shared_ptr<const film::FilmModel>& film_model() const { return film_model_; }
+  const dynamics::MicroMotionModel& model() const { return *model_; }
 
  private:
   // The initial state: concentric, or from a coarse-mesh run (periodic.start).
   void initial_state(double* y, RunResult& result,
                      const std::function<void(const Progress&)>& on_progress);
 
-  const io::Case& case_;
+  io::Case case_;
   bool evaluate_samples_ = true;  // false for the coarse-mesh start, which needs only its state
-  film::FilmSolver film_;
-  dynamics::PistonModel model_;
+  std::shared_ptr<const film::FilmModel> film_model_;
+  std::unique_ptr<dynamics::MicroMotionModel> model_;
+  std::unique_ptr<dynamics::MotionWorkspace> workspace_;
 };
 
 }  // namespace pg::sim

@@ -26,7 +26,7 @@ nlohmann::ordered_json measure() {
   pg::sim::Simulation sim(c);
   const auto r = sim.run();
   nlohmann::ordered_json j;
-  j["status"] = r.status;
+  j["status"] = std::string(pg::to_string(r.status));
   j["revolutions"] = r.revolutions;
   double power = 0, leak = 0, contact = 0, moft_min = 1e300, fy_min = 1e300;
   int k_moft = 0;

@@ -36,7 +36,8 @@ Means run(int n) {
       {"film.elements_circumferential=" + std::to_string(n),
        "film.elements_axial=" + std::to_string(n), "dynamics.model=\"quasistatic\"",
        "dynamics.relative_tolerance=1e-6", "dynamics.absolute_tolerance=1e-5"});
-  EXPECT_EQ(m.result.status, "converged") << n << " × " << n << ": " << m.result.failure;
+  EXPECT_EQ(m.result.status, pg::RunStatus::kConverged)
+      << n << " × " << n << ": " << m.result.failure;
   return m;
 }
 

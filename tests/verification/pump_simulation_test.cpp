@@ -29,7 +29,7 @@ double rel(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 TEST(PumpSimulation, DynamicModelIsPeriodicAndKeepsTheConstraint) {
   const Means d = run({});
-  ASSERT_EQ(d.result.status, "converged") << d.result.failure;
+  ASSERT_EQ(d.result.status, pg::RunStatus::kConverged) << d.result.failure;
   EXPECT_LT(d.result.history.back().change, 0.01);  // periodic to ε (docs/model.md §8)
   EXPECT_EQ(d.result.samples.size(), 720u);
   // The swash-plate constraint is linear in q and enforced at the acceleration level with
@@ -41,8 +41,8 @@ TEST(PumpSimulation, DynamicModelIsPeriodicAndKeepsTheConstraint) {
 TEST(PumpSimulation, DynamicAndQuasistaticModelsAgree) {
   const Means d = run({});
   const Means q = run({"dynamics.model=\"quasistatic\""});
-  ASSERT_EQ(d.result.status, "converged");
-  ASSERT_EQ(q.result.status, "converged");
+  ASSERT_EQ(d.result.status, pg::RunStatus::kConverged);
+  ASSERT_EQ(q.result.status, pg::RunStatus::kConverged);
   // They differ by the micro-motion inertia only; the issue asks for 5 %; measured 1e-4.
   constexpr double kModelTol = 0.05;
   EXPECT_LT(rel(d.friction_power, q.friction_power), kModelTol);
@@ -67,7 +67,7 @@ TEST(PumpSimulation, HalvingTheIntegratorTolerancesChangesTheMeansLittle) {
       run({halved("dynamics.relative_tolerance", defaults.relative_tolerance),
            halved("dynamics.absolute_tolerance", defaults.absolute_tolerance),
            halved("dynamics.rate_absolute_tolerance", defaults.rate_absolute_tolerance)});
-  ASSERT_EQ(b.result.status, "converged");
+  ASSERT_EQ(b.result.status, pg::RunStatus::kConverged);
   constexpr double kToleranceSensitivity = 0.005;  // the issue's 0.5 %
   EXPECT_LT(rel(a.friction_power, b.friction_power), kToleranceSensitivity);
   EXPECT_LT(rel(a.leakage, b.leakage), kToleranceSensitivity);
@@ -83,8 +83,8 @@ TEST(PumpSimulation, RateToleranceLoosensOnlyTheDynamicModelsRates) {
   // model, whose four states are positions, is untouched, bit for bit.
   const Means loose = run({"dynamics.rate_absolute_tolerance=1e-3"});
   const Means tight = run({"dynamics.rate_absolute_tolerance=1e-4"});
-  ASSERT_EQ(loose.result.status, "converged") << loose.result.failure;
-  ASSERT_EQ(tight.result.status, "converged") << tight.result.failure;
+  ASSERT_EQ(loose.result.status, pg::RunStatus::kConverged) << loose.result.failure;
+  ASSERT_EQ(tight.result.status, pg::RunStatus::kConverged) << tight.result.failure;
   const double steps_loose = static_cast<double>(loose.result.integrator.steps);
   const double steps_tight = static_cast<double>(tight.result.integrator.steps);
   std::printf("rate tolerance 1e-3: %.0f steps, 1e-4: %.0f steps\n", steps_loose, steps_tight);
@@ -113,9 +113,9 @@ TEST(PumpSimulation, CoarseStartReachesThePeriodicStateInFewerRevolutions) {
   const Means coarse = with("coarse", "0.01");
   const Means concentric = with("concentric", "0.01");
   const Means reference = with("concentric", "0.002");  // nearer the periodic orbit
-  ASSERT_EQ(coarse.result.status, "converged") << coarse.result.failure;
-  ASSERT_EQ(concentric.result.status, "converged") << concentric.result.failure;
-  ASSERT_EQ(reference.result.status, "converged") << reference.result.failure;
+  ASSERT_EQ(coarse.result.status, pg::RunStatus::kConverged) << coarse.result.failure;
+  ASSERT_EQ(concentric.result.status, pg::RunStatus::kConverged) << concentric.result.failure;
+  ASSERT_EQ(reference.result.status, pg::RunStatus::kConverged) << reference.result.failure;
   EXPECT_TRUE(coarse.result.coarse_start.used) << coarse.result.coarse_start.note;
   EXPECT_EQ(coarse.result.coarse_start.elements_circumferential, 16);
   EXPECT_FALSE(concentric.result.coarse_start.used);
@@ -144,7 +144,7 @@ TEST(PumpSimulation, CoarseStartReachesThePeriodicStateInFewerRevolutions) {
 TEST(PumpSimulation, CoarseStartIsSkippedOnACoarseMesh) {
   // 16 × 10: nothing coarser to start from.
   const Means m = run({"dynamics.model=\"quasistatic\"", "periodic.start=\"coarse\""});
-  ASSERT_EQ(m.result.status, "converged");
+  ASSERT_EQ(m.result.status, pg::RunStatus::kConverged);
   EXPECT_FALSE(m.result.coarse_start.used);
   EXPECT_NE(m.result.coarse_start.note.find("not finer"), std::string::npos);
 }

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <random>
 
-#include "dynamics/piston_model.hpp"
+#include "dynamics/dynamic_model.hpp"
 #include "film/film_solver.hpp"
 #include "io/loader.hpp"
 #include "test_support.hpp"
@@ -27,10 +27,9 @@ pg::io::Case coarse_baseline() {
 
 }  // namespace
 
-TEST(PistonModel, ConstraintJacobianMatchesFiniteDifferences) {
+TEST(DynamicModel, ConstraintJacobianMatchesFiniteDifferences) {
   const pg::io::Case c = coarse_baseline();
-  pg::film::FilmSolver film(c);
-  const dyn::PistonModel model(c, film);
+  const dyn::DynamicModel model(c, std::make_shared<const pg::film::FilmModel>(c));
   std::mt19937 gen(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double t = 0.011;  // s, about 100° of shaft angle
@@ -67,22 +66,22 @@ TEST(PistonModel, ConstraintJacobianMatchesFiniteDifferences) {
   EXPECT_NEAR(f[1], 0.0, 1e-15);  // rad
 }
 
-TEST(PistonModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
+TEST(DynamicModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   // A full-film state in the pumping stroke (no cavitation, no contact), so that the loads
   // are smooth in the state: the Jacobian's velocity columns come from the film's
   // sensitivities, its position columns from forward differences of film solves, and the
   // constraint terms from Φ_q; all against central differences of the right-hand side.
   const pg::io::Case c = coarse_baseline();
-  pg::film::FilmSolver film(c);
-  dyn::PistonModel model(c, film);
+  const dyn::DynamicModel model(c, std::make_shared<const pg::film::FilmModel>(c));
+  const auto ws = model.make_workspace();
   const double t = 60.0 * std::numbers::pi / 180.0 / model.omega();
   std::array<double, 12> y{};
   model.state_from_micro({1.5e-6, -2.5e-6, 3e-5, -2e-5}, {2e-4, -1e-4, 2e-3, 1e-3}, y.data());
-  const auto& base = model.evaluate(t, y.data());
+  const auto& base = model.evaluate(t, y.data(), *ws);
   ASSERT_EQ(base.loads.cavitated_area_fraction, 0.0);
   ASSERT_EQ(base.loads.contact_force, 0.0);
   std::array<double, 144> jac{};
-  model.jacobian(t, y.data(), jac.data());
+  model.jacobian(t, y.data(), jac.data(), *ws);
   std::array<double, 12> scale{};
   model.state_scales(scale.data());
   double worst = 0.0;
@@ -94,8 +93,8 @@ TEST(PistonModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
     ym[static_cast<std::size_t>(j)] -= h;
     std::array<double, 12> fp{};
     std::array<double, 12> fm{};
-    model.rhs(t, yp.data(), fp.data());
-    model.rhs(t, ym.data(), fm.data());
+    model.rhs(t, yp.data(), fp.data(), *ws);
+    model.rhs(t, ym.data(), fm.data(), *ws);
     double norm = 0.0;
     double err = 0.0;
     for (int i = 0; i < 12; ++i) {

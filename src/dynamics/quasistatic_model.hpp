@@ -1,0 +1,42 @@
+// The quasistatic micro-motion model (docs/model.md §8, the force-balance approach of the
+// Purdue FSTI line of work): the micro-motion inertia is neglected against the film; at each
+// instant the four in-plane force and moment balances are solved for the squeeze velocities,
+// and the eccentricities and tilts at the COM (the 4 states) are integrated.
+#pragma once
+
+#include "dynamics/micro_motion.hpp"
+
+namespace pg::dynamics {
+
+/// The quasistatic model's scratch: the film workspace and the warm start of the force
+/// balance (the last two converged balances, for a linear predictor).
+struct QuasistaticWorkspace : MotionWorkspace {
+  explicit QuasistaticWorkspace(const film::FilmModel& m) : MotionWorkspace(m) {}
+  std::array<double, 4> velocity{};  // the last balance's squeeze velocities
+  std::array<double, 4> previous_velocity{};
+  double time = -1.0;
+  double previous_time = -1.0;
+};
+
+class QuasistaticModel final : public MicroMotionModel {
+ public:
+  QuasistaticModel(const io::Case& c, std::shared_ptr<const film::FilmModel> film);
+
+  io::DynamicsModel kind() const override { return io::DynamicsModel::kQuasistatic; }
+  int state_size() const override { return 4; }
+  std::unique_ptr<MotionWorkspace> make_workspace() const override;
+  void state_from_micro(const std::array<double, 4>& position,
+                        const std::array<double, 4>& velocity, double* y) const override;
+  void rhs(double t, const double* y, double* ydot, MotionWorkspace& ws) const override;
+  const PistonSnapshot& evaluate(double t, const double* y, MotionWorkspace& ws) const override;
+  void state_scales(double* scale) const override;
+  std::array<double, 4> micro_position(double t, const double* y) const override;
+  std::optional<std::array<double, 4>> micro_velocity(double t, const double* y) const override;
+
+ private:
+  int position_count() const override { return 4; }
+  // Solves the force balance at (t, e) into ws (its velocities and snapshot).
+  void solve_balance(double t, const double* e, QuasistaticWorkspace& ws) const;
+};
+
+}  // namespace pg::dynamics
