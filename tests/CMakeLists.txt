@@ -27,6 +27,7 @@ pg_test_suite(pg_unit_tests unit
   unit/film_mesh_test.cpp
   unit/film_floor_test.cpp
   unit/sweep_test.cpp
+  unit/outputs_test.cpp
 )
 
 pg_test_suite(pg_verification_tests verification

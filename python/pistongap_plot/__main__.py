@@ -5,6 +5,7 @@ import os
 import sys
 
 from .errors import PlotInputError
+from .outputs import EXIT_INVALID_INPUT
 
 
 def main(argv=None):
@@ -30,7 +31,7 @@ def main(argv=None):
             written += report.write_report(run, stems)
     except PlotInputError as e:
         print(f"error: {e}", file=sys.stderr)
-        return 3
+        return EXIT_INVALID_INPUT
     if not args.quiet:
         for path in written:
             print(path)

@@ -6,6 +6,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from . import style
+from .outputs import q
 
 DEG = 180.0 / math.pi
 
@@ -15,8 +16,8 @@ FIG10_ANGLES = ("0deg", "45deg", "90deg", "180deg", "270deg")
 
 def _common(run):
     c = run.columns
-    a = c["shaft_angle"]
-    spans = style.strokes(a, c["axial_velocity"])
+    a = c[q("shaft_angle")]
+    spans = style.strokes(a, c[q("axial_velocity")])
     return c, a, spans
 
 
@@ -28,7 +29,7 @@ def fig07_chamber_pressure(run, out):
     c, a, spans = _common(run)
     fig, ax = plt.subplots(figsize=(6.4, 3.2))
     style.angle_axis(ax, spans)
-    ax.plot(a, c["chamber_pressure"] / 1e6, color="C3")
+    ax.plot(a, c[q("chamber_pressure")] / 1e6, color="C3")
     ax.set_ylabel("chamber pressure p_DC [MPa]")
     ax.set_title(_title(run, "Chamber pressure (paper Fig. 7)"), pad=14)
     style.stroke_labels(ax, spans)
@@ -39,10 +40,10 @@ def fig08a_gap_length(run, out):
     c, a, spans = _common(run)
     fig, ax = plt.subplots(figsize=(6.4, 3.4))
     style.angle_axis(ax, spans)
-    ax.plot(a, c["gap_length"] * 1e3, color="C0", label="gap length L_gap")
+    ax.plot(a, c[q("gap_length")] * 1e3, color="C0", label="gap length L_gap")
     ax.set_ylabel("gap length L_gap [mm]", color="C0")
     ax2 = ax.twinx()
-    ax2.plot(a, c["axial_velocity"], color="C1", ls="--", label="axial velocity v_p")
+    ax2.plot(a, c[q("axial_velocity")], color="C1", ls="--", label="axial velocity v_p")
     ax2.set_ylabel("axial velocity v_p [m/s]", color="C1")
     ax2.grid(False)
     lines = ax.get_lines() + ax2.get_lines()
@@ -57,16 +58,16 @@ def fig08b_eccentricity_tilt(run, out):
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
     style.angle_axis(ax1, spans, label=False)
     style.angle_axis(ax2, spans)
-    ax1.plot(a, c["ecc_x_com"] * 1e6, label="e_x (COM)")
-    ax1.plot(a, c["ecc_y_com"] * 1e6, label="e_y (COM)")
+    ax1.plot(a, c[q("eccentricity_x")] * 1e6, label="e_x (COM)")
+    ax1.plot(a, c[q("eccentricity_y")] * 1e6, label="e_y (COM)")
     clearance = run.geometry("clearance_m")
     if clearance:
         for s in (1, -1):
             ax1.axhline(s * clearance * 1e6, color="k", lw=0.8, ls=":")
     ax1.set_ylabel("eccentricity [µm]")
     ax1.legend(loc="upper right")
-    ax2.plot(a, c["tilt_x"] * 1e3, label="θ_x")
-    ax2.plot(a, c["tilt_y"] * 1e3, label="θ_y")
+    ax2.plot(a, c[q("tilt_x")] * 1e3, label="θ_x")
+    ax2.plot(a, c[q("tilt_y")] * 1e3, label="θ_y")
     ax2.set_ylabel("tilt [mrad]")
     ax2.legend(loc="upper right")
     ax1.set_title(_title(run, "Piston eccentricity and tilt (paper Fig. 8b)"), pad=14)
@@ -80,15 +81,15 @@ def fig08c_trajectories(run, out):
     clearance = run.geometry("clearance_m")
     for ax, edge, name in ((axes[0], "outer", "OLE (case side)"),
                            (axes[1], "inner", "ILE (chamber side)")):
-        x = c[f"ecc_x_{edge}"] * 1e6
-        y = c[f"ecc_y_{edge}"] * 1e6
+        x = c[q(f"eccentricity_x_{edge}")] * 1e6
+        y = c[q(f"eccentricity_y_{edge}")] * 1e6
         if clearance:
             t = np.linspace(0, 2 * np.pi, 361)
             r = clearance * 1e6
             ax.plot(r * np.cos(t), r * np.sin(t), color="k", lw=1.0, label="bore (radius c)")
             ax.set_xlim(-1.25 * r, 1.25 * r)
             ax.set_ylim(-1.25 * r, 1.25 * r)
-        sc = ax.scatter(x, y, c=c["shaft_angle"], cmap="twilight", s=4, vmin=0, vmax=360,
+        sc = ax.scatter(x, y, c=c[q("shaft_angle")], cmap="twilight", s=4, vmin=0, vmax=360,
                         rasterized=True)
         ax.plot(x[0], y[0], "ko", ms=4, label="φ = 0°")
         ax.set_aspect("equal")
@@ -106,8 +107,8 @@ def fig08c_trajectories(run, out):
 def fig09_forces_moments(run, out):
     c, a, spans = _common(run)
     fig, axes = plt.subplots(2, 2, figsize=(8.0, 5.4), sharex=True)
-    items = (("force_x", "F_x [N]", 1.0), ("force_y", "F_y [N]", 1.0),
-             ("moment_x", "M_x [N m]", 1.0), ("moment_y", "M_y [N m]", 1.0))
+    items = ((q("force_x"), "F_x [N]", 1.0), (q("force_y"), "F_y [N]", 1.0),
+             (q("moment_x"), "M_x [N m]", 1.0), (q("moment_y"), "M_y [N m]", 1.0))
     for ax, (col, label, scale) in zip(axes.flat, items):
         style.angle_axis(ax, spans, label=ax in axes[1])
         ax.plot(a, c[col] * scale)
@@ -166,28 +167,28 @@ def fig11_moft_friction_power_leakage(run, out):
     for i, ax in enumerate(axes):
         style.angle_axis(ax, spans, label=i == 3)
     ax = axes[0]
-    ax.plot(a, c["moft"] * 1e6, color="C0")
+    ax.plot(a, c[q("moft")] * 1e6, color="C0")
     ax.axhline(0, color="k", lw=0.8)
     ax.set_ylabel("MOFT h_min [µm]")
     style.stroke_labels(ax, spans)
     ax = axes[1]
-    ax.plot(a, c["friction_axial_viscous"], label="viscous")
-    ax.plot(a, c["friction_axial_contact"], label="asperity contact")
-    ax.plot(a, c["friction_axial_viscous"] + c["friction_axial_contact"], "k", lw=1,
+    ax.plot(a, c[q("friction_axial_viscous")], label="viscous")
+    ax.plot(a, c[q("friction_axial_contact")], label="asperity contact")
+    ax.plot(a, c[q("friction_axial_viscous")] + c[q("friction_axial_contact")], "k", lw=1,
             label="total")
     ax.set_ylabel("axial friction F_fz [N]")
     ax.legend(loc="upper right")
     ax = axes[2]
-    ax.plot(a, c["power_loss_viscous"], label="viscous")
-    ax.plot(a, c["power_loss_contact"], label="asperity contact")
-    ax.plot(a, c["power_loss_viscous"] + c["power_loss_contact"], "k", lw=1, label="total")
+    ax.plot(a, c[q("power_loss_viscous")], label="viscous")
+    ax.plot(a, c[q("power_loss_contact")], label="asperity contact")
+    ax.plot(a, c[q("power_loss_viscous")] + c[q("power_loss_contact")], "k", lw=1, label="total")
     ax.set_ylabel("friction power P_f [W]")
     ax.legend(loc="upper right")
     ax = axes[3]
     to_ml_min = 1e6 * 60.0
-    ax.plot(a, c["leakage_couette"] * to_ml_min, label="Couette")
-    ax.plot(a, c["leakage_poiseuille"] * to_ml_min, label="Poiseuille")
-    ax.plot(a, c["leakage_total"] * to_ml_min, "k", lw=1, label="total")
+    ax.plot(a, c[q("leakage_outer_couette")] * to_ml_min, label="Couette")
+    ax.plot(a, c[q("leakage_outer_poiseuille")] * to_ml_min, label="Poiseuille")
+    ax.plot(a, c[q("leakage_total")] * to_ml_min, "k", lw=1, label="total")
     ax.set_ylabel("leakage Q [mL/min]")
     ax.legend(loc="upper right")
     axes[0].set_title(_title(run, "MOFT, friction, friction power and leakage (paper Fig. 11)"),

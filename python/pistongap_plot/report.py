@@ -3,29 +3,31 @@
 import html
 import os
 
+from .outputs import q
+
 # (statistics key, label, display unit, factor from SI)
 ROWS = (
-    ("gap_length", "gap length L_gap", "mm", 1e3),
-    ("chamber_pressure", "chamber pressure p_DC", "MPa", 1e-6),
-    ("moft", "minimum film thickness (MOFT)", "µm", 1e6),
-    ("ecc_x_com", "eccentricity e_x at the COM", "µm", 1e6),
-    ("ecc_y_com", "eccentricity e_y at the COM", "µm", 1e6),
-    ("tilt_x", "tilt θ_x", "mrad", 1e3),
-    ("tilt_y", "tilt θ_y", "mrad", 1e3),
-    ("force_x", "film force F_x", "N", 1.0),
-    ("force_y", "film force F_y", "N", 1.0),
-    ("moment_x", "film moment M_x", "N m", 1.0),
-    ("moment_y", "film moment M_y", "N m", 1.0),
-    ("friction_axial_viscous", "axial friction, viscous", "N", 1.0),
-    ("friction_axial_contact", "axial friction, contact", "N", 1.0),
-    ("power_loss_viscous", "friction power, viscous", "W", 1.0),
-    ("power_loss_contact", "friction power, contact", "W", 1.0),
-    ("leakage_couette", "leakage, Couette", "mL/min", 6e7),
-    ("leakage_poiseuille", "leakage, Poiseuille", "mL/min", 6e7),
-    ("leakage_total", "leakage, total", "mL/min", 6e7),
-    ("contact_force", "asperity contact force", "N", 1.0),
-    ("cavitated_fraction", "cavitated area fraction", "1", 1.0),
-    ("swash_reaction", "swash-plate reaction λ", "N", 1.0),
+    (q("gap_length"), "gap length L_gap", "mm", 1e3),
+    (q("chamber_pressure"), "chamber pressure p_DC", "MPa", 1e-6),
+    (q("moft"), "minimum film thickness (MOFT)", "µm", 1e6),
+    (q("eccentricity_x"), "eccentricity e_x at the COM", "µm", 1e6),
+    (q("eccentricity_y"), "eccentricity e_y at the COM", "µm", 1e6),
+    (q("tilt_x"), "tilt θ_x", "mrad", 1e3),
+    (q("tilt_y"), "tilt θ_y", "mrad", 1e3),
+    (q("force_x"), "film force F_x", "N", 1.0),
+    (q("force_y"), "film force F_y", "N", 1.0),
+    (q("moment_x"), "film moment M_x", "N m", 1.0),
+    (q("moment_y"), "film moment M_y", "N m", 1.0),
+    (q("friction_axial_viscous"), "axial friction, viscous", "N", 1.0),
+    (q("friction_axial_contact"), "axial friction, contact", "N", 1.0),
+    (q("power_loss_viscous"), "friction power, viscous", "W", 1.0),
+    (q("power_loss_contact"), "friction power, contact", "W", 1.0),
+    (q("leakage_outer_couette"), "leakage, Couette", "mL/min", 6e7),
+    (q("leakage_outer_poiseuille"), "leakage, Poiseuille", "mL/min", 6e7),
+    (q("leakage_total"), "leakage, total", "mL/min", 6e7),
+    (q("contact_force"), "asperity contact force", "N", 1.0),
+    (q("cavitated_area_fraction"), "cavitated area fraction", "1", 1.0),
+    (q("swash_reaction"), "swash-plate reaction λ", "N", 1.0),
 )
 
 SOLVER_KEYS = ("integrator", "steps", "rhs_evaluations", "jacobian_evaluations",

@@ -9,16 +9,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import PlotInputError
+from .outputs import TIMESERIES
 
-# The columns every figure relies on; a timeseries.csv without one of them is malformed.
-REQUIRED_COLUMNS = (
-    "shaft_angle", "gap_length", "axial_velocity", "chamber_pressure",
-    "ecc_x_com", "ecc_y_com", "ecc_x_outer", "ecc_y_outer", "ecc_x_inner", "ecc_y_inner",
-    "tilt_x", "tilt_y", "moft", "force_x", "force_y", "moment_x", "moment_y",
-    "friction_axial_viscous", "friction_axial_contact", "power_loss_viscous",
-    "power_loss_contact", "leakage_couette", "leakage_poiseuille", "leakage_total",
-    "contact_force",
-)
+# Every time-series column of the output table (outputs.json); a timeseries.csv without one
+# of them is malformed (or from another version of pistongap).
+REQUIRED_COLUMNS = TIMESERIES
 
 
 @dataclass

@@ -10,6 +10,7 @@ import numpy as np
 
 from . import report, rundata, style
 from .errors import PlotInputError
+from .outputs import CONVERGED, index_key, q
 
 
 def _label(row, keys):
@@ -29,7 +30,7 @@ def load_sweep(folder):
     keys = [p["key"] for p in index["sweep"].get("parameters", [])]
     cases = []
     for row in index["rows"]:
-        if row.get("status") != "converged":
+        if row.get("status") != CONVERGED:
             continue
         run = rundata.load_run(os.path.join(folder, row.get("folder", "cases/" + row["id"])))
         cases.append((row, run))
@@ -43,13 +44,13 @@ def _overlay(cases, keys, panels, title, stem, out):
                              sharex=True, squeeze=False)
     axes = axes[:, 0]
     first = cases[0][1].columns
-    spans = style.strokes(first["shaft_angle"], first["axial_velocity"])
+    spans = style.strokes(first[q("shaft_angle")], first[q("axial_velocity")])
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(cases)))
     for i, (ax, (ylabel, fn)) in enumerate(zip(axes, panels)):
         style.angle_axis(ax, spans, label=i == len(panels) - 1)
         for color, (row, run) in zip(colors, cases):
             c = run.columns
-            ax.plot(c["shaft_angle"], fn(c), color=color, lw=1.2, label=_label(row, keys))
+            ax.plot(c[q("shaft_angle")], fn(c), color=color, lw=1.2, label=_label(row, keys))
         ax.set_ylabel(ylabel)
     axes[0].legend(loc="best", fontsize=7)
     style.stroke_labels(axes[0], spans)
@@ -86,22 +87,22 @@ def _means(cases, keys, name, out):
     fig, axes = plt.subplots(2, 2, figsize=(9.0, 6.4), layout="constrained")
     w = 0.38
     ax = axes[0, 0]
-    ax.bar(x - w / 2, [s["power_loss_viscous_mean"] for s in st], w, label="viscous")
-    ax.bar(x + w / 2, [s["power_loss_contact_mean"] for s in st], w, label="contact")
+    ax.bar(x - w / 2, [s[index_key("power_loss_viscous", "mean")] for s in st], w, label="viscous")
+    ax.bar(x + w / 2, [s[index_key("power_loss_contact", "mean")] for s in st], w, label="contact")
     ax.set_ylabel("mean friction power [W]")
     ax.legend()
     ax = axes[0, 1]
-    ax.bar(x - w / 2, [s["leakage_couette_mean"] * 6e7 for s in st], w, label="Couette")
-    ax.bar(x + w / 2, [s["leakage_poiseuille_mean"] * 6e7 for s in st], w, label="Poiseuille")
+    ax.bar(x - w / 2, [s[index_key("leakage_outer_couette", "mean")] * 6e7 for s in st], w, label="Couette")
+    ax.bar(x + w / 2, [s[index_key("leakage_outer_poiseuille", "mean")] * 6e7 for s in st], w, label="Poiseuille")
     ax.set_ylabel("mean leakage [mL/min]")
     ax.legend()
     ax = axes[1, 0]
-    ax.bar(x, [s["moft_min"] * 1e6 for s in st], 0.6, color="C2")
+    ax.bar(x, [s[index_key("moft", "min")] * 1e6 for s in st], 0.6, color="C2")
     ax.axhline(0, color="k", lw=0.8)
     ax.set_ylabel("minimum MOFT [µm]")
     ax = axes[1, 1]
-    ax.bar(x - w / 2, [s["friction_axial_viscous_mean"] for s in st], w, label="viscous")
-    ax.bar(x + w / 2, [s["friction_axial_contact_mean"] for s in st], w, label="contact")
+    ax.bar(x - w / 2, [s[index_key("friction_axial_viscous", "mean")] for s in st], w, label="viscous")
+    ax.bar(x + w / 2, [s[index_key("friction_axial_contact", "mean")] for s in st], w, label="contact")
     ax.set_ylabel("mean axial friction [N]")
     ax.legend()
     for a in axes.flat:
@@ -116,28 +117,28 @@ def plot_sweep(folder):
     name = index["sweep"].get("name", os.path.basename(os.path.normpath(folder)))
     out = os.path.join(folder, "figures")
     written = []
-    written += _overlay(cases, keys, [("gap length [mm]", lambda c: c["gap_length"] * 1e3)],
+    written += _overlay(cases, keys, [("gap length [mm]", lambda c: c[q("gap_length")] * 1e3)],
                         f"Gap length (paper Fig. 13b/c) — {name}", "sweep_gap_length", out)
     written += _overlay(
         cases, keys,
-        [("tilt θ_x [mrad]", lambda c: c["tilt_x"] * 1e3),
-         ("tilt θ_y [mrad]", lambda c: c["tilt_y"] * 1e3),
-         ("e_x at COM [µm]", lambda c: c["ecc_x_com"] * 1e6),
-         ("e_y at COM [µm]", lambda c: c["ecc_y_com"] * 1e6)],
+        [("tilt θ_x [mrad]", lambda c: c[q("tilt_x")] * 1e3),
+         ("tilt θ_y [mrad]", lambda c: c[q("tilt_y")] * 1e3),
+         ("e_x at COM [µm]", lambda c: c[q("eccentricity_x")] * 1e6),
+         ("e_y at COM [µm]", lambda c: c[q("eccentricity_y")] * 1e6)],
         f"Tilt and eccentricity (paper Figs. 14, 17) — {name}", "sweep_tilt_eccentricity", out)
     written += _overlay(
         cases, keys,
-        [("MOFT [µm]", lambda c: c["moft"] * 1e6),
+        [("MOFT [µm]", lambda c: c[q("moft")] * 1e6),
          ("axial friction [N]",
-          lambda c: c["friction_axial_viscous"] + c["friction_axial_contact"]),
-         ("friction power [W]", lambda c: c["power_loss_viscous"] + c["power_loss_contact"]),
-         ("leakage [mL/min]", lambda c: c["leakage_total"] * 6e7)],
+          lambda c: c[q("friction_axial_viscous")] + c[q("friction_axial_contact")]),
+         ("friction power [W]", lambda c: c[q("power_loss_viscous")] + c[q("power_loss_contact")]),
+         ("leakage [mL/min]", lambda c: c[q("leakage_total")] * 6e7)],
         f"MOFT, friction, friction power, leakage (paper Figs. 14, 17) — {name}",
         "sweep_moft_friction_power_leakage", out)
     written += _overlay(
         cases, keys,
-        [("Poiseuille leakage [mL/min]", lambda c: c["leakage_poiseuille"] * 6e7),
-         ("Couette leakage [mL/min]", lambda c: c["leakage_couette"] * 6e7)],
+        [("Poiseuille leakage [mL/min]", lambda c: c[q("leakage_outer_poiseuille")] * 6e7),
+         ("Couette leakage [mL/min]", lambda c: c[q("leakage_outer_couette")] * 6e7)],
         f"Poiseuille and Couette leakage (paper Fig. 16) — {name}", "sweep_leakage", out)
     written += _mixed(cases, keys, name, out)
     written += _means(cases, keys, name, out)
@@ -151,7 +152,7 @@ def _write_report(folder, index, keys, written):
         s = r.get("statistics", {})
         fmt = lambda v, f=1.0: "" if v is None else f"{v * f:.4g}"  # noqa: E731
         rows.append([r["id"]] + [r.get(k, "") for k in keys] + [
-            r["status"], fmt(s.get("moft_min"), 1e6), fmt(r.get("mean_friction_power_W")),
+            r["status"], fmt(s.get(index_key("moft", "min")), 1e6), fmt(r.get("mean_friction_power_W")),
             fmt(r.get("mean_leakage_m3_s"), 6e7),
             ", ".join(f"{a:g}°–{b:g}°" for a, b in r.get("mixed_lubrication_intervals_deg", [])),
             f"{r.get('wall_time_s', 0):.1f}", r.get("reason", "")])

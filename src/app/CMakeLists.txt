@@ -2,7 +2,6 @@
 add_library(pg_app STATIC
   check.cpp
   film.cpp
-  field_output.cpp
   plot.cpp
   sweep.cpp
   run.cpp

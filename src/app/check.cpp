@@ -11,6 +11,7 @@
 #include "pistongap/version.hpp"
 #include "pump/chamber_pressure.hpp"
 #include "pump/kinematics.hpp"
+#include "sim/outputs.hpp"
 #include "tribology/flow_factors.hpp"
 
 namespace pg::app {
@@ -166,6 +167,11 @@ int run_check(const CheckOptions& options) {
 
 int run_case_reference() {
   fmt::print("{}", io::case_reference_markdown());
+  return kExitOk;
+}
+
+int run_output_reference(bool json) {
+  fmt::print("{}", json ? sim::outputs_json() : sim::outputs_markdown());
   return kExitOk;
 }
 

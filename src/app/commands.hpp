@@ -77,4 +77,8 @@ int run_sweep(const SweepOptions& options);
 /// `pistongap case-reference`: print docs/case-reference.md.
 int run_case_reference();
 
+/// `pistongap output-reference [--json]`: print docs/outputs.md (or
+/// python/pistongap_plot/outputs.json).
+int run_output_reference(bool json);
+
 }  // namespace pg::app

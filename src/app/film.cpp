@@ -7,61 +7,20 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
-#include "app/field_output.hpp"
 #include "core/error.hpp"
+#include "film/film_output.hpp"
 #include "film/film_solver.hpp"
 #include "io/fields.hpp"
 #include "io/pose.hpp"
+#include "io/schema.hpp"
 #include "pistongap/version.hpp"
+#include "sim/outputs.hpp"
 
 namespace pg::app {
 
 namespace {
 
 using nlohmann::ordered_json;
-
-struct Entry {
-  const char* key;
-  double film::FilmLoads::*member;
-  const char* unit;
-};
-
-// The keys of `results` in the JSON (issue 3), with their SI units.
-const std::vector<Entry>& result_entries() {
-  using L = film::FilmLoads;
-  static const std::vector<Entry> entries = {
-      {"force_x", &L::force_x, "N"},
-      {"force_y", &L::force_y, "N"},
-      {"moment_x", &L::moment_x, "N m"},
-      {"moment_y", &L::moment_y, "N m"},
-      {"contact_force_x", &L::contact_force_x, "N"},
-      {"contact_force_y", &L::contact_force_y, "N"},
-      {"contact_moment_x", &L::contact_moment_x, "N m"},
-      {"contact_moment_y", &L::contact_moment_y, "N m"},
-      {"friction_force_x", &L::friction_force_x, "N"},
-      {"friction_force_y", &L::friction_force_y, "N"},
-      {"friction_force_axial", &L::friction_force_axial, "N"},
-      {"friction_axial_viscous", &L::friction_axial_viscous, "N"},
-      {"friction_axial_contact", &L::friction_axial_contact, "N"},
-      {"friction_moment_x", &L::friction_moment_x, "N m"},
-      {"friction_moment_y", &L::friction_moment_y, "N m"},
-      {"leakage_outer_poiseuille", &L::leakage_outer_poiseuille, "m^3/s"},
-      {"leakage_outer_couette", &L::leakage_outer_couette, "m^3/s"},
-      {"leakage_inner_poiseuille", &L::leakage_inner_poiseuille, "m^3/s"},
-      {"leakage_inner_couette", &L::leakage_inner_couette, "m^3/s"},
-      {"power_loss_viscous", &L::power_loss_viscous, "W"},
-      {"power_loss_contact", &L::power_loss_contact, "W"},
-      {"moft", &L::moft, "m"},
-      {"moft_theta", &L::moft_theta, "rad"},
-      {"moft_zeta", &L::moft_zeta, "m"},
-      {"contact_force", &L::contact_force, "N"},
-      {"contact_area_fraction", &L::contact_area_fraction, "1"},
-      {"cavitated_area_fraction", &L::cavitated_area_fraction, "1"},
-      {"pressure_max", &L::pressure_max, "Pa"},
-      {"gap_length", &L::gap_length, "m"},
-  };
-  return entries;
-}
 
 film::FilmState state_for(const film::FilmSolver& solver, const io::Pose& pose) {
   film::FilmState s = solver.nominal_state(pose.shaft_angle);
@@ -98,41 +57,28 @@ int run_film(const FilmOptions& options) {
   j["pistongap"] = {{"version", kVersion}, {"commit", kGitCommit}};
   j["case"] = options.case_path;
   j["pose_file"] = options.pose_path;
-  j["state"] = {{"outer_edge", state.outer_edge},
-                {"inner_edge", state.inner_edge},
-                {"axial_velocity", state.axial_velocity},
-                {"sliding_velocity", state.sliding_velocity},
-                {"chamber_pressure", state.chamber_pressure},
-                {"eccentricity_x", state.ecc_x},
-                {"eccentricity_y", state.ecc_y},
-                {"tilt_x", state.tilt_x},
-                {"tilt_y", state.tilt_y},
-                {"eccentricity_x_rate", state.ecc_x_rate},
-                {"eccentricity_y_rate", state.ecc_y_rate},
-                {"tilt_x_rate", state.tilt_x_rate},
-                {"tilt_y_rate", state.tilt_y_rate}};
-  j["state_units"] = {{"outer_edge", "m"},
-                      {"inner_edge", "m"},
-                      {"axial_velocity", "m/s"},
-                      {"sliding_velocity", "m/s"},
-                      {"chamber_pressure", "Pa"},
-                      {"eccentricity_x", "m"},
-                      {"eccentricity_y", "m"},
-                      {"tilt_x", "rad"},
-                      {"tilt_y", "rad"},
-                      {"eccentricity_x_rate", "m/s"},
-                      {"eccentricity_y_rate", "m/s"},
-                      {"tilt_x_rate", "rad/s"},
-                      {"tilt_y_rate", "rad/s"}};
+  // The state, results and their units from the output table (sim/outputs.hpp).
+  const dynamics::PistonSnapshot snap = sim::film_snapshot(state, loads);
+  ordered_json state_json;
+  ordered_json state_units;
   ordered_json results;
   ordered_json units;
-  for (const auto& e : result_entries()) {
-    results[e.key] = loads.*(e.member);
-    units[e.key] = e.unit;
+  for (const auto& q : sim::output_quantities()) {
+    const std::string name(q.name);
+    if (q.uses & sim::kFilmState) {
+      state_json[name] = q.value(snap);
+      state_units[name] = q.unit;
+    }
+    if (q.uses & sim::kFilmResult) {
+      results[name] = q.value(snap);
+      units[name] = q.unit;
+    }
   }
+  j["state"] = state_json;
+  j["state_units"] = state_units;
   j["results"] = results;
   j["units"] = units;
-  j["solver"] = {{"mesh", c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped"},
+  j["solver"] = {{"mesh", io::choice_name(c, "film.mesh")},
                  {"elements_circumferential", solver.fem().n_theta()},
                  {"mesh_rows", solver.mesh_rows()},
                  {"rows_in_gap", solver.fem().row_hi() - solver.fem().row_lo() + 1},
@@ -142,9 +88,8 @@ int run_film(const FilmOptions& options) {
   const std::string json_text = j.dump(2) + "\n";
 
   fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",
-             kVersion, pose.shaft_angle * 180.0 / std::numbers::pi,
-             c.film.mesh == io::MeshMethod::kSnapped ? "snapped" : "mapped", solver.fem().n_theta(),
-             solver.fem().row_hi() - solver.fem().row_lo() + 1);
+             kVersion, pose.shaft_angle * 180.0 / std::numbers::pi, io::choice_name(c, "film.mesh"),
+             solver.fem().n_theta(), solver.fem().row_hi() - solver.fem().row_lo() + 1);
   fmt::print(
       "  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
       loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3, state.axial_velocity,
@@ -174,10 +119,10 @@ int run_film(const FilmOptions& options) {
     std::filesystem::create_directories(dir);
     const film::FilmFields fields = solver.fields();
     io::write_text_atomically(dir / "results.json", json_text);
-    io::write_text_atomically(dir / "fields.csv", fields_csv(fields));
-    write_field_vtu(dir / "film_unwrapped.vtu", fields, c.piston.radius, false);
+    io::write_text_atomically(dir / "fields.csv", film::fields_csv(fields));
+    film::write_field_vtu(dir / "film_unwrapped.vtu", fields, c.piston.radius, false);
     if (options.wrapped_vtu) {
-      write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
+      film::write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
     }
     io::write_text_atomically(
         dir / "case.resolved.toml",

@@ -28,7 +28,8 @@ int run(int argc, char** argv) {
                         "Also write the resolved case (TOML) to this file");
 
   pg::app::FilmOptions film;
-  auto* film_cmd = app.add_subcommand("film", "Solve the gap for one piston pose (docs/model.md §2-6)");
+  auto* film_cmd =
+      app.add_subcommand("film", "Solve the gap for one piston pose (docs/model.md §2-6)");
   film_cmd->add_option("case", film.case_path, "Case file (TOML)")->required();
   film_cmd->add_option("pose", film.pose_path, "Pose file (TOML with a [pose] table)")->required();
   film_cmd->add_option("--set", film.overrides,
@@ -73,6 +74,11 @@ int run(int argc, char** argv) {
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress output");
 
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
+  bool outputs_json = false;
+  auto* outputs_cmd = app.add_subcommand(
+      "output-reference", "Print the output quantities, run statuses and exit codes (Markdown)");
+  outputs_cmd->add_flag("--json", outputs_json,
+                        "Print them as JSON (python/pistongap_plot/outputs.json)");
 
   try {
     app.parse(argc, argv);
@@ -95,6 +101,7 @@ int run(int argc, char** argv) {
       return pg::app::run_film(film);
     }
     if (app.got_subcommand("case-reference")) return pg::app::run_case_reference();
+    if (outputs_cmd->parsed()) return pg::app::run_output_reference(outputs_json);
   } catch (const pg::InputError& e) {
     std::fflush(stdout);
     fmt::print(stderr, "error: {}\n", e.what());

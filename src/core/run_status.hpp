@@ -8,12 +8,13 @@
 
 namespace pg {
 
-enum class RunStatus { kConverged, kNotPeriodic, kFailed };
+/// kInvalid is a sweep case whose input was invalid (exit code 3); a run never writes it.
+enum class RunStatus { kConverged, kNotPeriodic, kFailed, kInvalid };
 
-inline constexpr std::array<RunStatus, 3> kAllRunStatuses = {
-    RunStatus::kConverged, RunStatus::kNotPeriodic, RunStatus::kFailed};
+inline constexpr std::array<RunStatus, 4> kAllRunStatuses = {
+    RunStatus::kConverged, RunStatus::kNotPeriodic, RunStatus::kFailed, RunStatus::kInvalid};
 
-/// The status's name in result files: "converged", "not periodic", "failed".
+/// The status's name in result files: "converged", "not periodic", "failed", "invalid".
 constexpr std::string_view to_string(RunStatus s) {
   switch (s) {
     case RunStatus::kConverged:
@@ -22,6 +23,8 @@ constexpr std::string_view to_string(RunStatus s) {
       return "not periodic";
     case RunStatus::kFailed:
       return "failed";
+    case RunStatus::kInvalid:
+      return "invalid";
   }
   return "failed";
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -170,7 +171,8 @@ std::vector<Field> build_schema() {
     Field jy = jx;
     jy.key = "piston.inertia_y";
     jy.doc =
-        "Moment of inertia J_py about the COM, about y. Default: solid cylinder (docs/model.md §8).";
+        "Moment of inertia J_py about the COM, about y. Default: solid cylinder (docs/model.md "
+        "§8).";
     jy.bind = [](Case& c, const Value& v) {
       c.piston.inertia_y = v.number;
       c.piston.inertia_y_given = true;
@@ -198,10 +200,11 @@ std::vector<Field> build_schema() {
            "bore.block_position, not both."},
       u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.bore.min_overlap; }));
   f.push_back(optional_quantity(
-      Spec{"bore.block_position", P::kOptional, "\"27.498 mm\"",
-           "Block position given as z_case, the axial coordinate of the bore's case-side edge "
-           "in the world frame (docs/model.md §2.1); held fixed when the tilt changes. Give this or "
-           "bore.min_overlap, not both."},
+      Spec{
+          "bore.block_position", P::kOptional, "\"27.498 mm\"",
+          "Block position given as z_case, the axial coordinate of the bore's case-side edge "
+          "in the world frame (docs/model.md §2.1); held fixed when the tilt changes. Give this or "
+          "bore.min_overlap, not both."},
       u::kLength, "mm", any(), [](auto& c) -> auto& { return c.bore.block_position; }));
 
   // [pump]
@@ -219,7 +222,8 @@ std::vector<Field> build_schema() {
       [](auto& c) -> auto& { return c.pump.shaft_speed; }));
   f.push_back(quantity(
       Spec{"pump.block_inertia", P::kDefaulted, "\"0.01 kg m^2\"",
-           "Polar moment of inertia J_cz of the cylinder block in the mass matrix (docs/model.md §8). "
+           "Polar moment of inertia J_cz of the cylinder block in the mass matrix (docs/model.md "
+           "§8). "
            "The shaft angle is prescribed, so it only enters the shaft-torque reaction."},
       u::kMomentOfInertia, "kg m^2", positive(),
       [](auto& c) -> auto& { return c.pump.block_inertia; }));
@@ -781,6 +785,14 @@ std::string case_reference_markdown() {
     }
   }
   return out;
+}
+
+std::string choice_name(const Case& c, std::string_view key) {
+  const Field* f = find_field(key);
+  if (f == nullptr || f->kind != Kind::kChoice) {
+    throw std::out_of_range(std::string(key) + " is not a choice key of the case schema");
+  }
+  return f->get(c).value().text;
 }
 
 }  // namespace pg::io

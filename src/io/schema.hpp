@@ -86,6 +86,10 @@ std::string to_toml_literal(const Field& field, const Value& value);
 /// Human text of a range in display units: "> 0 mm", "between 0 and 0.5".
 std::string describe_range(const Field& field);
 
+/// The name of a choice key's value in a case ("dynamic", "snapped", ...), as the case file
+/// spells it. Throws std::out_of_range if `key` is not a choice key.
+std::string choice_name(const Case& c, std::string_view key);
+
 /// docs/case-reference.md, generated from the schema.
 std::string case_reference_markdown();
 

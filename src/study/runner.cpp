@@ -17,9 +17,11 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "core/run_status.hpp"
 #include "io/fields.hpp"
 #include "io/loader.hpp"
 #include "pump/kinematics.hpp"
+#include "sim/outputs.hpp"
 
 namespace pg::study {
 
@@ -36,25 +38,18 @@ std::string statistic_key(const std::string& column, const std::string& statisti
   return key;
 }
 
-// Index columns from each case's summary.json statistics: (column, statistic).
+// Index columns from each case's summary.json statistics: (quantity, statistic), from the
+// output table's index flags (sim/outputs.hpp).
 const std::vector<std::pair<std::string, std::string>>& index_statistics() {
-  static const std::vector<std::pair<std::string, std::string>> cols = {
-      {"moft", "min"},
-      {"moft", "mean"},
-      {"moft", "max"},
-      {"tilt_x", "max"},
-      {"tilt_y", "min"},
-      {"ecc_y_com", "max"},
-      {"friction_axial_viscous", "mean"},
-      {"friction_axial_contact", "mean"},
-      {"power_loss_viscous", "mean"},
-      {"power_loss_contact", "mean"},
-      {"leakage_couette", "mean"},
-      {"leakage_poiseuille", "mean"},
-      {"leakage_total", "mean"},
-      {"contact_force", "mean"},
-      {"gap_length", "min"},
-      {"gap_length", "max"}};
+  static const std::vector<std::pair<std::string, std::string>> cols = [] {
+    std::vector<std::pair<std::string, std::string>> v;
+    for (const auto& q : sim::output_quantities()) {
+      if (q.uses & sim::kIndexMin) v.emplace_back(q.name, "min");
+      if (q.uses & sim::kIndexMean) v.emplace_back(q.name, "mean");
+      if (q.uses & sim::kIndexMax) v.emplace_back(q.name, "max");
+    }
+    return v;
+  }();
   return cols;
 }
 
@@ -106,7 +101,7 @@ struct Child {
 };
 
 void write_case_record(const fs::path& tmp, const Sweep& s, const SweepCase& c,
-                       const std::vector<std::string>& overrides, const std::string& status,
+                       const std::vector<std::string>& overrides, RunStatus status,
                        const std::string& reason, int exit_code, double wall) {
   ordered_json j;
   j["id"] = c.id;
@@ -116,7 +111,7 @@ void write_case_record(const fs::path& tmp, const Sweep& s, const SweepCase& c,
   j["values"] = v;
   j["base_case"] = fs::absolute(s.base_case).lexically_normal().string();
   j["overrides"] = overrides;
-  j["status"] = status;
+  j["status"] = to_string(status);
   j["reason"] = reason;
   j["exit_code"] = exit_code;
   j["wall_time_s"] = wall;
@@ -168,23 +163,23 @@ pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::strin
   return pid;
 }
 
-std::string status_of_run(const fs::path& tmp, int exit_code, std::string& reason) {
+RunStatus status_of_run(const fs::path& tmp, int exit_code, std::string& reason) {
   const fs::path summary = tmp / "summary.json";
-  if (exit_code == 3) {
+  if (exit_code == kExitInvalidInput) {
     reason = reason_from_log(tmp / "run.log");
-    return "invalid";
+    return RunStatus::kInvalid;
   }
   if (fs::exists(summary)) {
     try {
       const auto j = nlohmann::json::parse(io::read_text_file(summary, "sweep"));
       reason = j.value("failure", "");
-      return j.value("status", "failed");
+      return parse_run_status(j.value("status", "")).value_or(RunStatus::kFailed);
     } catch (const std::exception&) {
     }
   }
   reason = reason_from_log(tmp / "run.log");
   if (reason.empty()) reason = fmt::format("the case process ended with code {}", exit_code);
-  return "failed";
+  return RunStatus::kFailed;
 }
 
 }  // namespace
@@ -277,7 +272,8 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
       for (std::size_t p = reason.find("\n  "); p != std::string::npos; p = reason.find("\n  ")) {
         reason.replace(p, 3, p > 0 && reason[p - 1] == ':' ? " " : "; ");
       }
-      write_case_record(ch.tmp, s, c, ch.overrides, "invalid", reason, 3, 0.0);
+      write_case_record(ch.tmp, s, c, ch.overrides, RunStatus::kInvalid, reason, kExitInvalidInput,
+                        0.0);
       finish_case(ch.tmp, case_dir(o.out_dir, c));
       ++tally.done;
       ++tally.failed;
@@ -304,14 +300,14 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
     if (it == running.end()) continue;
     const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
     std::string reason;
-    const std::string status = status_of_run(it->tmp, code, reason);
+    const RunStatus status = status_of_run(it->tmp, code, reason);
     const double wall = seconds(it->start, std::chrono::steady_clock::now());
     write_case_record(it->tmp, s, *it->c, it->overrides, status, reason, code, wall);
     finish_case(it->tmp, case_dir(o.out_dir, *it->c));
     ++tally.done;
-    if (status != "converged") ++tally.failed;
-    if (!o.quiet && status != "converged") {
-      fmt::print(stderr, "{}case {} {}: {}\n", who, it->c->id, status, reason);
+    if (status != RunStatus::kConverged) ++tally.failed;
+    if (!o.quiet && status != RunStatus::kConverged) {
+      fmt::print(stderr, "{}case {} {}: {}\n", who, it->c->id, to_string(status), reason);
     }
     running.erase(it);
     if (o.ranks == 1) write_index(s, o.out_dir);
@@ -352,12 +348,12 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
         sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "sweep"));
       }
     } catch (const std::exception& e) {
-      rec["status"] = "failed";
+      rec["status"] = to_string(RunStatus::kFailed);
       rec["reason"] = fmt::format("unreadable case record: {}", e.what());
     }
     ++tally.done;
-    const std::string status = rec.value("status", "failed");
-    if (status != "converged") ++tally.failed;
+    const std::string status = rec.value("status", std::string(to_string(RunStatus::kFailed)));
+    if (parse_run_status(status) != RunStatus::kConverged) ++tally.failed;
     ordered_json row;
     row["id"] = c.id;
     for (const auto& [k, d] : c.values) row[k] = d;

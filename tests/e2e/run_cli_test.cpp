@@ -32,19 +32,24 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
                          dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_file(out / "timeseries.csv");
+  // The columns of the output table (docs/outputs.md), spelled out: a rename must show here.
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "shaft_angle [deg],time [s],gap_length [m],outer_edge [m],inner_edge "
-            "[m],axial_velocity [m/s],"
-            "chamber_pressure [Pa],ecc_x_com [m],ecc_y_com [m],ecc_x_outer [m],ecc_y_outer "
-            "[m],ecc_x_inner [m],"
-            "ecc_y_inner [m],tilt_x [rad],tilt_y [rad],moft [m],moft_theta [rad],moft_zeta "
-            "[m],force_x [N],"
-            "force_y [N],moment_x [N m],moment_y [N m],friction_axial_viscous "
-            "[N],friction_axial_contact [N],"
-            "power_loss_viscous [W],power_loss_contact [W],leakage_couette "
-            "[m^3/s],leakage_poiseuille [m^3/s],"
-            "leakage_total [m^3/s],contact_force [N],cavitated_fraction [1],swash_reaction [N],"
-            "constraint_residual [m],integrator_steps [1]");
+            "shaft_angle [deg],time [s],gap_length [m],outer_edge [m],inner_edge [m],"
+            "axial_velocity [m/s],sliding_velocity [m/s],chamber_pressure [Pa],"
+            "eccentricity_x [m],eccentricity_y [m],eccentricity_x_outer [m],"
+            "eccentricity_y_outer [m],eccentricity_x_inner [m],eccentricity_y_inner [m],"
+            "tilt_x [rad],tilt_y [rad],moft [m],moft_theta [rad],moft_zeta [m],force_x [N],"
+            "force_y [N],moment_x [N m],moment_y [N m],contact_force_x [N],"
+            "contact_force_y [N],contact_moment_x [N m],contact_moment_y [N m],"
+            "friction_force_x [N],friction_force_y [N],friction_force_axial [N],"
+            "friction_axial_viscous [N],friction_axial_contact [N],friction_moment_x [N m],"
+            "friction_moment_y [N m],power_loss_viscous [W],power_loss_contact [W],"
+            "power_loss_total [W],leakage_outer_couette [m^3/s],"
+            "leakage_outer_poiseuille [m^3/s],leakage_total [m^3/s],"
+            "leakage_inner_couette [m^3/s],leakage_inner_poiseuille [m^3/s],"
+            "contact_force [N],contact_area_fraction [1],cavitated_area_fraction [1],"
+            "pressure_max [Pa],swash_reaction [N],constraint_residual [m],"
+            "integrator_steps [1]");
   EXPECT_EQ(count_lines(csv), 1 + 720);  // one row per 0.5° of the converged revolution
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
   EXPECT_EQ(s["status"], "converged");

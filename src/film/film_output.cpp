@@ -1,4 +1,4 @@
-#include "app/field_output.hpp"
+#include "film/film_output.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -8,9 +8,9 @@
 
 #include "io/fields.hpp"
 
-namespace pg::app {
+namespace pg::film {
 
-std::string fields_csv(const film::FilmFields& f) {
+std::string fields_csv(const FilmFields& f) {
   fmt::memory_buffer b;
   auto out = std::back_inserter(b);
   fmt::format_to(out,
@@ -28,7 +28,7 @@ std::string fields_csv(const film::FilmFields& f) {
   return fmt::to_string(b);
 }
 
-void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& f, double radius,
+void write_field_vtu(const std::filesystem::path& file, const FilmFields& f, double radius,
                      bool wrapped) {
   const int cols = wrapped ? f.n_theta : f.n_theta + 1;
   std::vector<double> points;
@@ -69,4 +69,4 @@ void write_field_vtu(const std::filesystem::path& file, const film::FilmFields& 
   io::write_vtu(file, points, tris, data);
 }
 
-}  // namespace pg::app
+}  // namespace pg::film

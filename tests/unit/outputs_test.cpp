@@ -1,0 +1,73 @@
+// The output table (sim/outputs.hpp) and the files generated from it.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/run_status.hpp"
+#include "sim/outputs.hpp"
+#include "test_support.hpp"
+
+namespace sim = pg::sim;
+
+TEST(Outputs, DocsAndPythonSchemaAreGeneratedFromTheTable) {
+  // docs/outputs.md and the plotting package's outputs.json are regenerated
+  // (pistongap output-reference [--json]) whenever the table changes.
+  EXPECT_EQ(pg::testing::read_file(pg::testing::source_dir() / "docs" / "outputs.md"),
+            sim::outputs_markdown())
+      << "run: ./build/release/pistongap output-reference > docs/outputs.md";
+  EXPECT_EQ(pg::testing::read_file(pg::testing::source_dir() / "python" / "pistongap_plot" /
+                                   "outputs.json"),
+            sim::outputs_json())
+      << "run: ./build/release/pistongap output-reference --json > "
+         "python/pistongap_plot/outputs.json";
+}
+
+TEST(Outputs, NamesAreUniqueAndEveryQuantityAppearsSomewhere) {
+  std::set<std::string> names;
+  for (const auto& q : sim::output_quantities()) {
+    EXPECT_TRUE(names.insert(std::string(q.name)).second) << "duplicate name " << q.name;
+    EXPECT_NE(q.uses, 0u) << q.name << " appears nowhere";
+    EXPECT_FALSE(q.unit.empty()) << q.name;
+    EXPECT_FALSE(q.description.empty()) << q.name;
+    // A sweep index statistic is one of summary.json's statistics, which exist only for the
+    // time-series quantities.
+    if (q.uses & (sim::kIndexMin | sim::kIndexMean | sim::kIndexMax)) {
+      EXPECT_TRUE(q.uses & sim::kTimeSeries) << q.name;
+    }
+  }
+  EXPECT_THROW(sim::output_quantity("ecc_x_com"), std::out_of_range);  // renamed
+  EXPECT_EQ(sim::output_quantity("leakage_total").unit, "m^3/s");
+}
+
+TEST(Outputs, AccessorsReadTheFieldsTheyName) {
+  pg::film::FilmState s;
+  s.outer_edge = -0.01;
+  s.inner_edge = 0.02;
+  s.ecc_x = 1e-6;
+  s.tilt_y = 1e-4;
+  pg::film::FilmLoads l;
+  l.leakage_outer_couette = 2.0;
+  l.leakage_outer_poiseuille = 3.0;
+  l.power_loss_viscous = 5.0;
+  l.power_loss_contact = 7.0;
+  const auto snap = sim::film_snapshot(s, l);
+  EXPECT_EQ(sim::output_quantity("leakage_total").value(snap), 5.0);
+  EXPECT_EQ(sim::output_quantity("power_loss_total").value(snap), 12.0);
+  // e_x(ζ) = e_x + ζ θ_y at the outer edge: 1e-6 − 0.01 · 1e-4 = 0.
+  EXPECT_NEAR(sim::output_quantity("eccentricity_x_outer").value(snap), 0.0, 1e-20);
+  EXPECT_NEAR(sim::output_quantity("eccentricity_x_inner").value(snap), 3e-6, 1e-20);
+}
+
+TEST(Outputs, RunStatusesRoundTrip) {
+  for (const pg::RunStatus s : pg::kAllRunStatuses) {
+    EXPECT_EQ(pg::parse_run_status(pg::to_string(s)), s);
+  }
+  EXPECT_FALSE(pg::parse_run_status("convergd").has_value());
+  const auto j = nlohmann::json::parse(sim::outputs_json());
+  EXPECT_EQ(j["exit_codes"]["invalid_input"], pg::kExitInvalidInput);
+  EXPECT_EQ(j["run_statuses"].size(), pg::kAllRunStatuses.size());
+}
