@@ -88,6 +88,7 @@ class PeriodicStripFem {
 
   /// Element inputs, indexed by triangle; only triangles in bands row_lo..row_hi−1 are read.
   std::vector<TriangleInput>& inputs() { return inputs_; }
+  const std::vector<TriangleInput>& inputs() const { return inputs_; }
 
   /// Node row positions (y_j, increasing); the caller sets them before assemble().
   std::vector<double>& row_y() { return row_y_; }

@@ -500,8 +500,8 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   L.cavitated_area_fraction = area > 0 ? cavitated_area / area : 0.0;
 
   // Leakage (docs/model.md §6): Poiseuille by the consistent reaction, Couette by its formula.
-  L.leakage_outer_poiseuille = -fem_.row_reaction(fem_.row_lo());
-  L.leakage_inner_poiseuille = fem_.row_reaction(fem_.row_hi());
+  L.leakage_outer_poiseuille = -edge_poiseuille_flux(m, fem_.row_lo());
+  L.leakage_inner_poiseuille = edge_poiseuille_flux(m, fem_.row_hi());
   auto couette_flux = [&](double zeta) {
     double sum = 0.0;
     for (std::size_t g = 0; g < edge_w_.size(); ++g) {
@@ -543,6 +543,38 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   L.factorizations = fem_.stats().factorizations;
   L.active_set_iterations = fem_.stats().active_set_iterations;
   loads_ = L;
+}
+
+// The Poiseuille flux out of the domain through a Dirichlet edge row (docs/model.md §6): the
+// consistent FEM reaction Σ (K p − F)_i over the row's nodes, the weak form of
+// ∮ w (A∇p)·n = ∫ ∇w·A∇p + ∫ w ∇·(A∇p) with w the row's hat functions. The identity
+// replaces ∇·(A∇p) by the Reynolds source ψ, which holds only in the full film: in a
+// cavitated region p = p_cav and the film carries no pressure flow. The element loads of
+// triangles next to the row whose interior vertices are all cavitated (or clipped) are
+// therefore left out; keeping them made the flux first order wherever the cavitated zone
+// reaches the edge (docs/verification.md, cavitating-edge leakage).
+double FilmWorkspace::edge_poiseuille_flux(const FilmModel& m, int row) const {
+  double flux = fem_.row_reaction(row);
+  if (m.case_.film.cavitation == io::Cavitation::kNone) return flux;
+  const bool clip_mode = m.case_.film.cavitation == io::Cavitation::kClip;
+  const int nt = fem_.n_theta();
+  const int band = row == fem_.row_lo() ? row : row - 1;  // the band of triangles beside it
+  const auto& inputs = fem_.inputs();
+  for (int t = 2 * band * nt; t < 2 * (band + 1) * nt; ++t) {
+    const auto& nodes = fem_.triangle_nodes(t);
+    bool cavitated = true;
+    for (const int n : nodes) {
+      if (n / nt == row) continue;  // an edge vertex
+      cavitated = cavitated && (fem_.status(n) == fem::NodeStatus::kCavitated ||
+                                (clip_mode && clipped_[static_cast<std::size_t>(n)]));
+    }
+    if (!cavitated) continue;
+    const auto& f = inputs[static_cast<std::size_t>(t)].f;
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (nodes[a] / nt == row) flux += f[a];
+    }
+  }
+  return flux;
 }
 
 // Per geometry (built on the first call after a new geometry, docs/model.md §8): the

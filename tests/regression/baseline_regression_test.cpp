@@ -18,10 +18,10 @@ namespace {
 // (a 0.1 % physics change is 1000 times larger).
 constexpr double kGoldenRelTol = 1e-6;
 
-nlohmann::ordered_json measure() {
+nlohmann::ordered_json measure(const std::string& model) {
   const auto c = pg::io::load_case(pg::testing::baseline_case(),
                                    {"film.elements_circumferential=16", "film.elements_axial=10",
-                                    "dynamics.model=\"quasistatic\""})
+                                    "dynamics.model=\"" + model + "\""})
                      .value;
   pg::sim::Simulation sim(c);
   const auto r = sim.run();
@@ -55,20 +55,30 @@ nlohmann::ordered_json measure() {
 
 }  // namespace
 
+// Both micro-motion models on the shortened baseline (16 × 10 mesh): the golden file holds
+// one record per model.
 TEST(BaselineRegression, ShortenedBaselineMatchesGoldenValues) {
   const auto path = pg::testing::source_dir() / "tests" / "data" / "golden_baseline_coarse.json";
-  const auto now = measure();
+  nlohmann::ordered_json now;
+  for (const char* model : {"quasistatic", "dynamic"}) now[model] = measure(model);
   if (std::getenv("PG_UPDATE_GOLDEN") != nullptr) {
     std::ofstream(path) << now.dump(2) << "\n";
     GTEST_SKIP() << "golden values rewritten: " << path;
   }
-  const auto golden = nlohmann::json::parse(pg::testing::read_file(path));
-  EXPECT_EQ(now["status"], golden["status"]);
-  EXPECT_EQ(now["revolutions"], golden["revolutions"]);
-  EXPECT_EQ(now["min_moft_sample"], golden["min_moft_sample"]);
-  for (const char* k : {"mean_friction_power_W", "mean_leakage_m3_s", "mean_contact_force_N",
-                        "min_moft_m", "min_force_y_N", "ecc_y_at_90deg_m", "tilt_x_at_90deg_rad"}) {
-    const double g = golden[k].get<double>();
-    EXPECT_NEAR(now[k].get<double>(), g, kGoldenRelTol * std::abs(g)) << k;
+  const auto golden_file = nlohmann::json::parse(pg::testing::read_file(path));
+  for (const char* model : {"quasistatic", "dynamic"}) {
+    SCOPED_TRACE(model);
+    ASSERT_TRUE(golden_file.contains(model));
+    const auto& golden = golden_file[model];
+    const auto& got = now[model];
+    EXPECT_EQ(got["status"], golden["status"]);
+    EXPECT_EQ(got["revolutions"], golden["revolutions"]);
+    EXPECT_EQ(got["min_moft_sample"], golden["min_moft_sample"]);
+    for (const char* k :
+         {"mean_friction_power_W", "mean_leakage_m3_s", "mean_contact_force_N", "min_moft_m",
+          "min_force_y_N", "ecc_y_at_90deg_m", "tilt_x_at_90deg_rad"}) {
+      const double g = golden[k].get<double>();
+      EXPECT_NEAR(got[k].get<double>(), g, kGoldenRelTol * std::abs(g)) << k;
+    }
   }
 }

@@ -469,3 +469,55 @@ TEST(FilmVerification, ReynoldsEqualsNoneWhenNothingCavitates) {
   EXPECT_DOUBLE_EQ(a.force_y, b.force_y);
   EXPECT_DOUBLE_EQ(a.leakage_outer_poiseuille, b.leakage_outer_poiseuille);
 }
+
+namespace {
+// Spinning eccentric piston whose cavitated zone reaches both edges: Poiseuille leakage at
+// the two edges (Reynolds cavitation, uniform mapped mesh).
+struct EdgeLeakage {
+  double outer, inner;
+};
+EdgeLeakage cavitating_edge_leakage(int n, double chamber_pressure) {
+  film::FilmSolver solver(make_case(n, n, "reynolds"));
+  film::FilmState s = gap(20e-3);
+  s.sliding_velocity = 1500 * 2 * kPi / 60 * R;
+  s.ecc_y = 0.6 * c;
+  s.chamber_pressure = chamber_pressure;
+  const auto& r = solver.solve(s);
+  EXPECT_GT(r.cavitated_area_fraction, 0.2);  // the cavity spans the gap
+  return {r.leakage_outer_poiseuille, r.leakage_inner_poiseuille};
+}
+}  // namespace
+
+// The consistent edge flux leaves out the Reynolds source of fully cavitated triangles
+// beside the edge (FilmWorkspace::edge_poiseuille_flux). Reference: the Richardson
+// extrapolation of the 80 and 160 meshes (second order). Before that change the 40 × 40
+// leakage was 3.3 % low at both edges and converged at first order (1.6 % at 80, 0.8 % at
+// 160).
+TEST(FilmVerification, CavitatingEdgeLeakageIsSecondOrder) {
+  // The cavitation boundary moves from node to node as the mesh is refined, so the error
+  // does not fall exactly by four per refinement: the order is asserted over two doublings
+  // (20 → 80) and the 40 × 40 error against the extrapolated reference.
+  constexpr double kMinOrder = 1.6;
+  constexpr double kMaxError40 = 5e-3;  // measured up to 3.1e-3 (first order gave 3.3e-2)
+  for (const double p_dc : {0.0, 0.1e6}) {
+    std::vector<EdgeLeakage> q;
+    for (int n : {20, 40, 80, 160}) q.push_back(cavitating_edge_leakage(n, p_dc));
+    for (const auto edge : {&EdgeLeakage::outer, &EdgeLeakage::inner}) {
+      const double expected = q[3].*edge + (q[3].*edge - q[2].*edge) / 3.0;
+      // Order over two doublings: log4 of the ratio of the 20 and 80 errors.
+      const double order =
+          0.5 * std::log2(std::abs(q[0].*edge - expected) / std::abs(q[2].*edge - expected));
+      const double err40 = std::abs(q[1].*edge - expected) / std::abs(expected);
+      std::printf(
+          "cavitating edge (p_DC = %.1f MPa, %s): Q = %.6e (ref), 20/40/80/160: "
+          "%.5e %.5e %.5e %.5e, 40 x 40 error %.2e, order 20 -> 80 %.2f\n",
+          p_dc * 1e-6, edge == &EdgeLeakage::outer ? "outer" : "inner", expected, q[0].*edge,
+          q[1].*edge, q[2].*edge, q[3].*edge, err40, order);
+      report(edge == &EdgeLeakage::outer ? "cavitating outer edge, Poiseuille leakage"
+                                         : "cavitating inner edge, Poiseuille leakage",
+             expected, q[1].*edge, order);
+      EXPECT_GT(order, kMinOrder);
+      EXPECT_LT(err40, kMaxError40);
+    }
+  }
+}
