@@ -1,5 +1,6 @@
 // Film solve (assembly, factorisation, solve, loads) against a bare factorise + solve of the
-// same constrained matrix in the same binary (issue 3 target: within 2× at 40 × 40).
+// same constrained matrix in the same binary: the overhead of the film around its linear
+// algebra (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/SparseCholesky>

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Formatting check (clang-format) and static analysis (clang-tidy) over the sources.
-# Usage: scripts/lint.sh [--fix]
+# Formatting check (clang-format) and static analysis (clang-tidy, every warning an error)
+# over the sources; CI runs it. Usage: scripts/lint.sh [--fix]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 files=$(git ls-files 'src/*.cpp' 'src/*.hpp' 'tests/*.cpp' 'tests/*.hpp' 'bench/*.cpp')
@@ -10,4 +10,7 @@ else
   clang-format --dry-run -Werror $files
 fi
 [ -f build/release/compile_commands.json ] || bash scripts/build.sh release
-clang-tidy -p build/release --quiet $(git ls-files 'src/*.cpp') 2>/dev/null
+# The compile commands carry GCC's flags; clang does not know some of its warning options.
+git ls-files 'src/*.cpp' | xargs -P "$(nproc)" -n 4 \
+  clang-tidy -p build/release --quiet --extra-arg=-Wno-unknown-warning-option 2>/dev/null
+echo "lint: clang-format and clang-tidy clean"

@@ -1,9 +1,11 @@
 include(GoogleTest)
 
-# One executable per label; each test carries its label through gtest_discover_tests.
+# One executable per label (and a few of their own); each test carries its label through
+# gtest_discover_tests. An executable links only the layers it tests (target_link_libraries
+# after the call); the e2e suites run the pistongap binary and link none.
 function(pg_test_suite name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE pg_app GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     PG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -28,7 +30,19 @@ pg_test_suite(pg_unit_tests unit
   unit/film_floor_test.cpp
   unit/sweep_test.cpp
   unit/outputs_test.cpp
+  unit/shipped_files_test.cpp
 )
+# Every layer from core/ to study/ has unit tests here; study/ and sim/ bring the layers below.
+target_link_libraries(pg_unit_tests PRIVATE pg_study pg_sim nlohmann_json::nlohmann_json)
+
+# Heap allocations in the time loop, counted by interposing malloc: not under the
+# sanitizers, which interpose it themselves.
+if(NOT PISTONGAP_SANITIZE)
+  pg_test_suite(pg_allocation_tests unit
+    unit/allocation_test.cpp
+  )
+  target_link_libraries(pg_allocation_tests PRIVATE pg_dynamics)
+endif()
 
 pg_test_suite(pg_verification_tests verification
   verification/fem_mms_test.cpp
@@ -36,7 +50,7 @@ pg_test_suite(pg_verification_tests verification
   verification/stiff_integrator_test.cpp
   verification/pump_simulation_test.cpp
 )
-target_link_libraries(pg_verification_tests PRIVATE pg_film pg_dynamics pg_sim)
+target_link_libraries(pg_verification_tests PRIVATE pg_fem pg_film pg_dynamics pg_sim)
 
 # The whole-run mesh study (about a minute in a release build): its own executable so that
 # the sanitizer job can leave it out by name (.ci/run).
@@ -59,4 +73,5 @@ pg_test_suite(pg_e2e_tests e2e
   e2e/sweep_cli_test.cpp
 )
 add_dependencies(pg_e2e_tests pistongap)
-target_link_libraries(pg_e2e_tests PRIVATE nlohmann_json::nlohmann_json)
+# The exit codes come from core/; everything else is the pistongap binary.
+target_link_libraries(pg_e2e_tests PRIVATE pg_core nlohmann_json::nlohmann_json)

@@ -10,6 +10,14 @@
 
 namespace pg::testing {
 
+/// The band of observed orders accepted for a second-order quantity (P1 pressures, their
+/// consistent fluxes and loads) from three meshes refined by 2: the pre-asymptotic and
+/// quadrature effects measured on these meshes move the order by up to ±0.15 from 2
+/// (docs/verification.md), and a first-order error (1.0) or a superconvergent artefact
+/// (≥ 2.5) falls well outside.
+inline constexpr double kSecondOrderMin = 1.8;
+inline constexpr double kSecondOrderMax = 2.3;
+
 inline std::filesystem::path source_dir() { return PG_SOURCE_DIR; }
 
 inline std::filesystem::path baseline_case() {

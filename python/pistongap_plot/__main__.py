@@ -16,7 +16,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         if os.path.exists(os.path.join(args.folder, "index.json")):
-            from . import sweep  # noqa: PLC0415  (sweep folders, issue 6)
+            from . import sweep  # noqa: PLC0415  (sweep folders)
             written = sweep.plot_sweep(args.folder)
         else:
             from . import figures, report, rundata  # noqa: PLC0415

@@ -65,13 +65,9 @@ void DynamicModel::film_state(const double* q, const double* qdot, film::FilmSta
   const double sp = std::sin(phi);
   const double cp = std::cos(phi);
   const double r = pump().pitch_radius();
-  const pump::GapEdges e = pump().kinematics().edges_at_z(q[2]);
-  s.outer_edge = e.outer;
-  s.inner_edge = e.inner;
+  s = film().state_at(phi, q[2]);
   s.axial_velocity = qdot[2];
-  s.sliding_velocity = qdot[5] * pump().piston_radius();
-  s.case_pressure = 0.0;
-  s.chamber_pressure = pump().chamber_pressure(phi);
+  s.sliding_velocity = qdot[5] * pump().piston_radius();  // φ̇ R_p
   s.ecc_x = q[0] - r * sp;
   s.ecc_y = q[1] - r * cp;
   s.tilt_x = q[3];

@@ -69,12 +69,7 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
   const double phi = omega * t;
   const double y_o = n.q[1] + e[1];
   const double z_o = l_hc - (y_o + l_hc * e[2]) * tan_tilt;
-  film::FilmState s;
-  const pump::GapEdges edges = pump().kinematics().edges_at_z(z_o);
-  s.outer_edge = edges.outer;
-  s.inner_edge = edges.inner;
-  s.sliding_velocity = omega * pump().piston_radius();
-  s.chamber_pressure = pump().chamber_pressure(phi);
+  film::FilmState s = film().state_at(phi, z_o);
   s.ecc_x = e[0];
   s.ecc_y = e[1];
   s.tilt_x = e[2];

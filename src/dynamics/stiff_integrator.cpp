@@ -16,6 +16,16 @@
 
 namespace pg::dynamics {
 
+namespace {
+// A CVodeGet* call that fails (a null or uninitialised solver) is a programming error; it is
+// reported instead of leaving a counter at whatever it held.
+void check_get(int flag, const char* call) {
+  if (flag != CV_SUCCESS) {
+    throw SolverError(fmt::format("integrator statistics: {} failed (flag {})", call, flag));
+  }
+}
+}  // namespace
+
 struct StiffIntegrator::Impl {
   int n = 0;
   Rhs rhs;
@@ -42,17 +52,19 @@ struct StiffIntegrator::Impl {
   IntegratorStats counters() const {
     IntegratorStats s;
     long v = 0;
-    CVodeGetNumSteps(cvode, &s.steps);
-    CVodeGetNumRhsEvals(cvode, &s.rhs_evaluations);
-    CVodeGetNumJacEvals(cvode, &v);
+    check_get(CVodeGetNumSteps(cvode, &s.steps), "CVodeGetNumSteps");
+    check_get(CVodeGetNumRhsEvals(cvode, &s.rhs_evaluations), "CVodeGetNumRhsEvals");
+    check_get(CVodeGetNumJacEvals(cvode, &v), "CVodeGetNumJacEvals");
     s.jacobian_evaluations = v;
-    CVodeGetNumLinRhsEvals(cvode, &s.rhs_for_jacobian);
-    CVodeGetNumLinSolvSetups(cvode, &s.linear_setups);
-    CVodeGetNumErrTestFails(cvode, &s.error_test_failures);
-    CVodeGetNumNonlinSolvIters(cvode, &s.nonlinear_iterations);
-    CVodeGetNumNonlinSolvConvFails(cvode, &s.nonlinear_failures);
-    CVodeGetLastOrder(cvode, &s.last_order);
-    CVodeGetLastStep(cvode, &s.last_step);
+    check_get(CVodeGetNumLinRhsEvals(cvode, &s.rhs_for_jacobian), "CVodeGetNumLinRhsEvals");
+    check_get(CVodeGetNumLinSolvSetups(cvode, &s.linear_setups), "CVodeGetNumLinSolvSetups");
+    check_get(CVodeGetNumErrTestFails(cvode, &s.error_test_failures), "CVodeGetNumErrTestFails");
+    check_get(CVodeGetNumNonlinSolvIters(cvode, &s.nonlinear_iterations),
+              "CVodeGetNumNonlinSolvIters");
+    check_get(CVodeGetNumNonlinSolvConvFails(cvode, &s.nonlinear_failures),
+              "CVodeGetNumNonlinSolvConvFails");
+    check_get(CVodeGetLastOrder(cvode, &s.last_order), "CVodeGetLastOrder");
+    check_get(CVodeGetLastStep(cvode, &s.last_step), "CVodeGetLastStep");
     return s;
   }
   // Adds CVODE's counters since the last (re)initialisation to `to`; the last order and
@@ -195,7 +207,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     if (m.pending) std::rethrow_exception(m.pending);
     if (flag >= 0) break;
     sunrealtype t_fail = t_reached;
-    CVodeGetCurrentTime(m.cvode, &t_fail);
+    check_get(CVodeGetCurrentTime(m.cvode, &t_fail), "CVodeGetCurrentTime");
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
@@ -236,7 +248,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
 
 long StiffIntegrator::steps() const {
   long n = 0;
-  CVodeGetNumSteps(impl_->cvode, &n);
+  check_get(CVodeGetNumSteps(impl_->cvode, &n), "CVodeGetNumSteps");
   return impl_->accumulated.steps + n;
 }
 

@@ -39,8 +39,13 @@ class FilmModel {
   /// revolution holds film.elements_axial elements. `pump` defaults to the case's own.
   explicit FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump = nullptr);
 
-  /// The state on the nominal motion at shaft angle φ: edges, v_p, u and p_DC from the
-  /// case, piston concentric and aligned.
+  /// The film state at shaft angle φ with the piston's COM at axial position z_O (docs/model.md
+  /// §2.1, §7): the lubrication edges, p_DC(φ), the case pressure 0 and u = ω R_p; pose,
+  /// rates and v_p zero, for the caller to set.
+  FilmState state_at(double shaft_angle, double z_com) const;
+
+  /// The state on the nominal motion at shaft angle φ: state_at(φ, z_O,nom(φ)) with the
+  /// nominal v_p; piston concentric and aligned.
   FilmState nominal_state(double shaft_angle) const;
 
   /// Rigid film thickness h = c − e_x(ζ) sin θ − e_y(ζ) cos θ (docs/model.md §2.2). The one

@@ -105,15 +105,20 @@ FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> p
   band_heights_.assign(heights.begin(), heights.end());
 }
 
-FilmState FilmModel::nominal_state(double shaft_angle) const {
+FilmState FilmModel::state_at(double shaft_angle, double z_com) const {
   FilmState s;
-  const pump::Kinematics& k = pump_->kinematics();
-  const pump::GapEdges e = k.edges(shaft_angle);
+  const pump::GapEdges e = pump_->kinematics().edges_at_z(z_com);
   s.outer_edge = e.outer;
   s.inner_edge = e.inner;
-  s.axial_velocity = k.axial_velocity(shaft_angle);
-  s.sliding_velocity = k.sliding_velocity();
+  s.sliding_velocity = pump_->kinematics().sliding_velocity();
+  s.case_pressure = 0.0;
   s.chamber_pressure = pump_->chamber_pressure(shaft_angle);
+  return s;
+}
+
+FilmState FilmModel::nominal_state(double shaft_angle) const {
+  FilmState s = state_at(shaft_angle, pump_->kinematics().nominal_z(shaft_angle));
+  s.axial_velocity = pump_->kinematics().axial_velocity(shaft_angle);
   return s;
 }
 
@@ -185,7 +190,7 @@ void circumferential_columns(double grading, double clearance, std::complex<doub
 void FilmWorkspace::place_columns(const FilmModel& m, const FilmState& s) {
   const auto edge = [&](double zeta) {
     // E = e_y + i e_x: its argument is θ of the thinnest film (θ from +y towards +x).
-    return std::complex<double>(s.ecc_y - zeta * s.tilt_x, s.ecc_x + zeta * s.tilt_y);
+    return std::complex<double>(s.ecc_y_at(zeta), s.ecc_x_at(zeta));
   };
   circumferential_columns(m.case_.film.circumferential_grading, m.clearance_, edge(s.outer_edge),
                           edge(s.inner_edge), theta_);
@@ -238,8 +243,9 @@ void FilmWorkspace::place_rows(const FilmModel& m, const FilmState& s) {
   int lo = 0;
   int hi = n_rows - 1;
   if (m.snapped_) {
-    for (int j = 0; j < n_rows; ++j)
+    for (int j = 0; j < n_rows; ++j) {
       y[static_cast<std::size_t>(j)] = m.body_start_ + j * m.body_step_;
+    }
     lo = std::clamp(static_cast<int>(std::lround((s.outer_edge - m.body_start_) / m.body_step_)), 0,
                     n_rows - 1);
     hi = std::clamp(static_cast<int>(std::lround((s.inner_edge - m.body_start_) / m.body_step_)), 0,
@@ -323,14 +329,13 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         const double st = pt.sin_t;
         const double ct = pt.cos_t;
         const double zeta = pt.zeta;
-        const double ex = s.ecc_x + zeta * s.tilt_y;
-        const double ey = s.ecc_y - zeta * s.tilt_x;
-        const double dhdt = -(s.ecc_x_rate + zeta * s.tilt_y_rate) * st -
-                            (s.ecc_y_rate - zeta * s.tilt_x_rate) * ct;
+        const double ex = s.ecc_x_at(zeta);
+        const double ey = s.ecc_y_at(zeta);
+        const double dhdt = -s.ecc_x_rate_at(zeta) * st - s.ecc_y_rate_at(zeta) * ct;
         const double dhdx = (-ex * ct + ey * st) / m.radius_;
         const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
         if (!same_geometry) {
-          const double h = m.clearance_ - ex * st - ey * ct;
+          const double h = m.film_thickness(s, st, ct, zeta);
           h_q_[pt.qi] = h;
           const double hf = std::max(h, m.h_floor_);
           double phi_x = 1.0;
@@ -521,10 +526,10 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   L.leakage_inner_couette = couette_flux(s.inner_edge);
 
   // MOFT in closed form (h linear in ζ): c − max |e| over the two edges.
-  const double eo_x = s.ecc_x + s.outer_edge * s.tilt_y;
-  const double eo_y = s.ecc_y - s.outer_edge * s.tilt_x;
-  const double ei_x = s.ecc_x + s.inner_edge * s.tilt_y;
-  const double ei_y = s.ecc_y - s.inner_edge * s.tilt_x;
+  const double eo_x = s.ecc_x_at(s.outer_edge);
+  const double eo_y = s.ecc_y_at(s.outer_edge);
+  const double ei_x = s.ecc_x_at(s.inner_edge);
+  const double ei_y = s.ecc_y_at(s.inner_edge);
   const double eo = std::hypot(eo_x, eo_y);
   const double ei = std::hypot(ei_x, ei_y);
   const bool outer = eo >= ei;

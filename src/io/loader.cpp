@@ -230,14 +230,7 @@ std::optional<OverrideValue> parse_override(const std::string& text, Problems& p
 LoadedCase load_case_text(std::string_view toml_text, std::string_view source_name,
                           const std::filesystem::path& base_dir,
                           const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("invalid case {}: {}:{}:{}: TOML syntax error: {}", source_name,
-                                 source_name, e.source().begin.line, e.source().begin.column,
-                                 e.description()));
-  }
+  const toml::table root = parse_toml(toml_text, source_name, "case");
 
   Problems problems{"case"};
   check_unknown_keys(root, source_name, problems);

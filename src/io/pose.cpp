@@ -48,14 +48,7 @@ const std::vector<PoseField>& pose_fields() {
 }  // namespace
 
 Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("invalid pose {}: {}:{}:{}: TOML syntax error: {}", source_name,
-                                 source_name, e.source().begin.line, e.source().begin.column,
-                                 e.description()));
-  }
+  const toml::table root = parse_toml(toml_text, source_name, "pose");
   Problems problems{"pose"};
   std::vector<std::string> names;
   for (const auto& f : pose_fields()) names.push_back(std::string("pose.") + f.name);

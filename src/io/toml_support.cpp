@@ -6,6 +6,17 @@
 
 namespace pg::io {
 
+toml::table parse_toml(std::string_view toml_text, std::string_view source_name,
+                       std::string_view what) {
+  try {
+    return toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("invalid {} {}: {}:{}:{}: TOML syntax error: {}", what,
+                                 source_name, source_name, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
     case toml::node_type::string:

@@ -13,6 +13,11 @@
 
 namespace pg::io {
 
+/// Parses TOML text; a syntax error becomes pg::InputError "invalid <what> <source>:
+/// <source>:<line>:<column>: TOML syntax error: …".
+toml::table parse_toml(std::string_view toml_text, std::string_view source_name,
+                       std::string_view what);
+
 /// "a string", "an integer", ... for messages.
 std::string type_name(const toml::node& n);
 

@@ -145,8 +145,9 @@ std::string outputs_markdown() {
   md += "\n## Run status (`summary.json` → `status`)\n\n";
   for (const RunStatus s : kAllRunStatuses) md += fmt::format("- `{}`\n", to_string(s));
   md += "\n## Exit codes\n\n| code | name | meaning |\n|---|---|---|\n";
-  for (const auto& e : kExitCodes)
+  for (const auto& e : kExitCodes) {
     md += fmt::format("| {} | `{}` | {} |\n", e.code, e.name, e.meaning);
+  }
   return md;
 }
 

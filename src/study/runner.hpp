@@ -1,4 +1,4 @@
-// Running a sweep (issue 6): each case as a `pistongap run` child process writing its own
+// Running a sweep: each case as a `pistongap run` child process writing its own
 // folder atomically (a temporary folder renamed when complete), a local pool of workers or
 // the ranks of an MPI job, resume after a kill, and the index of all cases.
 #pragma once

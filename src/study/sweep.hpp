@@ -1,4 +1,4 @@
-// Sweep files (issue 6): a base case plus overrides given as dotted key paths with lists,
+// Sweep files: a base case plus overrides given as dotted key paths with lists,
 // combined as a full grid or zipped, and derived parameters (cylinder_length_ratio).
 #pragma once
 
@@ -37,8 +37,8 @@ struct Sweep {
 };
 
 /// Derived parameters a sweep may set besides case keys.
-/// cylinder_length_ratio: α_L (docs/model.md §2.1); sets bore.cylinder_length = L_min + α_L L_stroke
-/// from the case with every other override applied.
+/// cylinder_length_ratio: α_L (docs/model.md §2.1); sets bore.cylinder_length = L_min + α_L
+/// L_stroke from the case with every other override applied.
 const std::vector<std::string>& derived_parameters();
 
 /// Reads and checks a sweep file and expands its cases. Throws pg::InputError naming the

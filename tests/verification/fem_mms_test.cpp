@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fem/strip_fem.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -100,10 +101,10 @@ TEST(FemManufactured, SecondOrderPressureAndFlux) {
     std::printf("MMS n=%d  L2 error %.3e (order %.2f)  flux error %.3e (order %.2f)\n", sizes[k],
                 r[k].l2_error, order_p, r[k].flux_error, order_q);
     // P1 Galerkin: L2 error O(h²). The asserted band allows pre-asymptotic drift.
-    EXPECT_GT(order_p, 1.8);
-    EXPECT_LT(order_p, 2.3);
+    EXPECT_GT(order_p, pg::testing::kSecondOrderMin);
+    EXPECT_LT(order_p, pg::testing::kSecondOrderMax);
     // The consistent reaction flux converges at least at O(h²) (measured: O(h⁴)).
-    EXPECT_GT(order_q, 1.8);
+    EXPECT_GT(order_q, pg::testing::kSecondOrderMin);
   }
   // Error bounds at 40 × 40: measured L2 4.6e-3 and relative flux 1e-8; bounds with margin.
   EXPECT_LT(r[2].l2_error, 6e-3);
@@ -121,8 +122,8 @@ TEST(FemManufactured, SecondOrderOnGradedColumns) {
     const double order_q = std::log2(r[k - 1].flux_error / r[k].flux_error);
     std::printf("MMS graded n=%d  L2 error %.3e (order %.2f)  flux error %.3e (order %.2f)\n",
                 sizes[k], r[k].l2_error, order_p, r[k].flux_error, order_q);
-    EXPECT_GT(order_p, 1.8);
-    EXPECT_LT(order_p, 2.3);
-    EXPECT_GT(order_q, 1.8);
+    EXPECT_GT(order_p, pg::testing::kSecondOrderMin);
+    EXPECT_LT(order_p, pg::testing::kSecondOrderMax);
+    EXPECT_GT(order_q, pg::testing::kSecondOrderMin);
   }
 }

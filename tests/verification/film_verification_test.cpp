@@ -160,8 +160,8 @@ TEST(FilmVerification, ShortBearingOcvirkFullFilm) {
   constexpr double kShortBearingTol = 0.03;
   EXPECT_NEAR(b40.fx, w, kShortBearingTol * w);
   EXPECT_NEAR(b40.fy, 0.0, 1e-3 * w);  // full film: attitude 90°
-  EXPECT_GT(order, 1.8);
-  EXPECT_LT(order, 2.3);
+  EXPECT_GT(order, pg::testing::kSecondOrderMin);
+  EXPECT_LT(order, pg::testing::kSecondOrderMax);
   // The model error itself shrinks as (L/D)²: halving L cuts it by about 4 (fine mesh).
   const double gap_8 = 1.0 - spin(160, 40, L, eps, "none").fx / w;
   const double L16 = L / 2;
@@ -191,8 +191,8 @@ TEST(FilmVerification, ShortBearingOcvirkFullFilmGradedColumns) {
   constexpr double kShortBearingTol = 0.03;
   EXPECT_NEAR(b40.fx, w, kShortBearingTol * w);
   EXPECT_NEAR(b40.fy, 0.0, 1e-3 * w);
-  EXPECT_GT(order, 1.8);
-  EXPECT_LT(order, 2.3);
+  EXPECT_GT(order, pg::testing::kSecondOrderMin);
+  EXPECT_LT(order, pg::testing::kSecondOrderMax);
   // Graded and uniform columns converge to the same discrete limit: at 80 × 80 they agree
   // to within the 40 → 80 change of either (measured 5.1e-4 relative at 80 × 80).
   const Bearing u80 = spin(80, 80, L, eps, "none");
@@ -284,8 +284,8 @@ TEST(FilmVerification, SqueezeFilmShortGap) {
   report("squeeze film, short gap (full film)", -r.w, r.f[1], r.order);
   // Short-gap theory again drops the circumferential term: ~2 % at L/D = 1/8.
   EXPECT_NEAR(r.f[1], -r.w, 0.03 * r.w);  // resists the motion
-  EXPECT_GT(r.order, 1.8);
-  EXPECT_LT(r.order, 2.3);
+  EXPECT_GT(r.order, pg::testing::kSecondOrderMin);
+  EXPECT_LT(r.order, pg::testing::kSecondOrderMax);
 }
 
 // The same squeeze film on rows clustered towards the edges (film.edge_grading, the
@@ -295,8 +295,8 @@ TEST(FilmVerification, SqueezeFilmShortGapGradedRows) {
   const SqueezeStudy r = squeeze_film(0.8);
   report("squeeze film, short gap, rows graded β = 0.8", -r.w, r.f[1], r.order);
   EXPECT_NEAR(r.f[1], -r.w, 0.03 * r.w);
-  EXPECT_GT(r.order, 1.8);
-  EXPECT_LT(r.order, 2.3);
+  EXPECT_GT(r.order, pg::testing::kSecondOrderMin);
+  EXPECT_LT(r.order, pg::testing::kSecondOrderMax);
 }
 
 TEST(FilmVerification, TiltedPistonSideForce) {
@@ -319,8 +319,8 @@ TEST(FilmVerification, TiltedPistonSideForce) {
   const double order = observed_order(f[0], f[1], f[2]);
   report("tilted piston side force (linearised)", expected, f[1], order);
   EXPECT_NEAR(f[1], expected, 0.01 * expected);
-  EXPECT_GT(order, 1.8);
-  EXPECT_LT(order, 2.3);
+  EXPECT_GT(order, pg::testing::kSecondOrderMin);
+  EXPECT_LT(order, pg::testing::kSecondOrderMax);
 }
 
 TEST(FilmVerification, ConcentricAlignedStaticPistonHasNoSideLoad) {

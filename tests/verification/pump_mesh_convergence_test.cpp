@@ -13,12 +13,12 @@
 // Asserted: mean leakage, minimum MOFT and mean friction power change by < 3 % from 40 × 40
 // to 80 × 80 (the pump-simulation issue's bound; measured 0.06 %, 0.35 % and 2.91 %), and
 // the mean friction power converges (each refinement moves it by less than 0.6 times the
-// previous move). The friction is the tight one: 6.2 % on the session-4 mesh and floor; the
-// column grading towards the flanks of the contact patches and the roughness-tied film
-// floor brought it below 3 % (docs/results-baseline.md, mesh study). It is the contact
-// friction that moves (123.1 -> 119.2 W): at a fixed deep-contact pose the contact force
-// is converged at 40 × 40, the hydrodynamic force near the penetrated edge is not (14 %
-// from the 320 × 320 value, second order), so the pose that balances them shifts.
+// previous move). The friction is the tight one: a uniform mesh and the clearance-tied film
+// floor alone give 6.2 %; the column grading towards the flanks of the contact patches and
+// the roughness-tied floor bring it below 3 % (docs/results-baseline.md, mesh study). It is the
+// contact friction that moves (123.1 -> 119.2 W): at a fixed deep-contact pose the contact force is
+// converged at 40 × 40, the hydrodynamic force near the penetrated edge is not (14 % from the 320 ×
+// 320 value, second order), so the pose that balances them shifts.
 #include <gtest/gtest.h>
 
 #include <algorithm>

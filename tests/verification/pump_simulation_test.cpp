@@ -125,8 +125,8 @@ TEST(PumpSimulation, CoarseStartReachesThePeriodicStateInFewerRevolutions) {
   // 0.64–0.69 from revolution 2 on) leaves the state about ε·0.67/(1 − 0.67) ≈ 2 ε of the
   // clearance from the orbit, which moves these means by up to 2.5 % (measured against the
   // ε = 0.002 run, on friction power and minimum MOFT: coarse start 1.6 % and 1.5 %,
-  // concentric start 1.8 % and 1.8 %; the session-5 binary, which differed by round-off,
-  // gave 2.2/2.0 % and 1.1/1.0 %). Both starts must be that close: the coarse start saves
+  // concentric start 1.8 % and 1.8 %; a binary that differed by round-off only gave
+  // 2.2/2.0 % and 1.1/1.0 %). Both starts must be that close: the coarse start saves
   // revolutions, not accuracy.
   constexpr double kPeriodicAccuracy = 0.025;
   for (const Means* m : {&coarse, &concentric}) {

@@ -1,0 +1,126 @@
+// "Nothing allocates in the time loop": the film solve, its velocity derivatives, and both
+// micro-motion models' right-hand sides and the dynamic model's Jacobian, over a revolution
+// of the baseline, make no heap allocation once their workspaces are built. malloc is
+// interposed for the whole executable (so that Eigen's allocations count too); this
+// executable is therefore not built under the sanitizers, which interpose malloc themselves.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+
+#include "dynamics/dynamic_model.hpp"
+#include "dynamics/quasistatic_model.hpp"
+#include "film/film_solver.hpp"
+#include "io/loader.hpp"
+#include "test_support.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+}
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+void count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+
+// Allocations made while `f` runs.
+template <class F>
+long allocations_during(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t n) {
+  count();
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+  count();
+  return __libc_realloc(p, n);
+}
+int posix_memalign(void** p, std::size_t alignment, std::size_t n) {
+  count();
+  *p = __libc_memalign(alignment, n);
+  return *p != nullptr ? 0 : 12;  // ENOMEM
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  count();
+  return __libc_memalign(alignment, n);
+}
+}
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr int kAngles = 72;  // every 5° of shaft angle
+
+pg::io::Case baseline() { return pg::io::load_case(pg::testing::baseline_case()).value; }
+
+}  // namespace
+
+TEST(NoAllocation, FilmSolvesAndVelocityDerivativesOverARevolution) {
+  // The baseline case (40 × 40, snapped rows, graded columns, Reynolds cavitation) with the
+  // piston tilted into the bore edges, so that contact, cavitation and changing band heights
+  // all occur.
+  pg::film::FilmSolver solver(baseline());
+  ASSERT_GT(allocations_during([] {
+              void* volatile p = std::malloc(8);
+              std::free(p);
+            }),
+            0)
+      << "the allocation counter counts nothing";
+  const long n = allocations_during([&] {
+    for (int k = 0; k < kAngles; ++k) {
+      pg::film::FilmState s = solver.nominal_state(kTwoPi * k / kAngles);
+      s.ecc_y = 5e-6;
+      s.tilt_x = 8e-4;
+      s.ecc_y_rate = 1e-4;
+      solver.solve(s);
+      solver.velocity_derivatives();
+    }
+  });
+  EXPECT_EQ(n, 0);
+}
+
+TEST(NoAllocation, MicroMotionModelsOverARevolution) {
+  const pg::io::Case c = baseline();
+  const auto film = std::make_shared<const pg::film::FilmModel>(c);
+  const pg::dynamics::DynamicModel dynamic(c, film);
+  const pg::dynamics::QuasistaticModel quasistatic(c, film);
+  const auto dws = dynamic.make_workspace();
+  const auto qws = quasistatic.make_workspace();
+  std::array<double, 12> y{};
+  std::array<double, 12> ydot{};
+  std::array<double, 144> jac{};
+  std::array<double, 4> e{};
+  std::array<double, 4> edot{};
+  dynamic.state_from_micro({1e-6, 4e-6, 5e-4, -1e-4}, {1e-4, -1e-4, 1e-3, 1e-3}, y.data());
+  quasistatic.state_from_micro({1e-6, 4e-6, 5e-4, -1e-4}, {}, e.data());
+  const double period = kTwoPi / dynamic.omega();
+  const long n = allocations_during([&] {
+    for (int k = 0; k < kAngles; ++k) {
+      const double t = period * k / kAngles;
+      dynamic.rhs(t, y.data(), ydot.data(), *dws);
+      dynamic.jacobian(t, y.data(), jac.data(), *dws);
+      quasistatic.rhs(t, e.data(), edot.data(), *qws);
+    }
+  });
+  EXPECT_EQ(n, 0);
+}
