@@ -2,6 +2,7 @@
 # and the recorder that writes a run's result folder from it.
 add_library(pg_sim STATIC
   simulation.cpp
+  revolution_map.cpp
   outputs.cpp
   recorder.cpp
 )

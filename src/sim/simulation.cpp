@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "sim/revolution_map.hpp"
 
 namespace pg::sim {
 
@@ -81,116 +82,40 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const int n = model_->state_size();
-  const double omega = model_->omega();
-  const double period = kTwoPi / omega;
-  const int samples = static_cast<int>(std::lround(kTwoPi / case_.output.sample_interval));
-  const double dt = period / samples;
-
-  dynamics::IntegratorOptions opts;
-  opts.relative_tolerance = case_.dynamics.relative_tolerance;
-  opts.absolute_tolerance.resize(static_cast<std::size_t>(n));
-  model_->absolute_tolerances(case_.dynamics.absolute_tolerance,
-                              case_.dynamics.rate_absolute_tolerance,
-                              opts.absolute_tolerance.data());
-  opts.min_step = case_.dynamics.min_step;
-  opts.max_order = case_.dynamics.max_order;
-  opts.max_restarts = case_.dynamics.max_restarts;
-  opts.creep_steps = case_.dynamics.creep_steps;
-  // Samples come from CVODE's interpolation (CV_NORMAL), so the step is bounded only by
-  // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
-  opts.max_step = case_.dynamics.max_step / omega;
-  dynamics::StiffIntegrator::Jacobian jac;
-  if (model_->has_jacobian()) {
-    jac = [this](double t, const double* y, const double*, double* j) {
-      model_->jacobian(t, y, j, *workspace_);
-    };
-  }
-  dynamics::StiffIntegrator integ(
-      n, [this](double t, const double* y, double* ydot) { model_->rhs(t, y, ydot, *workspace_); },
-      jac, opts);
-  integ.describe_time = [omega](double t) {
-    const double deg = std::fmod(omega * t, kTwoPi) * 180.0 / std::numbers::pi;
-    return fmt::format("revolution {}, shaft angle {:.2f} deg (t = {:.6e} s)",
-                       static_cast<int>(omega * t / kTwoPi) + 1, deg, t);
-  };
-
+  RevolutionMap map(case_, *model_, *workspace_);
+  const int n = map.state_size();
+  const double period = map.period();
   std::vector<double> y(static_cast<std::size_t>(n));
   std::vector<double> y_start(static_cast<std::size_t>(n));
   initial_state(y.data(), result, on_progress);
-  integ.reset(0.0, y.data());
-  // The states at the sample times of the current revolution. The film is evaluated at
-  // them (one force balance or film solve each) only for the revolution that is kept:
-  // the converged one, the last one, or the one that failed.
-  std::vector<double> states(static_cast<std::size_t>(n) * static_cast<std::size_t>(samples));
-  // BDF steps in the interval ending at each sample (the first one: since the previous
-  // revolution's last sample), a diagnostic of where the integrator spends its steps.
-  std::vector<long> interval_steps(static_cast<std::size_t>(samples), 0);
-  long steps_so_far = 0;
-  int stored = 0;
-  double t_rev = 0.0;
+  map.restart(0.0, y.data());
+  // The film is evaluated at the sample states (one force balance or film solve each) only
+  // for the revolution that is kept: the converged one, the last one, or the one that failed.
+  int rev_kept = 1;
   auto evaluate_samples = [&] {
     result.samples.clear();
-    if (!evaluate_samples_) return;
-    result.samples.reserve(static_cast<std::size_t>(stored));
-    for (int k = 0; k < stored; ++k) {
-      result.samples.push_back(model_->evaluate(
-          t_rev + k * dt, states.data() + static_cast<std::size_t>(k * n), *workspace_));
-      result.samples.back().shaft_angle = k * case_.output.sample_interval;
-      result.samples.back().integrator_steps = interval_steps[static_cast<std::size_t>(k)];
-    }
+    if (evaluate_samples_) map.evaluate_samples(rev_kept, result.samples);
   };
   Progress progress;
   progress.max_revolutions = case_.periodic.max_revolutions;
   bool converged = false;
+  // The periodic-orbit method: fixed-point iteration of the revolution map from the
+  // initial state (docs/model.md §8).
   try {
     for (int rev = 1; rev <= case_.periodic.max_revolutions; ++rev) {
-      const double t0 = (rev - 1) * period;
-      t_rev = t0;
+      rev_kept = rev;
       y_start = y;
-      stored = 0;
-      std::array<double, 4> vmax{};
-      for (int k = 0; k < samples; ++k) {
-        const double t = t0 + k * dt;
-        if (k > 0) integ.advance_to(t, y.data());
-        const long steps_now = integ.steps();
-        interval_steps[static_cast<std::size_t>(k)] = steps_now - steps_so_far;
-        steps_so_far = steps_now;
-        std::copy(y.begin(), y.end(), states.begin() + static_cast<std::ptrdiff_t>(k) * n);
-        stored = k + 1;
-        if (const auto v = model_->micro_velocity(t, y.data())) {
-          for (std::size_t i = 0; i < 4; ++i) vmax[i] = std::max(vmax[i], std::abs((*v)[i]));
-        }
-        if (on_progress) {
-          progress.revolution = rev;
-          progress.shaft_angle_deg = k * case_.output.sample_interval * 180.0 / std::numbers::pi;
-          progress.elapsed_s = elapsed();
-          on_progress(progress);
-        }
-      }
-      integ.advance_to(rev * period, y.data());
+      map.advance(rev, y, [&](int k) {
+        if (!on_progress) return;
+        progress.revolution = rev;
+        progress.shaft_angle_deg = k * case_.output.sample_interval * 180.0 / std::numbers::pi;
+        progress.elapsed_s = elapsed();
+        on_progress(progress);
+      });
       result.revolutions = rev;
       result.final_state = y;
-      // Periodic convergence (docs/model.md §8): eccentricities relative to c, tilts relative to
-      // c/L_gap, velocities relative to their revolution maximum.
-      const double c = case_.bore.clearance;
-      const double l_gap = model_->pump().kinematics().edges(0.0).length;
-      const auto p0 = model_->micro_position(t0, y_start.data());
-      const auto p1 = model_->micro_position(rev * period, y.data());
-      double change = 0.0;
-      for (int i = 0; i < 4; ++i) {
-        const double s = i < 2 ? c : c / l_gap;
-        change = std::max(
-            change,
-            std::abs(p1[static_cast<std::size_t>(i)] - p0[static_cast<std::size_t>(i)]) / s);
-      }
-      const auto v0 = model_->micro_velocity(t0, y_start.data());
-      const auto v1 = model_->micro_velocity(rev * period, y.data());
-      if (v0 && v1) {
-        for (std::size_t i = 0; i < 4; ++i) {
-          change = std::max(change, std::abs((*v1)[i] - (*v0)[i]) / std::max(vmax[i], 1e-30));
-        }
-      }
+      const double change = periodic_change(case_, *model_, (rev - 1) * period, y_start.data(),
+                                            rev * period, y.data(), map.rate_maxima());
       result.history.push_back({rev, change, elapsed()});
       progress.last_change = change;
       if (change < case_.periodic.tolerance && rev > 1) {
@@ -218,7 +143,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       // result.samples holds the samples evaluated before the one that failed.
     }
   }
-  result.integrator = integ.stats();
+  result.integrator = map.integrator().stats();
   result.film_solves = workspace_->film_solves();
   result.film_factorizations = workspace_->film_factorizations();
   result.wall_time_s = elapsed();

@@ -1,0 +1,117 @@
+#include "sim/revolution_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace pg::sim {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+dynamics::IntegratorOptions integrator_options(const io::Case& c,
+                                               const dynamics::MicroMotionModel& model) {
+  dynamics::IntegratorOptions opts;
+  opts.relative_tolerance = c.dynamics.relative_tolerance;
+  opts.absolute_tolerance.resize(static_cast<std::size_t>(model.state_size()));
+  model.absolute_tolerances(c.dynamics.absolute_tolerance, c.dynamics.rate_absolute_tolerance,
+                            opts.absolute_tolerance.data());
+  opts.min_step = c.dynamics.min_step;
+  opts.max_order = c.dynamics.max_order;
+  opts.max_restarts = c.dynamics.max_restarts;
+  opts.creep_steps = c.dynamics.creep_steps;
+  // Samples come from CVODE's interpolation (CV_NORMAL), so the step is bounded only by
+  // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
+  opts.max_step = c.dynamics.max_step / model.omega();
+  return opts;
+}
+}  // namespace
+
+RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel& model,
+                             dynamics::MotionWorkspace& workspace)
+    : case_(c),
+      model_(model),
+      workspace_(workspace),
+      n_(model.state_size()),
+      period_(kTwoPi / model.omega()),
+      samples_(static_cast<int>(std::lround(kTwoPi / c.output.sample_interval))),
+      dt_(period_ / samples_),
+      integrator_(
+          n_,
+          [this](double t, const double* y, double* ydot) { model_.rhs(t, y, ydot, workspace_); },
+          model.has_jacobian() ? dynamics::StiffIntegrator::Jacobian(
+                                     [this](double t, const double* y, const double*, double* j) {
+                                       model_.jacobian(t, y, j, workspace_);
+                                     })
+                               : dynamics::StiffIntegrator::Jacobian(),
+          integrator_options(c, model)),
+      states_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(samples_)),
+      interval_steps_(static_cast<std::size_t>(samples_), 0) {
+  const double omega = model.omega();
+  integrator_.describe_time = [omega](double t) {
+    const double deg = std::fmod(omega * t, kTwoPi) * 180.0 / std::numbers::pi;
+    return fmt::format("revolution {}, shaft angle {:.2f} deg (t = {:.6e} s)",
+                       static_cast<int>(omega * t / kTwoPi) + 1, deg, t);
+  };
+}
+
+void RevolutionMap::restart(double t, const double* y) { integrator_.reset(t, y); }
+
+void RevolutionMap::advance(int rev, std::vector<double>& y,
+                            const std::function<void(int k)>& on_sample) {
+  const double t0 = (rev - 1) * period_;
+  stored_ = 0;
+  rate_max_ = {};
+  for (int k = 0; k < samples_; ++k) {
+    const double t = t0 + k * dt_;
+    if (k > 0) integrator_.advance_to(t, y.data());
+    const long steps_now = integrator_.steps();
+    interval_steps_[static_cast<std::size_t>(k)] = steps_now - steps_so_far_;
+    steps_so_far_ = steps_now;
+    std::copy(y.begin(), y.end(), states_.begin() + static_cast<std::ptrdiff_t>(k) * n_);
+    stored_ = k + 1;
+    if (const auto v = model_.micro_velocity(t, y.data())) {
+      for (std::size_t i = 0; i < 4; ++i) rate_max_[i] = std::max(rate_max_[i], std::abs((*v)[i]));
+    }
+    if (on_sample) on_sample(k);
+  }
+  integrator_.advance_to(rev * period_, y.data());
+}
+
+void RevolutionMap::evaluate_samples(int rev, std::vector<dynamics::PistonSnapshot>& out) const {
+  out.clear();
+  out.reserve(static_cast<std::size_t>(stored_));
+  const double t0 = (rev - 1) * period_;
+  for (int k = 0; k < stored_; ++k) {
+    out.push_back(model_.evaluate(t0 + k * dt_, states_.data() + static_cast<std::size_t>(k * n_),
+                                  workspace_));
+    out.back().shaft_angle = k * case_.output.sample_interval;
+    out.back().integrator_steps = interval_steps_[static_cast<std::size_t>(k)];
+  }
+}
+
+double periodic_change(const io::Case& c, const dynamics::MicroMotionModel& model, double t0,
+                       const double* y0, double t1, const double* y1,
+                       const std::array<double, 4>& rate_max) {
+  const double clearance = c.bore.clearance;
+  const double l_gap = model.pump().kinematics().edges(0.0).length;
+  const auto p0 = model.micro_position(t0, y0);
+  const auto p1 = model.micro_position(t1, y1);
+  double change = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double s = i < 2 ? clearance : clearance / l_gap;
+    change = std::max(change, std::abs(p1[i] - p0[i]) / s);
+  }
+  const auto v0 = model.micro_velocity(t0, y0);
+  const auto v1 = model.micro_velocity(t1, y1);
+  if (v0 && v1) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      change = std::max(change, std::abs((*v1)[i] - (*v0)[i]) / std::max(rate_max[i], 1e-30));
+    }
+  }
+  return change;
+}
+
+}  // namespace pg::sim

@@ -1,0 +1,72 @@
+// One revolution of the micro-motion as a map y(kT) → y((k+1)T) (docs/model.md §8), with the
+// states at the sample times it passes. The periodic-orbit method drives it: today's fixed-
+// point iteration continues the integrator from revolution to revolution (advance); an
+// accelerated or Newton method sets the state it wants mapped (restart, then advance) and
+// reads the result.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "dynamics/micro_motion.hpp"
+#include "dynamics/stiff_integrator.hpp"
+#include "io/case.hpp"
+
+namespace pg::sim {
+
+class RevolutionMap {
+ public:
+  /// The integrator is set up from the case's dynamics options; `model` and `workspace`
+  /// must outlive the map.
+  RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel& model,
+                dynamics::MotionWorkspace& workspace);
+
+  int state_size() const { return n_; }
+  int samples() const { return samples_; }
+  double period() const { return period_; }
+
+  /// Sets the state at time t and restarts the integrator (order 1, new step size).
+  void restart(double t, const double* y);
+
+  /// Integrates revolution `rev` (1-based, from (rev − 1) T to rev T) from the integrator's
+  /// current state, which `y` holds on entry; writes y(rev T). Keeps the states at the
+  /// sample times, the BDF steps between them and the rates' maxima. `on_sample(k)` is
+  /// called after sample k. Throws pg::SolverError from the integrator.
+  void advance(int rev, std::vector<double>& y, const std::function<void(int k)>& on_sample);
+
+  /// Samples stored by the last advance() (all of them unless it failed midway).
+  int stored() const { return stored_; }
+  /// The model evaluated at the stored samples of revolution `rev` (one film solve or force
+  /// balance each, in the map's workspace); on a failing evaluation, those before it.
+  void evaluate_samples(int rev, std::vector<dynamics::PistonSnapshot>& out) const;
+
+  /// Largest |rate| of each micro-velocity over the last revolution (dynamic model).
+  const std::array<double, 4>& rate_maxima() const { return rate_max_; }
+
+  const dynamics::StiffIntegrator& integrator() const { return integrator_; }
+
+ private:
+  const io::Case& case_;
+  const dynamics::MicroMotionModel& model_;
+  dynamics::MotionWorkspace& workspace_;
+  int n_;
+  double period_;
+  int samples_;
+  double dt_;
+  dynamics::StiffIntegrator integrator_;
+  std::vector<double> states_;        // [samples × n] of the last revolution
+  std::vector<long> interval_steps_;  // BDF steps in the interval ending at each sample
+  long steps_so_far_ = 0;
+  int stored_ = 0;
+  std::array<double, 4> rate_max_{};
+};
+
+/// The periodic-convergence measure of a revolution (docs/model.md §8): the largest change
+/// of the micro-motion between its start and end, eccentricities relative to c, tilts
+/// relative to c/L_gap(0), rates relative to their revolution maximum.
+double periodic_change(const io::Case& c, const dynamics::MicroMotionModel& model, double t0,
+                       const double* y0, double t1, const double* y1,
+                       const std::array<double, 4>& rate_max);
+
+}  // namespace pg::sim
