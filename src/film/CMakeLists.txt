@@ -1,5 +1,6 @@
 # film: the gap for one pose — geometry, average Reynolds, cavitation, loads (docs/model.md §2–6).
 add_library(pg_film STATIC
+  film_model.cpp
   film_solver.cpp
   film_output.cpp
 )
