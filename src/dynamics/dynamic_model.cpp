@@ -203,6 +203,7 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
     q[static_cast<std::size_t>(j)] += steps[j];
     film::FilmState s;
     film_state(q.data(), base.qdot.data(), s);
+    ws.probe.warm_start_from(ws.film);  // each perturbation starts from the base's active set
     const Vec6 Q = generalised_forces(film::solve(film(), ws.probe, s), s.chamber_pressure);
     for (int i = 0; i < 6; ++i) {
       const auto ii = static_cast<std::size_t>(i);

@@ -170,6 +170,20 @@ void PeriodicStripFem::clear_cavitation() {
   }
 }
 
+void PeriodicStripFem::copy_cavitation(const PeriodicStripFem& from) {
+  if (from.status_.size() != status_.size()) {
+    throw SolverError("FEM strips of different sizes cannot share a cavitated set");
+  }
+  for (std::size_t i = 0; i < status_.size(); ++i) {
+    const bool cavitated = from.status_[i] == NodeStatus::kCavitated;
+    if (cavitated) {
+      status_[i] = NodeStatus::kCavitated;
+    } else if (status_[i] == NodeStatus::kCavitated) {
+      status_[i] = NodeStatus::kFree;
+    }
+  }
+}
+
 void PeriodicStripFem::assemble() {
   double* values = k_full_.valuePtr();
   std::fill(values, values + k_full_.nonZeros(), 0.0);

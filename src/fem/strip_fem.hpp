@@ -83,6 +83,9 @@ class PeriodicStripFem {
   /// of a height not prepared are built on first use.
   void prepare_band(int interior_rows);
   void clear_cavitation();
+  /// Takes the cavitated set of another strip of the same size as this one's warm start.
+  /// Allocation-free.
+  void copy_cavitation(const PeriodicStripFem& from);
   int row_lo() const { return row_lo_; }
   int row_hi() const { return row_hi_; }
 

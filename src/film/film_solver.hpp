@@ -29,6 +29,9 @@ class FilmWorkspace {
   /// Number of solves since construction.
   long solve_count() const { return solve_count_; }
   const fem::PeriodicStripFem& fem() const { return fem_; }
+  /// Starts the next solve's cavitation active set from `other`'s last one (a workspace of
+  /// the same model), e.g. for perturbed solves about another workspace's state.
+  void warm_start_from(const FilmWorkspace& other) { fem_.copy_cavitation(other.fem_); }
   /// The model this workspace was built for.
   const FilmModel& model() const { return *model_; }
 
