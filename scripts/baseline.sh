@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's main command: installs what is missing, builds, runs the paper's baseline
-# case (Zhao et al. 2021, MODEL.md §10) until the revolution is periodic, and draws the
+# case (Zhao et al. 2021, docs/model.md §10) until the revolution is periodic, and draws the
 # paper's figures and the run report. Results: results/baseline (timeseries.csv,
 # summary.json, snapshots/, figures/, report.md, report.html). Extra arguments are passed to
 # `pistongap run` (e.g. --set film.elements_axial=20).
