@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -7,6 +9,8 @@
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
+#include "film/film_model.hpp"
+#include "io/fields.hpp"
 #include "io/schema.hpp"
 #include "pistongap/version.hpp"
 #include "pump/chamber_pressure.hpp"
@@ -16,10 +20,42 @@
 
 namespace pg::app {
 
+namespace {
+
+// Film workspaces a run holds at once: the integrator's, the dynamic Jacobian's probe, and
+// the snapshots' (docs/architecture.md).
+int workspaces_of_a_run(const io::Case& c) {
+  return c.dynamics.model == io::DynamicsModel::kDynamic ? 3 : 2;
+}
+
+// Share of the machine's memory a run may plan for.
+constexpr double kMemoryShare = 0.5;
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+}  // namespace
+
 io::LoadedCase load_checked_case(const std::string& path,
                                  const std::vector<std::string>& overrides) {
   io::LoadedCase loaded = io::load_case(path, overrides);
-  pump::validate_geometry(loaded.value);
+  const io::Case& c = loaded.value;
+  pump::validate_geometry(c);
+  // A mesh beyond the machine is bad input, found before anything is computed.
+  const film::FilmModel film(c);
+  const double need = film.estimated_workspace_bytes() * workspaces_of_a_run(c);
+  const double have = physical_memory_bytes();
+  if (have > 0.0 && need > kMemoryShare * have) {
+    throw InputError(fmt::format(
+        "invalid case {}: film.elements_circumferential, film.elements_axial: a {} × {} mesh "
+        "needs about {:.1f} GB for a run ({:.3g} s per film solve), more than half of this "
+        "machine's {:.1f} GB; choose a coarser mesh",
+        c.source_path, c.film.elements_circumferential, c.film.elements_axial, need / 1e9,
+        film.estimated_solve_seconds(), have / 1e9));
+  }
   return loaded;
 }
 
@@ -148,18 +184,16 @@ int run_check(const CheckOptions& options) {
   row("sliding velocity u = ω R_p", fmt::format("{:.4f} m/s", k.sliding_velocity()));
   row("peak chamber force p_max A_p", fmt::format("{:.1f} N", p_max * area));
   row("swash side load p_max A_p tanγ", fmt::format("{:.1f} N", p_max * area * k.tan_tilt()));
+  const film::FilmModel film(c);
+  row("memory of a run (estimate)",
+      fmt::format("{:.0f} MB", film.estimated_workspace_bytes() * workspaces_of_a_run(c) / 1e6));
+  row("film solve time (estimate)", fmt::format("{:.2g} ms", film.estimated_solve_seconds() * 1e3));
 
   if (!options.resolved_out.empty()) {
     const std::string text =
         io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
                                    fmt::format("from {}", options.case_path)});
-    const std::string tmp = options.resolved_out + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::binary);
-      out << text;
-      if (!out) throw InputError(fmt::format("cannot write \"{}\"", options.resolved_out));
-    }
-    std::rename(tmp.c_str(), options.resolved_out.c_str());
+    io::write_text_atomically(options.resolved_out, text);
     fmt::print("\nResolved case written to {}\n", options.resolved_out);
   }
   return kExitOk;

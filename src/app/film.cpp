@@ -40,6 +40,40 @@ film::FilmState state_for(const film::FilmSolver& solver, const io::Pose& pose) 
   return s;
 }
 
+// How far the rigid piston may sit into the bore in a pose: |e(ζ)| ≤ 2 c at both edges,
+// i.e. a penetration of at most one clearance. The baseline's deepest contact penetrates
+// 0.19 c; a pose beyond c is a slip of a unit (the film and contact loads there are
+// meaningless, 1e40 N for 1 m in 15 µm).
+constexpr double kMaxEccentricityOverClearance = 2.0;
+
+// The pose against the case: both edges on the piston body and in the right order, and the
+// piston axis within kMaxEccentricityOverClearance · c of the bore axis at both edges.
+// Throws pg::InputError naming the pose file and the keys.
+void check_pose_fits(const film::FilmModel& m, const film::FilmState& s, const std::string& file) {
+  const io::Case& c = m.case_description();
+  const double body_start = -c.piston.head_to_com;
+  const double body_end = c.piston.length - c.piston.head_to_com;
+  if (!(s.outer_edge >= body_start - 1e-12) || !(s.inner_edge <= body_end + 1e-12) ||
+      !(s.inner_edge > s.outer_edge)) {
+    throw InputError(fmt::format(
+        "invalid pose {}: pose.outer_edge, pose.inner_edge: the edges ζ_OLE = {:.4f} mm, "
+        "ζ_ILE = {:.4f} mm must satisfy {:.4f} mm ≤ ζ_OLE < ζ_ILE ≤ {:.4f} mm (the piston body; "
+        "without them they follow from pose.shaft_angle)",
+        file, s.outer_edge * 1e3, s.inner_edge * 1e3, body_start * 1e3, body_end * 1e3));
+  }
+  const double limit = kMaxEccentricityOverClearance * c.bore.clearance;
+  for (const double zeta : {s.outer_edge, s.inner_edge}) {
+    const double e = std::hypot(s.ecc_x_at(zeta), s.ecc_y_at(zeta));
+    if (!(e <= limit)) {
+      throw InputError(fmt::format(
+          "invalid pose {}: pose.eccentricity_x, pose.eccentricity_y, pose.tilt_x, pose.tilt_y: "
+          "the piston axis lies {:.4g} um from the bore axis at ζ = {:.3f} mm, more than {} × "
+          "the clearance ({:.4g} um): the piston would be outside the bore",
+          file, e * 1e6, zeta * 1e3, kMaxEccentricityOverClearance, limit * 1e6));
+    }
+  }
+}
+
 }  // namespace
 
 int run_film(const FilmOptions& options) {
@@ -49,6 +83,7 @@ int run_film(const FilmOptions& options) {
 
   film::FilmSolver solver(c);
   const film::FilmState state = state_for(solver, pose);
+  check_pose_fits(solver.model(), state, options.pose_path);
   const auto t0 = std::chrono::steady_clock::now();
   const film::FilmLoads loads = solver.solve(state);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -85,6 +120,13 @@ int run_film(const FilmOptions& options) {
                  {"factorizations", loads.factorizations},
                  {"active_set_iterations", loads.active_set_iterations},
                  {"wall_time_s", wall}};
+  // No result file holds NaN or inf: a non-finite load is a failed solve (exit 1).
+  for (const auto& [name, value] : results.items()) {
+    if (!std::isfinite(value.get<double>())) {
+      throw SolverError(fmt::format("film solve gave a non-finite {} ({}); nothing is written",
+                                    name, value.get<double>()));
+    }
+  }
   const std::string json_text = j.dump(2) + "\n";
 
   fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",

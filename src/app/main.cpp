@@ -5,6 +5,8 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <cerrno>
+#include <cstring>
 
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -117,10 +119,17 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  int code = pg::kExitFailure;
   try {
-    return run(argc, argv);
+    code = run(argc, argv);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return pg::kExitFailure;
   }
+  // Output that could not be written (a full disk, a closed pipe) is a failure, not success.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    fmt::print(stderr, "error: cannot write the standard output: {}\n", std::strerror(errno));
+    return code == pg::kExitOk ? pg::kExitFailure : code;
+  }
+  return code;
 }

@@ -64,9 +64,9 @@ int run_sweep(const SweepOptions& options) {
   study::Sweep s = study::load_sweep(options.sweep_path);
   // --set applies to every case, after the sweep file's own fixed overrides.
   s.fixed.insert(s.fixed.end(), options.overrides.begin(), options.overrides.end());
-  // The base case with the fixed overrides must be valid: a bad key there would make every
-  // case invalid, so it is an error of the sweep (exit 3), named here.
-  (void)io::load_case(s.base_case, s.fixed);
+  // The base case with the fixed overrides must be valid, its geometry included: a bad key
+  // there would make every case invalid, so it is an error of the sweep (exit 3), named here.
+  (void)load_checked_case(s.base_case.string(), s.fixed);
   study::RunnerOptions o;
   o.out_dir = options.out_dir.empty() ? std::filesystem::path("results") / s.name
                                       : std::filesystem::path(options.out_dir);

@@ -73,6 +73,19 @@ const Symbol* find_symbol(std::string_view name) {
   return nullptr;
 }
 
+// Largest exponent magnitude of a unit factor ("m^3") and of a base dimension of the whole
+// unit: far beyond any physical unit, and small enough that no sum or product of them can
+// overflow an int.
+constexpr int kMaxFactorExponent = 12;
+constexpr int kMaxDimensionExponent = 64;
+
+bool within_limits(const Dimension& d) {
+  for (const int e : {d.length, d.mass, d.time, d.angle}) {
+    if (e > kMaxDimensionExponent || e < -kMaxDimensionExponent) return false;
+  }
+  return true;
+}
+
 Unit parse_factor(std::string_view token) {
   int exponent = 1;
   if (auto caret = token.find('^'); caret != std::string_view::npos) {
@@ -80,6 +93,11 @@ Unit parse_factor(std::string_view token) {
     auto [ptr, ec] = std::from_chars(exp_text.data(), exp_text.data() + exp_text.size(), exponent);
     if (ec != std::errc() || ptr != exp_text.data() + exp_text.size() || exp_text.empty()) {
       throw std::invalid_argument(fmt::format("bad exponent in unit factor \"{}\"", token));
+    }
+    if (exponent > kMaxFactorExponent || exponent < -kMaxFactorExponent) {
+      throw std::invalid_argument(
+          fmt::format("exponent in unit factor \"{}\" out of range (at most {} in magnitude)",
+                      token, kMaxFactorExponent));
     }
     token = token.substr(0, caret);
   }
@@ -150,6 +168,10 @@ Unit parse_unit(std::string_view text) {
     } else {
       result.factor *= factor.factor;
       result.dimension = result.dimension * factor.dimension;
+    }
+    if (!within_limits(result.dimension)) {
+      throw std::invalid_argument(fmt::format(
+          "the unit's dimension exponents exceed {} in magnitude", kMaxDimensionExponent));
     }
     any = true;
     i = j;

@@ -126,4 +126,37 @@ void circumferential_columns(double grading, double clearance, std::complex<doub
   theta[static_cast<std::size_t>(n)] = kTwoPi;
 }
 
+namespace {
+// Calibration of the estimates (pistongap film, peak resident memory, release build).
+constexpr double kBytesPerNode = 640.0;        // per-point caches, element inputs, vectors
+constexpr double kBytesPerBandEntry = 8.0;     // one double of the dense band factor
+constexpr double kBandOverhead = 1.2;          // the band matrix, vectors and block workspace
+constexpr double kSparseFillPerNodeLog = 4.0;  // nnz(L) ≈ 4 n log2 n for AMD on the strip
+constexpr double kBytesPerSparseEntry = 16.0;  // value, index and the pattern's share
+constexpr double kFixedBytes = 8e6;            // tables, code, the case
+constexpr double kSecondsAt40 = 1.3e-3;        // film solve at 40 × 40 (1 640 gap nodes)
+constexpr double kNodesAt40 = 1640.0;
+}  // namespace
+
+double FilmModel::estimated_workspace_bytes() const {
+  const double nt = n_theta_;
+  double bytes = kFixedBytes + kBytesPerNode * nt * n_rows_;
+  for (const int h : band_heights_) {
+    const double n = nt * h;  // interior nodes of a band of this height
+    if (n_theta_ + 1 <= 120) {
+      bytes += n * (nt + 2.0) * kBytesPerBandEntry * kBandOverhead;
+    } else {
+      bytes += n * kSparseFillPerNodeLog * std::log2(std::max(n, 2.0)) * kBytesPerSparseEntry;
+    }
+  }
+  return bytes;
+}
+
+double FilmModel::estimated_solve_seconds() const {
+  const double nodes = static_cast<double>(n_theta_) * (n_rows_ - 1);
+  const double ratio = std::max(nodes / kNodesAt40, 1e-3);
+  const double exponent = ratio <= 4.0 ? 1.3 : 1.6;
+  return kSecondsAt40 * std::pow(ratio, exponent);
+}
+
 }  // namespace pg::film

@@ -66,6 +66,17 @@ class FilmModel {
   /// micro-motion: the workspace prepares their systems before the time loop.
   const std::vector<int>& expected_band_heights() const { return band_heights_; }
 
+  /// Estimated memory of one FilmWorkspace [bytes]: per-node and per-point arrays plus the
+  /// prepared band systems (dense band up to half bandwidth 120, sparse LDLᵀ fill above).
+  /// Calibrated on the `film` command's peak memory: within 10 % at 40–320 elements on the
+  /// mapped mesh and 40–80 on the snapped one; 2× high (on the safe side) for the snapped
+  /// 160 × 160 (docs/user-guide.md, input limits).
+  double estimated_workspace_bytes() const;
+  /// Estimated wall time of one film solve on this machine [s], from the measured 1.3 ms at
+  /// 40 × 40 and the measured growth with the node count (exponent 1.3 up to 80 × 80, 1.6
+  /// above): an order of magnitude, for messages.
+  double estimated_solve_seconds() const;
+
  private:
   friend class FilmWorkspace;
 

@@ -289,6 +289,9 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
   const std::string src(source_name);
   auto is_given = [&](const char* key) { return given.count(key) > 0; };
 
+  if (const std::string why = unsafe_name_reason(c.name); !why.empty()) {
+    problems.add(src, "case.name", "the name " + why);
+  }
   if (c.piston.head_to_com >= c.piston.length) {
     problems.add(src, "piston.head_to_com",
                  fmt::format("{} must be less than piston.length ({}): the head-to-COM distance "

@@ -1,5 +1,6 @@
 #include "io/pose.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -22,25 +23,44 @@ struct PoseField {
   const char* example;
   double Pose::*value;                  // plain member, or
   std::optional<double> Pose::*option;  // optional override
+  double bound;                         // |value| ≤ bound [SI]: far beyond any real pose
+  double lower = -1e300;                // and value ≥ lower [SI]
 };
+
+// Bounds of the pose values, in SI: beyond any piston pump, so that a value outside them is a
+// slip of the unit or the exponent. How the pose fits the case's clearance and piston is
+// checked where both are known (the `film` command).
+constexpr double kAngleBound = 1e3;      // rad
+constexpr double kLengthBound = 1.0;     // m
+constexpr double kTiltBound = 1.0;       // rad
+constexpr double kVelocityBound = 1e3;   // m/s
+constexpr double kRateBound = 1e6;       // rad/s
+constexpr double kPressureBound = 1e9;   // Pa, as chamber.high_pressure
+constexpr double kPressureLower = -1e5;  // Pa, gauge: vacuum
 
 const std::vector<PoseField>& pose_fields() {
   static const std::vector<PoseField> fields = {
-      {"shaft_angle", units::kAngle, "deg", "\"37 deg\"", &Pose::shaft_angle, nullptr},
-      {"eccentricity_x", units::kLength, "um", "\"2 um\"", &Pose::ecc_x, nullptr},
-      {"eccentricity_y", units::kLength, "um", "\"-4 um\"", &Pose::ecc_y, nullptr},
-      {"tilt_x", units::kAngle, "rad", "\"1e-4 rad\"", &Pose::tilt_x, nullptr},
-      {"tilt_y", units::kAngle, "rad", "\"0 rad\"", &Pose::tilt_y, nullptr},
-      {"eccentricity_x_rate", units::kVelocity, "m/s", "\"0 m/s\"", &Pose::ecc_x_rate, nullptr},
-      {"eccentricity_y_rate", units::kVelocity, "m/s", "\"0 m/s\"", &Pose::ecc_y_rate, nullptr},
-      {"tilt_x_rate", units::kAngularVelocity, "rad/s", "\"0 rad/s\"", &Pose::tilt_x_rate, nullptr},
-      {"tilt_y_rate", units::kAngularVelocity, "rad/s", "\"0 rad/s\"", &Pose::tilt_y_rate, nullptr},
-      {"outer_edge", units::kLength, "mm", "\"-10 mm\"", nullptr, &Pose::outer_edge},
-      {"inner_edge", units::kLength, "mm", "\"33 mm\"", nullptr, &Pose::inner_edge},
-      {"axial_velocity", units::kVelocity, "m/s", "\"1.3 m/s\"", nullptr, &Pose::axial_velocity},
+      {"shaft_angle", units::kAngle, "deg", "\"37 deg\"", &Pose::shaft_angle, nullptr, kAngleBound},
+      {"eccentricity_x", units::kLength, "um", "\"2 um\"", &Pose::ecc_x, nullptr, kLengthBound},
+      {"eccentricity_y", units::kLength, "um", "\"-4 um\"", &Pose::ecc_y, nullptr, kLengthBound},
+      {"tilt_x", units::kAngle, "rad", "\"1e-4 rad\"", &Pose::tilt_x, nullptr, kTiltBound},
+      {"tilt_y", units::kAngle, "rad", "\"0 rad\"", &Pose::tilt_y, nullptr, kTiltBound},
+      {"eccentricity_x_rate", units::kVelocity, "m/s", "\"0 m/s\"", &Pose::ecc_x_rate, nullptr,
+       kVelocityBound},
+      {"eccentricity_y_rate", units::kVelocity, "m/s", "\"0 m/s\"", &Pose::ecc_y_rate, nullptr,
+       kVelocityBound},
+      {"tilt_x_rate", units::kAngularVelocity, "rad/s", "\"0 rad/s\"", &Pose::tilt_x_rate, nullptr,
+       kRateBound},
+      {"tilt_y_rate", units::kAngularVelocity, "rad/s", "\"0 rad/s\"", &Pose::tilt_y_rate, nullptr,
+       kRateBound},
+      {"outer_edge", units::kLength, "mm", "\"-10 mm\"", nullptr, &Pose::outer_edge, kLengthBound},
+      {"inner_edge", units::kLength, "mm", "\"33 mm\"", nullptr, &Pose::inner_edge, kLengthBound},
+      {"axial_velocity", units::kVelocity, "m/s", "\"1.3 m/s\"", nullptr, &Pose::axial_velocity,
+       kVelocityBound},
       {"sliding_velocity", units::kVelocity, "m/s", "\"1.2566 m/s\"", nullptr,
-       &Pose::sliding_velocity},
-      {"chamber_pressure", units::kPressure, "MPa", "\"16 MPa\"", nullptr, &Pose::chamber_pressure},
+       &Pose::sliding_velocity, kVelocityBound},
+      {"chamber_pressure", units::kPressure, "MPa", "\"16 MPa\"", nullptr, &Pose::chamber_pressure,
+       kPressureBound, kPressureLower},
   };
   return fields;
 }
@@ -86,6 +106,17 @@ Pose read_pose_text(std::string_view toml_text, std::string_view source_name) {
     const auto v = read_quantity_node(*node, f.dimension, f.unit, f.example,
                                       line_of(source_name, *node), key, problems);
     if (!v) continue;
+    if (!std::isfinite(*v) || std::abs(*v) > f.bound || *v < f.lower) {
+      problems.add(
+          line_of(source_name, *node), key,
+          fmt::format("value out of range (at most {:g} {} in magnitude{})",
+                      units::from_si(f.bound, f.unit, f.dimension), f.unit,
+                      f.lower > -1e300
+                          ? fmt::format(", at least {:g} {}",
+                                        units::from_si(f.lower, f.unit, f.dimension), f.unit)
+                          : std::string()));
+      continue;
+    }
     if (f.value != nullptr) {
       out.*(f.value) = *v;
     } else {

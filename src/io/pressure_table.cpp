@@ -1,3 +1,4 @@
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -7,9 +8,16 @@
 
 #include "core/error.hpp"
 #include "core/units.hpp"
+#include "io/fields.hpp"
 #include "io/loader.hpp"
 
 namespace pg::io {
+
+namespace {
+constexpr double kMinTablePressure = -1e5;                   // Pa, gauge
+constexpr double kMaxTablePressure = 1e9;                    // Pa
+constexpr double kMaxTableAngle = 200.0 * std::numbers::pi;  // rad
+}  // namespace
 
 namespace {
 
@@ -56,11 +64,13 @@ units::Unit header_unit(const std::string& cell, units::Dimension expected,
 }  // namespace
 
 PressureTable read_pressure_table(const std::filesystem::path& file, std::string_view key) {
-  std::ifstream in(file);
-  if (!in) {
-    throw InputError(
-        fmt::format("{}: cannot open chamber-pressure table \"{}\"", key, file.string()));
+  std::string text;
+  try {
+    text = read_text_file(file, "chamber-pressure table");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", key, e.what()));
   }
+  std::istringstream in(text);
   PressureTable table;
   std::string line;
   int line_no = 0;
@@ -87,20 +97,29 @@ PressureTable read_pressure_table(const std::filesystem::path& file, std::string
     }
     double values[2];
     for (int i = 0; i < 2; ++i) {
-      std::size_t used = 0;
-      try {
-        values[i] = std::stod(cells[static_cast<std::size_t>(i)], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cells[static_cast<std::size_t>(i)].size() ||
-          !std::isfinite(values[i])) {
-        throw InputError(
-            fmt::format("{}: \"{}\" is not a number", where, cells[static_cast<std::size_t>(i)]));
+      // Decimal numbers only (std::from_chars, general format): no hexadecimal, no inf/nan.
+      const std::string& cell = cells[static_cast<std::size_t>(i)];
+      const char* first = cell.data();
+      const char* last = cell.data() + cell.size();
+      if (first != last && *first == '+') ++first;
+      const auto [ptr, ec] = std::from_chars(first, last, values[i]);
+      if (ec != std::errc() || ptr != last || first == last || !std::isfinite(values[i])) {
+        throw InputError(fmt::format("{}: \"{}\" is not a number", where, cell));
       }
     }
     const double angle = values[0] * angle_unit.factor;
     const double pressure = values[1] * pressure_unit.factor;
+    // The same bounds as chamber.low_pressure and chamber.high_pressure (gauge: no lower than
+    // vacuum, no higher than 1 GPa); angles within ±100 revolutions.
+    if (!std::isfinite(pressure) || pressure < kMinTablePressure || pressure > kMaxTablePressure) {
+      throw InputError(fmt::format(
+          "{}: pressure {} (in the header's unit) is outside -0.1 MPa to 1000 MPa (gauge)", where,
+          cells[1]));
+    }
+    if (!std::isfinite(angle) || std::abs(angle) > kMaxTableAngle) {
+      throw InputError(
+          fmt::format("{}: shaft angle {} is outside ±100 revolutions", where, cells[0]));
+    }
     if (!table.shaft_angle.empty() && !(angle > table.shaft_angle.back())) {
       throw InputError(fmt::format("{}: shaft angles must increase strictly (row {:g} after {:g})",
                                    where, values[0], table.shaft_angle.back() / angle_unit.factor));

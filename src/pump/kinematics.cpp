@@ -71,6 +71,11 @@ void validate_geometry(const io::Case& c) {
   constexpr int kSamples = 720;
   std::vector<std::string> problems;
   const char* keys = "bore.block_position / bore.min_overlap, bore.cylinder_length, pump.tilt";
+  // The Reynolds equation is the thin-film limit of the flow: the lubricated length must be
+  // many clearances long (docs/model.md §3). 50 c is 0.75 mm at the baseline's 15 µm.
+  constexpr double kMinGapOverClearance = 50.0;
+  double shortest = 1e300;
+  double shortest_deg = 0.0;
   for (int i = 0; i <= kSamples; ++i) {
     const double phi = 2.0 * std::numbers::pi * i / kSamples;
     const GapEdges e = k.edges(phi);
@@ -82,6 +87,10 @@ void validate_geometry(const io::Case& c) {
           keys, deg, e.length * 1e3));
       break;
     }
+    if (e.length < shortest) {
+      shortest = e.length;
+      shortest_deg = deg;
+    }
     if (e.outer_is_piston_end) {
       problems.push_back(fmt::format(
           "{}: the whole piston, head included, enters the bore at shaft angle {:.1f} deg; the "
@@ -89,6 +98,13 @@ void validate_geometry(const io::Case& c) {
           keys, deg));
       break;
     }
+  }
+  if (problems.empty() && shortest < kMinGapOverClearance * c.bore.clearance) {
+    problems.push_back(fmt::format(
+        "{}: the lubricated gap is only {:.4g} mm long at shaft angle {:.1f} deg, less than {} "
+        "clearances ({:.4g} mm); the thin-film model needs a gap much longer than the clearance",
+        keys, shortest * 1e3, shortest_deg, kMinGapOverClearance,
+        kMinGapOverClearance * c.bore.clearance * 1e3));
   }
   if (!problems.empty()) {
     std::string msg = fmt::format("invalid case {}:", c.source_path);

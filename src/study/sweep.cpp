@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
+#include "io/fields.hpp"
 #include "io/loader.hpp"
 #include "io/schema.hpp"
 #include "pump/kinematics.hpp"
@@ -96,13 +97,11 @@ const std::vector<std::string>& derived_parameters() {
 }
 
 Sweep load_sweep(const std::filesystem::path& file) {
+  const std::string text = io::read_text_file(file, "sweep");
   toml::table root;
   try {
-    root = toml::parse_file(file.string());
+    root = toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
-    if (!std::filesystem::exists(file)) {
-      throw InputError(fmt::format("sweep file {}: no such file", file.string()));
-    }
     throw InputError(fmt::format("invalid sweep {}:{}: {}", file.string(), e.source().begin.line,
                                  e.description()));
   }
@@ -150,6 +149,9 @@ Sweep load_sweep(const std::filesystem::path& file) {
     fail(file.string(), "sweep.base", fmt::format("{}: no such file", s.base_case.string()));
   }
   if (s.name.empty()) s.name = file.stem().string();
+  if (const std::string why = io::unsafe_name_reason(s.name); !why.empty()) {
+    throw InputError(fmt::format("invalid sweep {}: sweep.name: the name {}", file.string(), why));
+  }
   if (s.combine.empty()) s.combine = "grid";
   if (s.combine != "grid" && s.combine != "zip") {
     fail(file.string(), "sweep.combine",

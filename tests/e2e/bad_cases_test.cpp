@@ -236,6 +236,36 @@ std::vector<BadCase> catalogue() {
        },
        "",
        {"header column \"pressure [mm]\": unit \"mm\" is a length, expected a pressure"}},
+      {"TablePressureOverflows",
+       [](auto& b, const P& d) {
+         return table_case(b, d, "shaft_angle [deg], pressure [MPa]\n0, 1\n90, 1e308\n");
+       },
+       "",
+       {"p.csv:3: pressure 1e308", "is outside -0.1 MPa to 1000 MPa"}},
+      {"TableHexadecimalNumber",
+       [](auto& b, const P& d) {
+         return table_case(b, d, "shaft_angle [deg], pressure [MPa]\n0, 1\n90, 0x10\n");
+       },
+       "",
+       {"p.csv:3: \"0x10\" is not a number"}},
+      {"CaseNameLeavesResults",
+       [](auto& b, const P&) { return b; },
+       "--set 'case.name=\"../../x\"'",
+       {"case.name: the name may hold only letters, digits"}},
+      {"GapShorterThanTheFilmModelAllows",
+       [](auto& b, const P&) { return b; },
+       "--set 'bore.cylinder_length=\"1e-6 mm\"'",
+       {"bore.cylinder_length", "less than 50 clearances"}},
+      {"UnitExponentOverflows",
+       [](auto& b, const P&) {
+         return edit(b, "radius = \"8 mm\"", "radius = \"8 m^2147483647 m\"");
+       },
+       "",
+       {"piston.radius:", "out of range"}},
+      {"MeshBeyondTheMachine",
+       [](auto& b, const P&) { return b; },
+       "--set film.elements_circumferential=2000 --set film.elements_axial=2000",
+       {"film.elements_circumferential, film.elements_axial: a 2000 × 2000 mesh needs about"}},
       {"OverrideUnknownKey",
        [](auto& b, const P&) { return b; },
        "--set pump.tlt=\"14 deg\"",

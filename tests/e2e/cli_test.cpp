@@ -53,6 +53,31 @@ TEST(Cli, ResolvedCaseReloadsToTheSameResult) {
             derived(first.out.substr(0, first.out.find("\nResolved case written"))) + "");
 }
 
+// check --resolved writes through the atomic writer: a directory or a device as the target is
+// refused (exit 3) and nothing is left beside it; output that cannot be written fails.
+TEST(Cli, ResolvedCaseTargetsThatAreNotFilesAreRefused) {
+  const auto dir = scratch_dir("cli-resolved-target");
+  const auto targets = dir / "targets";
+  std::filesystem::create_directories(targets / "out");
+  const auto r =
+      run_cli("check " + quoted(baseline_case()) + " --resolved " + quoted(targets / "out"), dir);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("it is a directory"), std::string::npos) << r.err;
+  for (const auto& e : std::filesystem::directory_iterator(targets)) {
+    EXPECT_EQ(e.path().filename(), "out") << "left behind: " << e.path();
+  }
+  if (std::filesystem::exists("/dev/full")) {
+    const auto d = run_cli("check " + quoted(baseline_case()) + " --resolved /dev/full", dir);
+    EXPECT_EQ(d.exit_code, 3) << d.err;
+    EXPECT_TRUE(std::filesystem::is_character_file("/dev/full")) << "the device was replaced";
+    const std::string cmd = std::string("'") + PG_BINARY + "' check " + quoted(baseline_case()) +
+                            " >/dev/full 2>/dev/null </dev/null";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1) << "output lost to a full disk must not exit 0";
+  }
+}
+
 TEST(Cli, CaseReferenceMatchesTheDocs) {
   const auto dir = scratch_dir("cli-ref");
   const auto r = run_cli("case-reference", dir);

@@ -100,6 +100,8 @@ TEST(Sweep, ErrorsNameTheKeyAndTheReason) {
       {"set = ['film.elements_axial']\n[parameters]\npump.tilt = ['10 deg']\n",
        "sweep.set: each entry must be a \"KEY=VALUE\" string"},
       {"", "parameters: missing or empty"},
+      {"name = '../../x'\n[parameters]\npump.tilt = ['10 deg']\n",
+       "sweep.name: the name may hold only"},
   };
   for (const auto& b : cases) {
     const std::string msg = error_of(write_sweep("bad", b.body));
@@ -108,6 +110,8 @@ TEST(Sweep, ErrorsNameTheKeyAndTheReason) {
   const auto dir = pg::testing::scratch_dir("sweep-nobase");
   pg::testing::write_file(dir / "s.toml", "[sweep]\nbase = 'nope.toml'\n[parameters]\nx = [1]\n");
   EXPECT_NE(error_of(dir / "s.toml").find("sweep.base"), std::string::npos);
+  // A folder or a FIFO as the sweep file: named as such, not "missing [sweep] table".
+  EXPECT_NE(error_of(dir).find("it is a directory"), std::string::npos) << error_of(dir);
 }
 
 TEST(Sweep, AnInvalidValueMakesOnlyThatCaseInvalid) {

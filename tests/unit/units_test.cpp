@@ -60,6 +60,18 @@ TEST(Units, RejectsMalformedText) {
   }
 }
 
+// Exponents are bounded before any arithmetic on them, so that no input can overflow the
+// dimension's integers (undefined behaviour) or wrap round to a valid unit.
+TEST(Units, HugeExponentsAreRejectedNotOverflowed) {
+  for (const char* text :
+       {"8 m^2147483647 m", "8 L^1000000000", "8 m^-2147483648", "8 m^2147483647 m^2147483647 m^3",
+        "8 m^13", "8 m^12 m^12 m^12 m^12 m^12 m^12"}) {
+    EXPECT_THROW(u::parse_quantity(text), std::invalid_argument) << text;
+  }
+  EXPECT_NO_THROW(u::parse_quantity("8 m^12"));
+  EXPECT_EQ(u::parse_quantity("2 m^3").dimension.length, 3);
+}
+
 TEST(Units, HzIsNotAnAngularVelocity) {
   // rpm carries an angle, Hz does not: "1500 Hz" for a shaft speed is a dimension error.
   EXPECT_FALSE(u::parse_quantity("25 Hz").dimension == u::kAngularVelocity);
