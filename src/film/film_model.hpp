@@ -58,9 +58,6 @@ class FilmModel {
   const pump::PumpModel& pump() const { return *pump_; }
   int n_theta() const { return n_theta_; }
   int n_rows() const { return n_rows_; }  // node rows of the film mesh (snapped: the body)
-  bool snapped() const { return snapped_; }
-  /// The Reynolds coefficients' floor h_floor = max(f c, f_σ σ) (docs/theory.md).
-  double thickness_floor() const { return h_floor_; }
   /// The band heights (interior node rows) the nominal revolution's gaps need (snapped
   /// mesh; one height for the mapped mesh), widened by one row either side for the
   /// micro-motion: the workspace prepares their systems before the time loop.

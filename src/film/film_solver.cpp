@@ -65,7 +65,7 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
   for (auto& d : dpressure_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
   for (auto& g : load_weight_) g = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
-  for (const int h : m.band_heights_) fem_.prepare_band(h);
+  for (const int h : m.expected_band_heights()) fem_.prepare_band(h);
 }
 
 void FilmWorkspace::check_model(const FilmModel& m) const {

@@ -152,7 +152,6 @@ class FilmSolver {
   const fem::PeriodicStripFem& fem() const { return workspace_.fem(); }
   int mesh_rows() const { return model_->n_rows(); }
   const FilmModel& model() const { return *model_; }
-  const std::shared_ptr<const FilmModel>& shared_model() const { return model_; }
   FilmWorkspace& workspace() { return workspace_; }
 
  private:

@@ -35,10 +35,9 @@ class RevolutionMap {
   /// called after sample k. Throws pg::SolverError from the integrator.
   void advance(int rev, std::vector<double>& y, const std::function<void(int k)>& on_sample);
 
-  /// Samples stored by the last advance() (all of them unless it failed midway).
-  int stored() const { return stored_; }
-  /// The model evaluated at the stored samples of revolution `rev` (one film solve or force
-  /// balance each, in the map's workspace); on a failing evaluation, those before it.
+  /// The model evaluated at the samples of revolution `rev` stored by the last advance() (all
+  /// of them unless it failed midway): one film solve or force balance each, in the map's
+  /// workspace; on a failing evaluation, those before it.
   void evaluate_samples(int rev, std::vector<dynamics::PistonSnapshot>& out) const;
 
   /// Largest |rate| of each micro-velocity over the last revolution (dynamic model).
