@@ -51,15 +51,13 @@ constexpr double kMaxEccentricityOverClearance = 2.0;
 // Throws pg::InputError naming the pose file and the keys.
 void check_pose_fits(const film::FilmModel& m, const film::FilmState& s, const std::string& file) {
   const io::Case& c = m.case_description();
-  const double body_start = -c.piston.head_to_com;
-  const double body_end = c.piston.length - c.piston.head_to_com;
-  if (!(s.outer_edge >= body_start - 1e-12) || !(s.inner_edge <= body_end + 1e-12) ||
-      !(s.inner_edge > s.outer_edge)) {
+  try {
+    m.check_edges(s);
+  } catch (const InputError& e) {
     throw InputError(fmt::format(
-        "invalid pose {}: pose.outer_edge, pose.inner_edge: the edges ζ_OLE = {:.4f} mm, "
-        "ζ_ILE = {:.4f} mm must satisfy {:.4f} mm ≤ ζ_OLE < ζ_ILE ≤ {:.4f} mm (the piston body; "
-        "without them they follow from pose.shaft_angle)",
-        file, s.outer_edge * 1e3, s.inner_edge * 1e3, body_start * 1e3, body_end * 1e3));
+        "invalid pose {}: pose.outer_edge, pose.inner_edge: the edges do not fit: {} (without "
+        "them they follow from pose.shaft_angle)",
+        file, e.what()));
   }
   const double limit = kMaxEccentricityOverClearance * c.bore.clearance;
   for (const double zeta : {s.outer_edge, s.inner_edge}) {

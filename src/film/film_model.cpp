@@ -6,6 +6,10 @@
 #include <numbers>
 #include <set>
 
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
 namespace pg::film {
 
 namespace {
@@ -76,6 +80,19 @@ FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> p
     heights.insert(n_rows_ - 2);
   }
   band_heights_.assign(heights.begin(), heights.end());
+}
+
+void FilmModel::check_edges(const FilmState& s) const {
+  // Edges may sit on the piston ends to within round-off of the kinematics.
+  constexpr double kEdgeSlack = 1e-12;
+  const double body_end = body_start_ + case_.piston.length;
+  if (!(s.outer_edge >= body_start_ - kEdgeSlack) || !(s.inner_edge <= body_end + kEdgeSlack) ||
+      !(s.inner_edge > s.outer_edge)) {
+    throw InputError(fmt::format(
+        "film edges ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm must satisfy {:.4f} mm ≤ ζ_OLE < ζ_ILE "
+        "≤ {:.4f} mm (the piston body)",
+        s.outer_edge * 1e3, s.inner_edge * 1e3, body_start_ * 1e3, body_end * 1e3));
+  }
 }
 
 FilmState FilmModel::state_at(double shaft_angle, double z_com) const {

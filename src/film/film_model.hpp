@@ -44,6 +44,10 @@ class FilmModel {
   /// rates and v_p zero, for the caller to set.
   FilmState state_at(double shaft_angle, double z_com) const;
 
+  /// The lubrication edges must lie on the piston body, outer before inner. Throws
+  /// pg::InputError naming both edges and the body.
+  void check_edges(const FilmState& s) const;
+
   /// The state on the nominal motion at shaft angle φ: state_at(φ, z_O,nom(φ)) with the
   /// nominal v_p; piston concentric and aligned.
   FilmState nominal_state(double shaft_angle) const;

@@ -16,8 +16,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kCavitationMaxIterations = 200;
-// Edges may sit on the piston ends to within round-off of the kinematics.
-constexpr double kEdgeSlack = 1e-12;
 
 // A nodal field on one triangle: its vertex values and its (constant) P1 gradient.
 struct TriangleField {
@@ -116,15 +114,7 @@ void FilmWorkspace::set_column_tables(const FilmModel& m) {
 }
 
 void FilmWorkspace::place_rows(const FilmModel& m, const FilmState& s) {
-  const double body_end = m.body_start_ + m.case_.piston.length;
-  if (!(s.outer_edge >= m.body_start_ - kEdgeSlack) || !(s.inner_edge <= body_end + kEdgeSlack) ||
-      !(s.inner_edge > s.outer_edge)) {
-    throw InputError(
-        fmt::format("film edges ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm must satisfy {:.4f} mm ≤ "
-                    "ζ_OLE < ζ_ILE ≤ {:.4f} "
-                    "mm (the piston body)",
-                    s.outer_edge * 1e3, s.inner_edge * 1e3, m.body_start_ * 1e3, body_end * 1e3));
-  }
+  m.check_edges(s);
   auto& y = fem_.row_y();
   const int n_rows = fem_.n_rows();
   int lo = 0;
