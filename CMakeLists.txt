@@ -12,8 +12,30 @@ option(PISTONGAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(PISTONGAP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(PISTONGAP_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(PISTONGAP_MPI "AUTO" CACHE STRING "MPI for sweeps across nodes: ON, OFF or AUTO (if found)")
+# The fuzz build (preset "fuzz", clang): only the parsers' layers and their libFuzzer targets,
+# everything instrumented for libFuzzer with ASan and UBSan (docs/reliability.md).
+option(PISTONGAP_FUZZ "Build only the parsers and their libFuzzer targets (clang)" OFF)
 
 include(cmake/Warnings.cmake)
+
+if(PISTONGAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PISTONGAP_FUZZ needs clang (libFuzzer): use the \"fuzz\" preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+  find_package(tomlplusplus REQUIRED)
+  find_package(fmt REQUIRED)
+  set(PISTONGAP_GIT_COMMIT "fuzz")
+  configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/pistongap/version.hpp @ONLY)
+  add_subdirectory(src/core)
+  add_subdirectory(src/tribology)
+  add_subdirectory(src/io)
+  add_subdirectory(src/pump)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
@@ -61,6 +83,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/study)
 add_subdirectory(src/tribology)
 add_subdirectory(src/app)
+add_subdirectory(fuzz)
 
 if(PISTONGAP_BUILD_TESTS)
   enable_testing()

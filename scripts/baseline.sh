@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh release
 status=0
-./build/release/pistongap run cases/zhao2021_baseline.toml --out results/baseline "$@" || status=$?
+./build/release/pistongap run cases/zhao2021_baseline.toml --out results/baseline --overwrite "$@" || status=$?
 # A failed or non-periodic run keeps what it computed; plot that too, then report the failure.
 if [[ -f results/baseline/summary.json ]]; then
   ./build/release/pistongap plot results/baseline --quiet

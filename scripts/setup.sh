@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
-  clang-format clang-tidy
+  clang-format clang-tidy clang libclang-rt-dev
 )
 
 missing=()

@@ -11,7 +11,9 @@ function(pg_test_suite name label)
     PG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PG_BINARY="$<TARGET_FILE:pistongap>")
   pg_target_defaults(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # A test that skips itself (GTEST_SKIP, with its reason) shows as skipped, not passed.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
 pg_test_suite(pg_unit_tests unit
@@ -72,7 +74,14 @@ pg_test_suite(pg_e2e_tests e2e
   e2e/run_cli_test.cpp
   e2e/plot_cli_test.cpp
   e2e/sweep_cli_test.cpp
+  e2e/result_folder_test.cpp
 )
 add_dependencies(pg_e2e_tests pistongap)
 # The exit codes come from core/; everything else is the pistongap binary.
 target_link_libraries(pg_e2e_tests PRIVATE pg_core nlohmann_json::nlohmann_json)
+
+# The fuzz corpus replayed through the parser entries of fuzz/ (docs/reliability.md).
+pg_test_suite(pg_fuzz_corpus_tests unit
+  unit/fuzz_corpus_test.cpp
+)
+target_link_libraries(pg_fuzz_corpus_tests PRIVATE pg_fuzz_entries)

@@ -41,29 +41,45 @@ class Run:
         return self.summary.get("case_si", {}).get(key, default)
 
     def snapshot(self, label):
-        """The field snapshot `label` ("0deg", …, "min_moft"), or None if not written."""
-        if label in self.snapshots:
-            return self.snapshots[label]
-        path = os.path.join(self.path, "snapshots", f"film_{label}.csv")
-        if not os.path.exists(path):
-            self.snapshots[label] = None
-            return None
-        angle = math.nan
-        for s in self.summary.get("snapshots", []):
-            if s.get("label") == label:
-                angle = float(s.get("shaft_angle_deg", math.nan))
-        self.snapshots[label] = read_snapshot(path, label, angle)
-        return self.snapshots[label]
+        """The field snapshot `label` ("0deg", …, "min_moft"), or None if this run did not
+        write it. Only the snapshots listed in summary.json belong to the run: a file of
+        another run left in snapshots/ is never drawn."""
+        return self.snapshots.get(label)
 
 
-def _read_json(path):
+def _listed_snapshots(summary, path):
+    """(label, shaft angle) of each snapshot listed in summary.json."""
+    listed = summary.get("snapshots", [])
+    if not isinstance(listed, list):
+        raise PlotInputError(f"{path}: 'snapshots' is not a list")
+    out = []
+    for s in listed:
+        if not isinstance(s, dict) or not isinstance(s.get("label"), str):
+            raise PlotInputError(f"{path}: a 'snapshots' entry has no label")
+        angle = s.get("shaft_angle_deg", math.nan)
+        if not isinstance(angle, (int, float)):
+            raise PlotInputError(f"{path}: snapshot {s['label']}: shaft_angle_deg is not a number")
+        out.append((s["label"], float(angle)))
+    return out
+
+
+def _reject_constant(name):
+    raise ValueError(f"{name} is not a number a pistongap result may hold")
+
+
+def read_json(path):
+    """A JSON result file; NaN and infinities are refused (no pistongap result holds them)."""
     try:
         with open(path, encoding="utf-8") as f:
-            return json.load(f)
+            return json.load(f, parse_constant=_reject_constant)
     except FileNotFoundError:
         raise PlotInputError(f"{path}: missing (not a pistongap run folder?)") from None
     except json.JSONDecodeError as e:
         raise PlotInputError(f"{path}: malformed JSON at line {e.lineno}: {e.msg}") from None
+    except ValueError as e:  # _reject_constant, or bytes that are not UTF-8
+        raise PlotInputError(f"{path}: {e}") from None
+    except OSError as e:  # a directory in its place, no permission, an I/O error
+        raise PlotInputError(f"{path}: cannot read: {e.strerror or e}") from None
 
 
 def read_table(path, required=()):
@@ -74,6 +90,12 @@ def read_table(path, required=()):
             rows = list(csv.reader(f))
     except FileNotFoundError:
         raise PlotInputError(f"{path}: missing") from None
+    except UnicodeDecodeError as e:
+        raise PlotInputError(f"{path}: not a text table (byte {e.start} is not UTF-8)") from None
+    except csv.Error as e:
+        raise PlotInputError(f"{path}: not a CSV table ({e})") from None
+    except OSError as e:  # a directory in its place, no permission, an I/O error
+        raise PlotInputError(f"{path}: cannot read: {e.strerror or e}") from None
     if not rows:
         raise PlotInputError(f"{path}: empty (no header row)")
     names, units = [], {}
@@ -128,9 +150,17 @@ def load_run(path):
     """Reads summary.json and timeseries.csv of a run folder; raises PlotInputError."""
     if not os.path.isdir(path):
         raise PlotInputError(f"{path}: no such folder")
-    summary = _read_json(os.path.join(path, "summary.json"))
+    summary = read_json(os.path.join(path, "summary.json"))
     if not isinstance(summary, dict) or "status" not in summary:
         raise PlotInputError(f"{os.path.join(path, 'summary.json')}: not a pistongap run summary "
                              "(no 'status' key)")
     columns, units = read_table(os.path.join(path, "timeseries.csv"), REQUIRED_COLUMNS)
-    return Run(path, summary, columns, units, {})
+    # Every snapshot the summary lists is read now, before any figure is drawn: a damaged
+    # one is an error with nothing written.
+    snapshots = {}
+    for label, angle in _listed_snapshots(summary, os.path.join(path, "summary.json")):
+        snap_path = os.path.join(path, "snapshots", f"film_{label}.csv")
+        if not os.path.exists(snap_path):
+            raise PlotInputError(f"{snap_path}: missing (listed in summary.json)")
+        snapshots[label] = read_snapshot(snap_path, label, angle)
+    return Run(path, summary, columns, units, snapshots)

@@ -2,7 +2,6 @@
 angle (paper Figs. 13–17), the mixed-lubrication intervals per case (Fig. 15), and bar charts
 of the revolution means against the swept parameter."""
 
-import json
 import os
 
 import matplotlib.pyplot as plt
@@ -20,16 +19,18 @@ def _label(row, keys):
 
 def load_sweep(folder):
     path = os.path.join(folder, "index.json")
-    try:
-        with open(path, encoding="utf-8") as f:
-            index = json.load(f)
-    except json.JSONDecodeError as e:
-        raise PlotInputError(f"{path}: malformed JSON at line {e.lineno}: {e.msg}") from None
-    if "rows" not in index or "sweep" not in index:
+    index = rundata.read_json(path)
+    if (not isinstance(index, dict) or not isinstance(index.get("rows"), list)
+            or not isinstance(index.get("sweep"), dict)):
         raise PlotInputError(f"{path}: not a pistongap sweep index (no 'rows' or 'sweep')")
-    keys = [p["key"] for p in index["sweep"].get("parameters", [])]
+    params = index["sweep"].get("parameters", [])
+    if not isinstance(params, list) or not all(isinstance(p, dict) and "key" in p for p in params):
+        raise PlotInputError(f"{path}: sweep.parameters is not a list of parameters")
+    keys = [p["key"] for p in params]
     cases = []
-    for row in index["rows"]:
+    for i, row in enumerate(index["rows"]):
+        if not isinstance(row, dict) or not isinstance(row.get("id"), str):
+            raise PlotInputError(f"{path}: row {i + 1} has no case id")
         if row.get("status") != CONVERGED:
             continue
         run = rundata.load_run(os.path.join(folder, row.get("folder", "cases/" + row["id"])))

@@ -5,6 +5,7 @@ add_library(pg_app STATIC
   plot.cpp
   sweep.cpp
   run.cpp
+  interrupt.cpp
 )
 target_link_libraries(pg_app PUBLIC pg_sim pg_study pg_film pg_io pg_pump pg_tribology PRIVATE nlohmann_json::nlohmann_json)
 if(PISTONGAP_WITH_MPI)

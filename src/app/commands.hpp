@@ -29,6 +29,7 @@ struct FilmOptions {
   std::string out_dir;    // "" = no folder
   std::string json_path;  // "" = no separate JSON file
   bool wrapped_vtu = true;
+  bool overwrite = false;  // replace an existing --out result folder whole
   std::string command_line;
 };
 
@@ -38,12 +39,15 @@ int run_film(const FilmOptions& options);
 struct RunOptions {
   std::string case_path;
   std::vector<std::string> overrides;
-  std::string out_dir;  // "" = results/<case name>
-  bool quiet = false;   // no progress output
+  std::string out_dir;     // "" = results/<case name>
+  bool quiet = false;      // no progress output
+  bool overwrite = false;  // replace an existing result folder whole
   std::string command_line;
 };
 
-/// `pistongap run`: revolutions until periodic; time series, summary, snapshots.
+/// `pistongap run`: revolutions until periodic; time series, summary, snapshots, written
+/// into a staging folder and renamed into place (io/result_folder.hpp). SIGINT/SIGTERM end
+/// it with status "interrupted" and exit code 130/143.
 int run_simulation(const RunOptions& options);
 
 /// `pistongap bench`: times one whole run of a case (no files) and prints steps and film
@@ -66,6 +70,7 @@ struct SweepOptions {
   std::string out_dir;                 // "" = results/<sweep name>
   int jobs = 0;  // local workers (0: the core count); per rank under MPI (0: 1)
   bool resume = false;
+  bool retry_failed = false;  // with resume: rerun the cases that failed, too
   bool quiet = false;
 };
 

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "film/film_solver.hpp"
 #include "io/fields.hpp"
 #include "io/pose.hpp"
+#include "io/result_folder.hpp"
 #include "io/schema.hpp"
 #include "pistongap/version.hpp"
 #include "sim/outputs.hpp"
@@ -82,6 +84,14 @@ int run_film(const FilmOptions& options) {
   film::FilmSolver solver(c);
   const film::FilmState state = state_for(solver, pose);
   check_pose_fits(solver.model(), state, options.pose_path);
+  // The result folder is checked and locked before the solve (docs/user-guide.md).
+  std::optional<io::ResultFolder> folder;
+  if (!options.out_dir.empty()) {
+    const double nodes = (c.film.elements_circumferential + 1.0) * (c.film.elements_axial + 1.0);
+    folder.emplace(options.out_dir,
+                   io::ResultFolderOptions{"--out", options.overwrite, "results.json",
+                                           static_cast<std::uintmax_t>(1.25 * 280.0 * nodes)});
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const film::FilmLoads loads = solver.solve(state);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -154,9 +164,8 @@ int run_film(const FilmOptions& options) {
       loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
 
   if (!options.json_path.empty()) io::write_text_atomically(options.json_path, json_text);
-  if (!options.out_dir.empty()) {
-    const std::filesystem::path dir(options.out_dir);
-    std::filesystem::create_directories(dir);
+  if (folder) {
+    const std::filesystem::path dir = folder->staging();
     const film::FilmFields fields = solver.fields();
     io::write_text_atomically(dir / "results.json", json_text);
     io::write_text_atomically(dir / "fields.csv", film::fields_csv(fields));
@@ -170,7 +179,8 @@ int run_film(const FilmOptions& options) {
                                    "command: " + options.command_line}));
     io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
     io::write_text_atomically(dir / "command.txt", options.command_line + "\n");
-    fmt::print("  wrote {}\n", dir.string());
+    folder->commit();
+    fmt::print("  wrote {}\n", folder->target().string());
   }
   return kExitOk;
 }

@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "pistongap/version.hpp"
 
@@ -40,6 +41,8 @@ int run(int argc, char** argv) {
                        "Write results.json, fields.csv, VTU fields and the resolved case here");
   film_cmd->add_option("--json", film.json_path, "Write the JSON result to this file");
   film_cmd->add_flag("!--no-wrapped", film.wrapped_vtu, "Skip the wrapped (3-D cylinder) VTU");
+  film_cmd->add_flag("--overwrite", film.overwrite,
+                     "Replace an existing --out result folder whole (default: refuse)");
 
   pg::app::RunOptions run;
   auto* run_cmd = app.add_subcommand(
@@ -48,6 +51,8 @@ int run(int argc, char** argv) {
   run_cmd->add_option("--set", run.overrides, "Override a case key: --set KEY=VALUE (repeatable)");
   run_cmd->add_option("--out", run.out_dir, "Result folder (default results/<case name>)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress output");
+  run_cmd->add_flag("--overwrite", run.overwrite,
+                    "Replace an existing result folder whole (default: refuse)");
 
   pg::app::RunOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "Time a whole run of a case (no files written)");
@@ -72,7 +77,10 @@ int run(int argc, char** argv) {
       ->add_option("-j,--jobs", sweep.jobs,
                    "Cases run at once (default: the core count; per rank under MPI: 1)")
       ->check(CLI::NonNegativeNumber);
-  sweep_cmd->add_flag("--resume", sweep.resume, "Continue a sweep folder, skipping finished cases");
+  sweep_cmd->add_flag("--resume", sweep.resume,
+                      "Continue a sweep folder: check every finished case, rerun the rest");
+  sweep_cmd->add_flag("--retry-failed", sweep.retry_failed,
+                      "With --resume: rerun the cases that failed, too");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress output");
 
   app.add_subcommand("case-reference", "Print the case-file reference (Markdown)");
@@ -91,6 +99,7 @@ int run(int argc, char** argv) {
 
   try {
     if (check_cmd->parsed()) return pg::app::run_check(check);
+    if (run_cmd->parsed() || sweep_cmd->parsed()) pg::app::install_interrupt_handlers();
     if (run_cmd->parsed()) {
       for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
       return pg::app::run_simulation(run);

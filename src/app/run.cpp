@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "core/error.hpp"
+#include "io/result_folder.hpp"
 #include "io/schema.hpp"
 #include "pistongap/version.hpp"
 #include "sim/recorder.hpp"
@@ -105,7 +107,12 @@ int run_simulation(const RunOptions& options) {
     dir = std::filesystem::path("results") /
           (c.name.empty() ? std::filesystem::path(options.case_path).stem().string() : c.name);
   }
+  // Checked and locked before anything is computed; written in a staging folder that
+  // replaces the target only when it is complete (io/result_folder.hpp).
+  io::ResultFolder folder(
+      dir, {"--out", options.overwrite, "summary.json", sim::estimated_run_folder_bytes(c)});
   if (!options.quiet) {
+    if (!folder.notice().empty()) fmt::print(stderr, "note: {}\n", folder.notice());
     fmt::print(
         stderr, "pistongap {}: {} model, {} × {} elements, ε = {}, up to {} revolutions → {}\n",
         kVersion, io::choice_name(c, "dynamics.model"), c.film.elements_circumferential,
@@ -113,11 +120,39 @@ int run_simulation(const RunOptions& options) {
   }
   sim::Simulation simulation(c);
   ProgressPrinter printer(options.quiet, c.periodic.tolerance);
-  const sim::RunResult r = simulation.run([&](const sim::Progress& p) { printer.update(p); });
+  const sim::RunResult r = simulation.run([&](const sim::Progress& p) { printer.update(p); },
+                                          [] { return interrupt_reason(); });
   printer.finish();
 
-  const nlohmann::ordered_json summary = sim::write_run_folder(
-      dir, c, r, simulation.film_model(), {options.case_path, options.command_line});
+  const sim::RunInfo info{options.case_path, options.command_line};
+  nlohmann::ordered_json summary;
+  try {
+    summary = sim::write_run_folder(folder.staging(), c, r, simulation.film_model(), info);
+  } catch (const std::exception& e) {
+    // Writing failed (a full disk, an I/O error): the folder becomes a failure record alone,
+    // if even that can be written; otherwise the target stays as it was.
+    const std::string why = e.what();
+    folder.clear_staging();
+    sim::RunResult record = r;
+    record.status = RunStatus::kFailed;
+    record.failure = fmt::format(
+        "writing the results failed: {} (the computation ended {} after "
+        "{} revolution(s); its results are lost)",
+        why, to_string(r.status), r.revolutions);
+    record.samples.clear();
+    try {
+      (void)sim::write_run_folder(folder.staging(), c, record, simulation.film_model(), info);
+      folder.commit();
+    } catch (const std::exception& e2) {
+      fmt::print(stderr, "error: {}\n  nothing was written ({}); {} is unchanged\n", record.failure,
+                 e2.what(), dir.string());
+      return kExitFailure;
+    }
+    fmt::print(stderr, "error: {}\n  the failure is recorded in {}\n", record.failure,
+               (dir / "summary.json").string());
+    return kExitFailure;
+  }
+  folder.commit();
   const auto& stats = summary["statistics"];
 
   if (r.status == RunStatus::kConverged) {
@@ -144,7 +179,7 @@ int run_simulation(const RunOptions& options) {
   }
   fmt::print(stderr, "error: run {} after {} revolution(s): {}\n  partial results in {}\n",
              to_string(r.status), r.revolutions, r.failure, dir.string());
-  return kExitFailure;
+  return r.status == RunStatus::kInterrupted ? interrupt_exit_code() : kExitFailure;
 }
 
 int run_bench(const RunOptions& options) {

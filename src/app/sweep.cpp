@@ -4,13 +4,16 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "io/loader.hpp"
+#include "io/result_folder.hpp"
 #include "study/runner.hpp"
 #include "study/sweep.hpp"
 
@@ -37,8 +40,14 @@ std::string self_executable() {
   return p.string();
 }
 
-int finish(const study::Sweep& s, const study::RunnerOptions& o, bool quiet) {
+int finish(const study::Sweep& s, const study::RunnerOptions& o, bool quiet, int signal) {
   const study::SweepTally t = study::write_index(s, o.out_dir);
+  if (signal != 0) {
+    fmt::print(stderr,
+               "error: sweep {} {}: {} of {} cases have a result; continue it with --resume\n",
+               s.name, interrupt_reason(), t.done, t.total);
+    return interrupt_exit_code();
+  }
   if (!quiet) {
     fmt::print("sweep {}: {} cases, {} done, {} not converged or invalid; index in {}\n", s.name,
                t.total, t.done, t.failed, (o.out_dir / "index.csv").string());
@@ -71,7 +80,13 @@ int run_sweep(const SweepOptions& options) {
   o.out_dir = options.out_dir.empty() ? std::filesystem::path("results") / s.name
                                       : std::filesystem::path(options.out_dir);
   o.resume = options.resume;
+  o.retry_failed = options.retry_failed;
+  if (o.retry_failed && !o.resume) {
+    throw InputError(
+        "--retry-failed: only with --resume (it reruns the failed cases of a sweep folder)");
+  }
   o.quiet = options.quiet;
+  o.interrupted = [] { return interrupt_signal(); };
   o.executable = self_executable();
   if (!launched_by_mpi()) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -80,9 +95,11 @@ int run_sweep(const SweepOptions& options) {
       fmt::print(stderr, "pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name,
                  s.cases.size(), o.jobs, o.out_dir.string());
     }
+    // One sweep at a time per folder: a second one is refused at once.
+    const io::FolderLock lock(o.out_dir, "--out");
     study::prepare_sweep_folder(s, o);
-    study::run_cases(s, o);
-    return finish(s, o, options.quiet);
+    const study::SweepTally t = study::run_cases(s, o);
+    return finish(s, o, options.quiet, t.signal);
   }
 #ifdef PISTONGAP_WITH_MPI
   MPI_Init(nullptr, nullptr);
@@ -93,12 +110,14 @@ int run_sweep(const SweepOptions& options) {
   // Rank 0 prepares the folder; a failure there must stop every rank.
   int ok = 1;
   std::string message;
+  std::optional<io::FolderLock> lock;  // held by rank 0 for the whole job
   if (o.rank == 0) {
     if (!o.quiet) {
       fmt::print(stderr, "pistongap sweep {}: {} cases over {} MPI ranks × {} worker(s) → {}\n",
                  s.name, s.cases.size(), o.ranks, o.jobs, o.out_dir.string());
     }
     try {
+      lock.emplace(o.out_dir, "--out");
       study::prepare_sweep_folder(s, o);
     } catch (const std::exception& e) {
       ok = 0;
@@ -111,15 +130,16 @@ int run_sweep(const SweepOptions& options) {
     MPI_Finalize();
     return kExitInvalidInput;
   }
+  int signal = 0;
   try {
-    study::run_cases(s, o);
+    signal = study::run_cases(s, o).signal;
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: [rank {}] {}\n", o.rank, e.what());
     code = kExitFailure;
   }
   MPI_Barrier(MPI_COMM_WORLD);
   if (o.rank == 0) {
-    const int c = finish(s, o, options.quiet);
+    const int c = finish(s, o, options.quiet, signal);
     if (c != kExitOk) code = c;
   }
   int global = 0;

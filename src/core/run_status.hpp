@@ -9,12 +9,15 @@
 namespace pg {
 
 /// kInvalid is a sweep case whose input was invalid (exit code 3); a run never writes it.
-enum class RunStatus { kConverged, kNotPeriodic, kFailed, kInvalid };
+/// kInterrupted is a run stopped by SIGINT or SIGTERM (exit code 130 or 143).
+enum class RunStatus { kConverged, kNotPeriodic, kFailed, kInvalid, kInterrupted };
 
-inline constexpr std::array<RunStatus, 4> kAllRunStatuses = {
-    RunStatus::kConverged, RunStatus::kNotPeriodic, RunStatus::kFailed, RunStatus::kInvalid};
+inline constexpr std::array<RunStatus, 5> kAllRunStatuses = {
+    RunStatus::kConverged, RunStatus::kNotPeriodic, RunStatus::kFailed, RunStatus::kInvalid,
+    RunStatus::kInterrupted};
 
-/// The status's name in result files: "converged", "not periodic", "failed", "invalid".
+/// The status's name in result files: "converged", "not periodic", "failed", "invalid",
+/// "interrupted".
 constexpr std::string_view to_string(RunStatus s) {
   switch (s) {
     case RunStatus::kConverged:
@@ -25,6 +28,8 @@ constexpr std::string_view to_string(RunStatus s) {
       return "failed";
     case RunStatus::kInvalid:
       return "invalid";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "failed";
 }

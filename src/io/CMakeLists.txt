@@ -7,6 +7,7 @@ add_library(pg_io STATIC
   resolved.cpp
   pose.cpp
   fields.cpp
+  result_folder.cpp
 )
 target_link_libraries(pg_io PUBLIC pg_core pg_tribology PRIVATE tomlplusplus::tomlplusplus)
 pg_target_defaults(pg_io)

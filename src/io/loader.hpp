@@ -36,8 +36,17 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
 /// the file and the line.
 PressureTable read_pressure_table(const std::filesystem::path& file, std::string_view key);
 
+/// As read_pressure_table, from the table's text (`file` names it in messages).
+PressureTable read_pressure_table_text(std::string_view text, const std::filesystem::path& file,
+                                       std::string_view key);
+
 /// The resolved case as TOML: every key with its value in display units, so that loading it
 /// again gives the same Case. Header comments record `provenance` lines (version, command).
 std::string resolved_case_toml(const Case& c, const std::vector<std::string>& provenance = {});
+
+/// A fingerprint of the resolved case (every key's value, no provenance lines): 64-bit
+/// FNV-1a of resolved_case_toml(c), as "fnv1a64:<16 hex digits>". summary.json records it;
+/// a sweep's --resume compares it with the case it would run.
+std::string case_hash(const Case& c);
 
 }  // namespace pg::io

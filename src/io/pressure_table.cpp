@@ -70,7 +70,12 @@ PressureTable read_pressure_table(const std::filesystem::path& file, std::string
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", key, e.what()));
   }
-  std::istringstream in(text);
+  return read_pressure_table_text(text, file, key);
+}
+
+PressureTable read_pressure_table_text(std::string_view text, const std::filesystem::path& file,
+                                       std::string_view key) {
+  std::istringstream in{std::string(text)};
   PressureTable table;
   std::string line;
   int line_no = 0;

@@ -1,3 +1,5 @@
+#include <cstdint>
+
 #include <fmt/format.h>
 
 #include "io/loader.hpp"
@@ -19,6 +21,15 @@ std::string resolved_case_toml(const Case& c, const std::vector<std::string>& pr
     if (!body.empty()) out += fmt::format("\n[{}]\n{}", section.name, body);
   }
   return out;
+}
+
+std::string case_hash(const Case& c) {
+  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a offset basis and prime
+  for (const char ch : resolved_case_toml(c)) {
+    h ^= static_cast<unsigned char>(ch);
+    h *= 1099511628211ULL;
+  }
+  return fmt::format("fnv1a64:{:016x}", h);
 }
 
 }  // namespace pg::io

@@ -612,7 +612,11 @@ const std::vector<Section>& case_sections() {
   return sections;
 }
 
+// Longer than any key: no suggestion (and no quadratic edit distance over a huge "key").
+constexpr std::size_t kMaxSuggestedKeyLength = 200;
+
 std::string nearest_name(std::string_view key, const std::vector<std::string>& candidates) {
+  if (key.size() > kMaxSuggestedKeyLength) return "";
   std::string best;
   std::size_t best_d = std::string::npos;
   for (const auto& c : candidates) {
@@ -626,6 +630,7 @@ std::string nearest_name(std::string_view key, const std::vector<std::string>& c
 }
 
 std::string nearest_key(std::string_view key) {
+  if (key.size() > kMaxSuggestedKeyLength) return "";
   std::string best;
   std::size_t best_d = std::string::npos;
   auto consider = [&](std::string_view candidate) {

@@ -49,8 +49,15 @@ std::string with_article(const std::string& noun) {
 }
 
 void Problems::add(const std::string& where, std::string_view key, const std::string& reason) {
-  lines.push_back(where.empty() ? fmt::format("{}: {}", key, reason)
-                                : fmt::format("{}: {}: {}", where, key, reason));
+  const std::string k = shown_key(key);
+  lines.push_back(where.empty() ? fmt::format("{}: {}", k, reason)
+                                : fmt::format("{}: {}: {}", where, k, reason));
+}
+
+std::string shown_key(std::string_view key) {
+  constexpr std::size_t kShown = 60;
+  if (key.size() <= kMaxShownKeyLength) return std::string(key);
+  return fmt::format("{}… ({} characters)", key.substr(0, kShown), key.size());
 }
 
 void Problems::throw_if_any(std::string_view source) const {

@@ -2,6 +2,7 @@
 // values with units. Internal to io/.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,6 +26,13 @@ std::string type_name(const toml::node& n);
 std::string with_article(const std::string& noun);
 
 /// Collects problems, thrown together so users see all of them at once.
+/// Longest key echoed whole in a message; a longer one is cut to its first 60 characters and
+/// its length (a 1 MB key is not repeated back).
+inline constexpr std::size_t kMaxShownKeyLength = 100;
+
+/// `key` as a message shows it (see kMaxShownKeyLength).
+std::string shown_key(std::string_view key);
+
 struct Problems {
   std::string what;  // "case", "pose": the message starts "invalid <what> <source>"
   std::vector<std::string> lines;

@@ -94,6 +94,7 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
   summary["command"] = info.command_line;
   summary["case"] = info.case_path;
   summary["case_name"] = c.name;
+  summary["case_hash"] = io::case_hash(c);
   summary["case_description"] = c.description;
   // The few case values the plots and reports need, in SI (the full case is in
   // case.resolved.toml).
@@ -174,6 +175,14 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
   summary["wall_time_s"] = r.wall_time_s;
 
   return summary;
+}
+
+std::uintmax_t estimated_run_folder_bytes(const io::Case& c) {
+  const double rows = std::ceil(2.0 * std::numbers::pi / c.output.sample_interval) + 1.0;
+  const double nodes = (c.film.elements_circumferential + 1.0) * (c.film.elements_axial + 1.0);
+  const double snapshots = static_cast<double>(c.output.snapshot_angles.size()) + 1.0;
+  const double bytes = 1.25 * (620.0 * rows + 280.0 * nodes * snapshots) + 65536.0;
+  return static_cast<std::uintmax_t>(bytes);
 }
 
 ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& c,

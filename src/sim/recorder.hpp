@@ -3,6 +3,7 @@
 // field snapshots (CSV, VTU, PVD), the resolved case and the command line.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -34,6 +35,11 @@ std::vector<std::pair<double, double>> mixed_intervals(
 
 /// summary.json of a run (without the snapshot list, which write_run_folder adds).
 nlohmann::ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& info);
+
+/// What the result folder of the case takes on disk, roughly: time series rows, snapshot
+/// fields (CSV and two VTU per snapshot) and the small files. Calibrated on the baseline
+/// (620 B per time-series row, 280 B per mesh node and snapshot) with a margin of 1.25.
+std::uintmax_t estimated_run_folder_bytes(const io::Case& c);
 
 /// Writes the result folder `dir` (created if needed): every file above. Field snapshots are
 /// solved again from the recorded film states at output.snapshot_angles and at the minimum

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -11,6 +13,14 @@
 #include "sim/revolution_map.hpp"
 
 namespace pg::sim {
+
+namespace {
+// A stop asked for by the caller (a signal), unwinding from a sample to Simulation::run.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+}  // namespace
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -23,7 +33,8 @@ Simulation::Simulation(const io::Case& c)
       workspace_(model_->make_workspace()) {}
 
 void Simulation::initial_state(double* y, RunResult& result,
-                               const std::function<void(const Progress&)>& on_progress) {
+                               const std::function<void(const Progress&)>& on_progress,
+                               const std::function<std::string()>& stop) {
   model_->initial_state(y);
   CoarseStart& cs = result.coarse_start;
   if (case_.periodic.start != io::PeriodicStart::kCoarse) return;
@@ -42,16 +53,19 @@ void Simulation::initial_state(double* y, RunResult& result,
   try {
     Simulation coarse(coarse_case);
     coarse.evaluate_samples_ = false;
-    r = coarse.run([&](const Progress& p) {
-      if (!on_progress) return;
-      Progress q = p;
-      q.coarse_start = true;
-      on_progress(q);
-    });
+    r = coarse.run(
+        [&](const Progress& p) {
+          if (!on_progress) return;
+          Progress q = p;
+          q.coarse_start = true;
+          on_progress(q);
+        },
+        stop);
   } catch (const std::exception& e) {
     r.status = RunStatus::kFailed;
     r.failure = e.what();
   }
+  if (r.status == RunStatus::kInterrupted) throw Interrupted(r.failure);
   cs.status = r.status;
   cs.revolutions = r.revolutions;
   cs.film_solves = r.film_solves;
@@ -76,7 +90,8 @@ void Simulation::initial_state(double* y, RunResult& result,
   if (on_progress) on_progress(done);
 }
 
-RunResult Simulation::run(const std::function<void(const Progress&)>& on_progress) {
+RunResult Simulation::run(const std::function<void(const Progress&)>& on_progress,
+                          const std::function<std::string()>& stop) {
   RunResult result;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
@@ -87,7 +102,14 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   const double period = map.period();
   std::vector<double> y(static_cast<std::size_t>(n));
   std::vector<double> y_start(static_cast<std::size_t>(n));
-  initial_state(y.data(), result, on_progress);
+  try {
+    initial_state(y.data(), result, on_progress, stop);
+  } catch (const Interrupted& e) {
+    result.status = RunStatus::kInterrupted;
+    result.failure = std::string(e.what()) + " (during the coarse-mesh start)";
+    result.wall_time_s = elapsed();
+    return result;
+  }
   map.restart(0.0, y.data());
   // The film is evaluated at the sample states (one force balance or film solve each) only
   // for the revolution that is kept: the converged one, the last one, or the one that failed.
@@ -106,6 +128,13 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
       rev_kept = rev;
       y_start = y;
       map.advance(rev, y, [&](int k) {
+        if (stop) {
+          if (std::string why = stop(); !why.empty()) {
+            throw Interrupted(
+                fmt::format("{} during revolution {} at {:.1f} deg", why, rev,
+                            k * case_.output.sample_interval * 180.0 / std::numbers::pi));
+          }
+        }
         if (!on_progress) return;
         progress.revolution = rev;
         progress.shaft_angle_deg = k * case_.output.sample_interval * 180.0 / std::numbers::pi;
@@ -131,6 +160,15 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
           "the motion did not become periodic to ε = {} within {} revolutions (last change {:.3g})",
           case_.periodic.tolerance, case_.periodic.max_revolutions,
           result.history.empty() ? 0.0 : result.history.back().change);
+    }
+  } catch (const Interrupted& e) {
+    // What this revolution computed up to the stop is kept, as for a failure (a second
+    // signal ends the process at once: the handler is reset by the first).
+    result.status = RunStatus::kInterrupted;
+    result.failure = e.what();
+    try {
+      evaluate_samples();
+    } catch (const std::exception&) {
     }
   } catch (const std::exception& e) {
     result.status = RunStatus::kFailed;

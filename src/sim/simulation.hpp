@@ -71,8 +71,11 @@ class Simulation {
   explicit Simulation(const io::Case& c);
 
   /// Runs revolutions until periodic or periodic.max_revolutions. Never throws for a
-  /// failing computation: the result says "failed" and why.
-  RunResult run(const std::function<void(const Progress&)>& on_progress = {});
+  /// failing computation: the result says "failed" and why. `stop` is asked at every sample
+  /// (every output.sample_interval of shaft angle); when it answers a reason, the run ends
+  /// there with status "interrupted", the reason, and the samples computed so far.
+  RunResult run(const std::function<void(const Progress&)>& on_progress = {},
+                const std::function<std::string()>& stop = {});
 
   const io::Case& case_description() const { return case_; }
   const std::shared_ptr<const film::FilmModel>& film_model() const { return film_model_; }
@@ -81,7 +84,8 @@ class Simulation {
  private:
   // The initial state: concentric, or from a coarse-mesh run (periodic.start).
   void initial_state(double* y, RunResult& result,
-                     const std::function<void(const Progress&)>& on_progress);
+                     const std::function<void(const Progress&)>& on_progress,
+                     const std::function<std::string()>& stop);
 
   io::Case case_;
   bool evaluate_samples_ = true;  // false for the coarse-mesh start, which needs only its state

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <string.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,6 +21,7 @@
 #include "core/run_status.hpp"
 #include "io/fields.hpp"
 #include "io/loader.hpp"
+#include "io/result_folder.hpp"
 #include "pump/kinematics.hpp"
 #include "sim/outputs.hpp"
 
@@ -125,6 +127,14 @@ void finish_case(const fs::path& tmp, const fs::path& final_dir) {
   fs::rename(tmp, final_dir);
 }
 
+// The case's run writes the folder `tmp` (a result folder of its own: staged, renamed into
+// place) and its log beside it; finish_case moves the log in.
+fs::path log_of(const fs::path& tmp) {
+  std::string name = tmp.filename().string();
+  name.replace(name.find(".tmp-"), 5, ".log-");
+  return tmp.parent_path() / name;
+}
+
 pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::string>& overrides,
             const fs::path& tmp) {
   std::vector<std::string> args = {exe, "run", s.base_case.string()};
@@ -135,7 +145,7 @@ pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::strin
   args.emplace_back("--out");
   args.push_back(tmp.string());
   args.emplace_back("--quiet");
-  const std::string log = (tmp / "run.log").string();
+  const std::string log = log_of(tmp).string();
   std::fflush(stdout);
   std::fflush(stderr);
   const pid_t parent = ::getpid();
@@ -146,6 +156,14 @@ pid_t spawn(const std::string& exe, const Sweep& s, const std::vector<std::strin
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     // If the sweep died between fork() and prctl(), no signal will come: leave now.
     if (::getppid() != parent) ::_exit(137);
+    // A process group of its own: a Ctrl-C at the terminal reaches the sweep alone, which
+    // passes it on once (a second SIGINT would end the case without its results).
+    ::setpgid(0, 0);
+    const int in = ::open("/dev/null", O_RDONLY);
+    if (in >= 0) {
+      ::dup2(in, 0);
+      ::close(in);
+    }
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
@@ -178,6 +196,12 @@ RunStatus status_of_run(const fs::path& tmp, int exit_code, std::string& reason)
     }
   }
   reason = reason_from_log(tmp / "run.log");
+  if (exit_code > 128 && reason.empty()) {
+    const int sig = exit_code - 128;
+    const char* name = ::sigabbrev_np(sig);
+    reason = fmt::format("the case process was killed by signal {}{}", sig,
+                         name != nullptr ? fmt::format(" (SIG{})", name) : std::string());
+  }
   if (reason.empty()) reason = fmt::format("the case process ended with code {}", exit_code);
   return RunStatus::kFailed;
 }
@@ -216,27 +240,115 @@ void prepare_sweep_folder(const Sweep& s, const RunnerOptions& o) {
   // Cases in flight when a previous sweep was killed: start them again.
   for (const auto& e : fs::directory_iterator(o.out_dir / "cases")) {
     const std::string n = e.path().filename().string();
-    if (n.rfind('.', 0) == 0 && n.find(".tmp") != std::string::npos) fs::remove_all(e.path());
+    if (n.rfind('.', 0) == 0 &&
+        (n.find(".tmp-") != std::string::npos || n.find(".log-") != std::string::npos)) {
+      fs::remove_all(e.path());
+    }
   }
   io::write_text_atomically(desc, mine.dump(2) + "\n");
   fs::copy_file(s.file, o.out_dir / "sweep.toml", fs::copy_options::overwrite_existing);
 }
 
+CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expected_hash,
+                                  bool retry_failed) {
+  CaseFolderCheck r;
+  std::error_code ec;
+  if (!fs::exists(dir / "sweep_case.json", ec)) {
+    r.problem = "its folder has no sweep_case.json";
+    return r;
+  }
+  ordered_json rec;
+  try {
+    rec = ordered_json::parse(io::read_text_file(dir / "sweep_case.json", "sweep case record"));
+  } catch (const std::exception& e) {
+    r.problem = fmt::format("its sweep_case.json is unreadable ({})", e.what());
+    return r;
+  }
+  const bool typed = rec.is_object() && rec.contains("status") && rec["status"].is_string() &&
+                     (!rec.contains("reason") || rec["reason"].is_string()) &&
+                     (!rec.contains("exit_code") || rec["exit_code"].is_number_integer()) &&
+                     (!rec.contains("wall_time_s") || rec["wall_time_s"].is_number());
+  const auto status = typed ? parse_run_status(rec["status"].get<std::string>()) : std::nullopt;
+  if (!status) {
+    r.problem = "its sweep_case.json does not hold a valid record (status, reason, exit_code)";
+    return r;
+  }
+  r.status = to_string(*status);
+  const int code = rec.value("exit_code", 0);
+  switch (*status) {
+    case RunStatus::kInterrupted:
+      r.problem = "it was interrupted";
+      return r;
+    case RunStatus::kInvalid:
+      r.finished = true;  // the same input is invalid again
+      return r;
+    case RunStatus::kFailed:
+      if (code > 128) {
+        r.problem = fmt::format("its process was killed (exit code {})", code);
+      } else if (retry_failed) {
+        r.problem = "it failed (--retry-failed)";
+      } else {
+        r.finished = true;
+      }
+      return r;
+    case RunStatus::kConverged:
+    case RunStatus::kNotPeriodic:
+      break;
+  }
+  if (!fs::exists(dir / "summary.json", ec)) {
+    r.problem = "its summary.json is missing";
+    return r;
+  }
+  ordered_json sum;
+  try {
+    sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "summary"));
+  } catch (const std::exception& e) {
+    r.problem = fmt::format("its summary.json is unreadable ({})", e.what());
+    return r;
+  }
+  if (!sum.is_object() || !sum.contains("status") || sum["status"] != r.status ||
+      !sum.contains("statistics") || !sum["statistics"].is_object()) {
+    r.problem = "its summary.json does not match its record (status, statistics)";
+    return r;
+  }
+  if (!expected_hash.empty() && sum.value("case_hash", ordered_json()) != expected_hash) {
+    r.problem = "its summary.json is of another case (case_hash differs)";
+    return r;
+  }
+  r.finished = true;
+  return r;
+}
+
 SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
   SweepTally tally;
+  const std::string who = o.ranks > 1 ? fmt::format("[rank {}] ", o.rank) : "";
   std::vector<const SweepCase*> pending;
   for (const auto& c : s.cases) {
     if (c.index % o.ranks != o.rank) continue;
     ++tally.total;
-    if (fs::exists(case_dir(o.out_dir, c) / "sweep_case.json")) {
-      ++tally.skipped;
-      continue;
+    const fs::path dir = case_dir(o.out_dir, c);
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(dir, ec))) {
+      // Never trusted blindly: the record, the summary and the case it was run for.
+      std::string hash;
+      try {
+        hash = io::case_hash(io::load_case(s.base_case, case_overrides(s, c)).value);
+      } catch (const std::exception&) {
+        // An invalid case has no hash; its record says "invalid".
+      }
+      const CaseFolderCheck check = check_case_folder(dir, hash, o.retry_failed);
+      if (check.finished) {
+        ++tally.skipped;
+        continue;
+      }
+      if (!o.quiet) fmt::print(stderr, "{}case {}: run again: {}\n", who, c.id, check.problem);
+      fs::remove_all(dir);
+      ++tally.rerun;
     }
     pending.push_back(&c);
   }
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  const std::string who = o.ranks > 1 ? fmt::format("[rank {}] ", o.rank) : "";
   auto progress = [&](int running) {
     if (o.quiet) return;
     const double el = seconds(start, std::chrono::steady_clock::now());
@@ -262,7 +374,7 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
     ch.start = std::chrono::steady_clock::now();
     ch.tmp = o.out_dir / "cases" / fmt::format(".{}.tmp-{}", c.id, ::getpid());
     fs::remove_all(ch.tmp);
-    fs::create_directories(ch.tmp);
+    fs::remove_all(log_of(ch.tmp));
     try {
       ch.overrides = case_overrides(s, c);
       const io::Case checked = io::load_case(s.base_case, ch.overrides).value;
@@ -272,6 +384,7 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
       for (std::size_t p = reason.find("\n  "); p != std::string::npos; p = reason.find("\n  ")) {
         reason.replace(p, 3, p > 0 && reason[p - 1] == ':' ? " " : "; ");
       }
+      fs::create_directories(ch.tmp);
       write_case_record(ch.tmp, s, c, ch.overrides, RunStatus::kInvalid, reason, kExitInvalidInput,
                         0.0);
       finish_case(ch.tmp, case_dir(o.out_dir, c));
@@ -283,22 +396,54 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
     ch.pid = spawn(o.executable, s, ch.overrides, ch.tmp);
     running.push_back(std::move(ch));
   };
+  // A signal: no new case starts; the running ones are passed it once and finish writing
+  // their interrupted folders, which are recorded like any other.
+  bool passed_on = false;
+  auto interrupted = [&] {
+    const int sig = o.interrupted ? o.interrupted() : 0;
+    if (sig == 0) return false;
+    tally.signal = sig;
+    if (!passed_on) {
+      passed_on = true;
+      for (const auto& ch : running) ::kill(ch.pid, sig);
+      if (!o.quiet) {
+        fmt::print(
+            stderr,
+            "{}sweep {}: {} received; no new case starts, waiting for the {} running "
+            "to record their results (a second signal ends the sweep at once)\n",
+            who, s.name,
+            ::sigabbrev_np(sig) != nullptr ? "SIG" + std::string(::sigabbrev_np(sig)) : "a signal",
+            running.size());
+      }
+    }
+    return true;
+  };
   progress(0);
   while (next < pending.size() || !running.empty()) {
-    while (next < pending.size() && static_cast<int>(running.size()) < jobs) {
+    while (!interrupted() && next < pending.size() && static_cast<int>(running.size()) < jobs) {
       start_one(*pending[next++]);
     }
-    if (running.empty()) continue;
-    int wstatus = 0;
-    const pid_t pid = ::waitpid(-1, &wstatus, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw SolverError(fmt::format("sweep: waitpid failed: {}", std::strerror(errno)));
+    if (running.empty()) {
+      if (tally.signal != 0) break;
+      continue;
     }
+    // Polled, so that a signal arriving at any moment is seen within 20 ms.
+    int wstatus = 0;
+    const pid_t pid = ::waitpid(-1, &wstatus, WNOHANG);
+    if (pid == 0 || (pid < 0 && errno == EINTR)) {
+      (void)interrupted();
+      ::usleep(20000);
+      continue;
+    }
+    if (pid < 0) throw SolverError(fmt::format("sweep: waitpid failed: {}", std::strerror(errno)));
     auto it = std::find_if(running.begin(), running.end(),
                            [pid](const Child& ch) { return ch.pid == pid; });
     if (it == running.end()) continue;
     const int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
+    // The child's own folder (absent if it ended before writing one) gets its log.
+    fs::create_directories(it->tmp);
+    std::error_code ec;
+    fs::rename(log_of(it->tmp), it->tmp / "run.log", ec);
     std::string reason;
     const RunStatus status = status_of_run(it->tmp, code, reason);
     const double wall = seconds(it->start, std::chrono::steady_clock::now());
@@ -339,7 +484,11 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
   for (const auto& c : s.cases) {
     ++tally.total;
     const fs::path dir = case_dir(out_dir, c);
-    if (!fs::exists(dir / "sweep_case.json")) continue;
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(dir, ec))) continue;
+    // What the folder holds, checked (a record that says converged beside a missing or
+    // foreign summary is listed as failed, with the reason).
+    const CaseFolderCheck check = check_case_folder(dir, "", false);
     ordered_json rec = ordered_json::object();
     ordered_json sum = ordered_json::object();
     try {
@@ -347,36 +496,65 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
       if (fs::exists(dir / "summary.json")) {
         sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "sweep"));
       }
-    } catch (const std::exception& e) {
-      rec["status"] = to_string(RunStatus::kFailed);
-      rec["reason"] = fmt::format("unreadable case record: {}", e.what());
+    } catch (const std::exception&) {
+    }
+    if (!rec.is_object()) rec = ordered_json::object();
+    if (!sum.is_object()) sum = ordered_json::object();
+    std::string status =
+        check.status.empty() ? std::string(to_string(RunStatus::kFailed)) : check.status;
+    std::string reason =
+        rec.contains("reason") && rec["reason"].is_string() ? rec["reason"].get<std::string>() : "";
+    const bool ended =
+        status == to_string(RunStatus::kConverged) || status == to_string(RunStatus::kNotPeriodic);
+    if (check.status.empty() || (ended && !check.finished)) {
+      status = to_string(RunStatus::kFailed);
+      reason = "the case folder is damaged: " + check.problem;
+      sum = ordered_json::object();
     }
     ++tally.done;
-    const std::string status = rec.value("status", std::string(to_string(RunStatus::kFailed)));
     if (parse_run_status(status) != RunStatus::kConverged) ++tally.failed;
+    auto number_or_null = [](const ordered_json& j, const char* key) {
+      if (j.contains(key) && j[key].is_object() && j[key].contains("value") &&
+          j[key]["value"].is_number()) {
+        return j[key]["value"];
+      }
+      return ordered_json();
+    };
     ordered_json row;
     row["id"] = c.id;
     for (const auto& [k, d] : c.values) row[k] = d;
     row["status"] = status;
-    row["reason"] = rec.value("reason", "");
+    row["reason"] = reason;
     row["folder"] = "cases/" + c.id;
-    row["revolutions"] = sum.value("revolutions", 0);
-    row["mean_leakage_m3_s"] =
-        sum.contains("mean_leakage") ? sum["mean_leakage"]["value"] : ordered_json();
-    row["mean_friction_power_W"] =
-        sum.contains("mean_friction_power") ? sum["mean_friction_power"]["value"] : ordered_json();
-    row["mixed_lubrication_intervals_deg"] =
-        sum.value("mixed_lubrication_intervals_deg", ordered_json::array());
+    row["revolutions"] = sum.contains("revolutions") && sum["revolutions"].is_number_integer()
+                             ? sum["revolutions"].get<int>()
+                             : 0;
+    row["mean_leakage_m3_s"] = number_or_null(sum, "mean_leakage");
+    row["mean_friction_power_W"] = number_or_null(sum, "mean_friction_power");
+    ordered_json mixed_rows = ordered_json::array();
+    if (sum.contains("mixed_lubrication_intervals_deg") &&
+        sum["mixed_lubrication_intervals_deg"].is_array()) {
+      for (const auto& iv : sum["mixed_lubrication_intervals_deg"]) {
+        if (iv.is_array() && iv.size() == 2 && iv[0].is_number() && iv[1].is_number()) {
+          mixed_rows.push_back(iv);
+        }
+      }
+    }
+    row["mixed_lubrication_intervals_deg"] = mixed_rows;
     ordered_json stats = ordered_json::object();
-    if (sum.contains("statistics")) {
+    if (sum.contains("statistics") && sum["statistics"].is_object()) {
       for (const auto& [col, stat] : index_statistics()) {
-        if (sum["statistics"].contains(col)) {
-          stats[statistic_key(col, stat)] = sum["statistics"][col][stat];
+        const auto& st = sum["statistics"];
+        if (st.contains(col) && st[col].is_object() && st[col].contains(stat) &&
+            st[col][stat].is_number()) {
+          stats[statistic_key(col, stat)] = st[col][stat];
         }
       }
     }
     row["statistics"] = stats;
-    row["wall_time_s"] = rec.value("wall_time_s", 0.0);
+    row["wall_time_s"] = rec.contains("wall_time_s") && rec["wall_time_s"].is_number()
+                             ? rec["wall_time_s"].get<double>()
+                             : 0.0;
     rows.push_back(row);
     // CSV row.
     std::vector<std::string> cells = {c.id};

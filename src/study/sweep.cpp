@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <cmath>
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -9,6 +11,7 @@
 #include "io/fields.hpp"
 #include "io/loader.hpp"
 #include "io/schema.hpp"
+#include "io/toml_support.hpp"
 #include "pump/kinematics.hpp"
 
 namespace pg::study {
@@ -24,7 +27,7 @@ std::string where(const std::filesystem::path& file, const toml::node& n) {
 }
 
 [[noreturn]] void fail(const std::string& at, std::string_view key, const std::string& reason) {
-  throw InputError(fmt::format("invalid sweep {}: {}: {}", at, key, reason));
+  throw InputError(fmt::format("invalid sweep {}: {}: {}", at, io::shown_key(key), reason));
 }
 
 // A TOML literal of a scalar node and its display text.
@@ -97,7 +100,10 @@ const std::vector<std::string>& derived_parameters() {
 }
 
 Sweep load_sweep(const std::filesystem::path& file) {
-  const std::string text = io::read_text_file(file, "sweep");
+  return load_sweep_text(io::read_text_file(file, "sweep"), file);
+}
+
+Sweep load_sweep_text(std::string_view text, const std::filesystem::path& file) {
   toml::table root;
   try {
     root = toml::parse(text, file.string());
@@ -182,8 +188,22 @@ Sweep load_sweep(const std::filesystem::path& file) {
                          p.literals.size(), s.parameters.front().key, n));
       }
     }
+    if (n > kMaxSweepCases) {
+      fail(file.string(), "parameters",
+           fmt::format("the sweep has more than {} cases; split the study into several sweeps",
+                       kMaxSweepCases));
+    }
     for (std::size_t i = 0; i < n; ++i) combos.emplace_back(s.parameters.size(), i);
   } else {
+    std::size_t count = 1;
+    for (const auto& p : s.parameters) {
+      count *= std::max<std::size_t>(p.literals.size(), 1);
+      if (count > kMaxSweepCases) {
+        fail(file.string(), "parameters",
+             fmt::format("the grid has more than {} cases; split the study into several sweeps",
+                         kMaxSweepCases));
+      }
+    }
     combos.emplace_back();
     for (const auto& p : s.parameters) {
       std::vector<std::vector<std::size_t>> next;
@@ -229,14 +249,24 @@ std::vector<std::string> case_overrides(const Sweep& s, const SweepCase& c) {
       } catch (const std::exception&) {
         throw InputError(fmt::format("parameters.{}: '{}' is not a number", p.key, shown));
       }
-      if (alpha < 0.0) {
-        throw InputError(
-            fmt::format("parameters.{}: {} must be ≥ 0 (α_L = 0: constant gap)", p.key, shown));
+      if (!std::isfinite(alpha) || alpha < 0.0) {
+        throw InputError(fmt::format(
+            "parameters.{}: {} must be a finite number ≥ 0 (α_L = 0: constant gap)", p.key, shown));
       }
       const io::Case base = io::load_case(s.base_case, o).value;
       const pump::Kinematics k(base);
       const double length = k.min_overlap() + alpha * k.stroke();
       o.push_back(fmt::format("bore.cylinder_length=\"{:.9g} mm\"", length * 1e3));
+      // The length it gives is checked here, so that a problem names the ratio, not an
+      // override the user never wrote.
+      try {
+        pump::validate_geometry(io::load_case(s.base_case, o).value);
+      } catch (const InputError& e) {
+        throw InputError(
+            fmt::format("parameters.{} = {} gives bore.cylinder_length = {:.6g} mm, "
+                        "which is invalid: {}",
+                        p.key, shown, length * 1e3, e.what()));
+      }
     }
   }
   return o;

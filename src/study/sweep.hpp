@@ -2,8 +2,10 @@
 // combined as a full grid or zipped, and derived parameters (cylinder_length_ratio).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace pg::study {
@@ -46,6 +48,14 @@ const std::vector<std::string>& derived_parameters();
 /// lists, unknown case keys). Values are not validated here: a value a case rejects makes
 /// that case invalid when it runs, without stopping the others.
 Sweep load_sweep(const std::filesystem::path& file);
+
+/// As load_sweep, from the text of a sweep file; `file` names it in messages and resolves a
+/// relative sweep.base.
+Sweep load_sweep_text(std::string_view text, const std::filesystem::path& file);
+
+/// Most cases in one sweep: far above any real study (each case is a whole run), low enough
+/// that a mistyped grid is refused instead of filling memory.
+inline constexpr std::size_t kMaxSweepCases = 100000;
 
 /// The overrides that make case `c`: fixed ones, then the case keys, then the derived
 /// parameters resolved against the case so far (bore.cylinder_length for α_L). Throws

@@ -103,3 +103,59 @@ TEST(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(run_cli("check", dir).exit_code, 2);
   EXPECT_EQ(run_cli("check a.toml --bogus", dir).exit_code, 2);
 }
+
+// Issue 15, defect 15: file-system trouble in a path is an input error naming the path and
+// the system's reason (no raw library text); a huge key is not echoed back whole; a bad
+// derived sweep parameter is named as the user wrote it.
+TEST(Cli, PathProblemsAndHugeKeysGiveClearMessages) {
+  const auto dir = scratch_dir("cli-paths");
+  const std::string long_name(300, 'a');
+  auto r = run_cli("check " + quoted(dir / long_name / "x.toml"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("File name too long"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("filesystem error"), std::string::npos) << r.err;
+  std::filesystem::create_symlink("loop_b", dir / "loop_a");
+  std::filesystem::create_symlink("loop_a", dir / "loop_b");
+  r = run_cli("check " + quoted(dir / "loop_a"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("Too many levels of symbolic links"), std::string::npos) << r.err;
+  r = run_cli("run " + quoted(baseline_case()) + " --quiet --out " + quoted(dir / "loop_a" / "out"),
+              dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--out: cannot create the folder"), std::string::npos) << r.err;
+  r = run_cli(
+      "run " + quoted(baseline_case()) + " --quiet --out " + quoted(dir / (long_name + long_name)),
+      dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("File name too long"), std::string::npos) << r.err;
+  // A key of 100 000 characters: its first 60 and its length.
+  const std::string key(100000, 'k');
+  pg::testing::write_file(dir / "huge_key.toml",
+                          key + " = 1\n" + pg::testing::read_file(baseline_case()));
+  r = run_cli("check " + quoted(dir / "huge_key.toml"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find(std::string(60, 'k') + "… (100000 characters)"), std::string::npos)
+      << r.err.substr(0, 400);
+  EXPECT_LT(r.err.size(), 1000u);
+  // cylinder_length_ratio is named, with the length it gives.
+  pg::testing::write_file(dir / "ratio.toml", "[sweep]\nname = \"ratio\"\nbase = '" +
+                                                  baseline_case().string() +
+                                                  "'\n[parameters]\ncylinder_length_ratio = "
+                                                  "[1e308]\n");
+  r = run_cli("sweep " + quoted(dir / "ratio.toml") + " --quiet --out " + quoted(dir / "s"), dir);
+  EXPECT_NE(r.exit_code, 0);
+  const std::string index = pg::testing::read_file(dir / "s" / "index.csv");
+  EXPECT_NE(index.find("parameters.cylinder_length_ratio = 1e+308 gives bore.cylinder_length = inf mm"),
+            std::string::npos)
+      << index << r.err;
+  pg::testing::write_file(dir / "nan_ratio.toml", "[sweep]\nname = \"ratio\"\nbase = '" +
+                                                      baseline_case().string() +
+                                                      "'\n[parameters]\ncylinder_length_ratio = "
+                                                      "[\"nan\"]\n");
+  r = run_cli("sweep " + quoted(dir / "nan_ratio.toml") + " --quiet --out " + quoted(dir / "s2"),
+              dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(pg::testing::read_file(dir / "s2" / "index.csv").find("must be a finite number"),
+            std::string::npos)
+      << r.err;
+}

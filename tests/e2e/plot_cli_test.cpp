@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 
 #include "e2e/run_cli.hpp"
 
@@ -155,6 +156,70 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
     EXPECT_EQ(e.exit_code, 3);
     EXPECT_NE(e.err.find("timeseries.csv: line 5"), std::string::npos) << e.err;
     EXPECT_FALSE(fs::exists(bad / "figures"));
+  }
+  // Issue 15, defect 14: damaged run folders are refused before any figure is drawn, with
+  // exit 3 and no traceback.
+  auto damaged = [&](const std::string& name, const std::function<void(const fs::path&)>& damage,
+                     const std::string& expected) {
+    SCOPED_TRACE(name);
+    const auto bad = dir / name;
+    fs::copy(run, bad, fs::copy_options::recursive);
+    fs::remove_all(bad / "figures");
+    fs::remove(bad / "report.md");
+    damage(bad);
+    const auto e = run_cli("plot " + quoted(bad), dir);
+    EXPECT_EQ(e.exit_code, 3) << e.err;
+    EXPECT_NE(e.err.find(expected), std::string::npos) << e.err;
+    EXPECT_EQ(e.err.find("Traceback"), std::string::npos) << e.err;
+    EXPECT_FALSE(fs::exists(bad / "figures")) << "figures drawn before the error";
+    EXPECT_FALSE(fs::exists(bad / "report.md"));
+  };
+  damaged(
+      "truncated-snapshot",
+      [](const fs::path& d) {
+        const std::string csv = read_file(d / "snapshots" / "film_90deg.csv");
+        pg::testing::write_file(d / "snapshots" / "film_90deg.csv", csv.substr(0, csv.size() / 2));
+      },
+      "film_90deg.csv: line");
+  damaged(
+      "binary-timeseries",
+      [](const fs::path& d) {
+        pg::testing::write_file(d / "timeseries.csv", std::string("\x89PNG\r\n\x1a\n\xff\xfe", 10));
+      },
+      "timeseries.csv: not a text table");
+  damaged(
+      "directory-timeseries",
+      [](const fs::path& d) {
+        fs::remove(d / "timeseries.csv");
+        fs::create_directories(d / "timeseries.csv");
+      },
+      "timeseries.csv: cannot read: Is a directory");
+  damaged(
+      "nan-summary",
+      [](const fs::path& d) {
+        std::string s = read_file(d / "summary.json");
+        const auto at = s.find("\"wall_time_s\": ");
+        s.replace(at, s.find('\n', at) - at, "\"wall_time_s\": NaN");
+        pg::testing::write_file(d / "summary.json", s);
+      },
+      "summary.json: NaN is not a number");
+  {
+    // A snapshot file not listed in summary.json (left by another run) is never drawn.
+    SCOPED_TRACE("stale snapshot");
+    const auto stale = dir / "stale";
+    fs::copy(run, stale, fs::copy_options::recursive);
+    fs::remove_all(stale / "figures");
+    std::string s = read_file(stale / "summary.json");
+    const auto at = s.find("\"label\": \"0deg\"");
+    ASSERT_NE(at, std::string::npos);
+    s.replace(at, 15, "\"label\": \"no_such\"");
+    pg::testing::write_file(stale / "summary.json", s);
+    pg::testing::write_file(stale / "snapshots" / "film_no_such.csv",
+                            read_file(stale / "snapshots" / "film_0deg.csv"));
+    fs::remove(stale / "snapshots" / "film_0deg.csv");
+    pg::testing::write_file(stale / "snapshots" / "film_0deg.csv", "garbage of another run\n");
+    const auto e = run_cli("plot " + quoted(stale), dir);
+    EXPECT_EQ(e.exit_code, 0) << e.err;
   }
 }
 

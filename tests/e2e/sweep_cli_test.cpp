@@ -10,14 +10,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "e2e/run_cli.hpp"
-
-extern char** environ;
 
 using pg::testing::baseline_case;
 using pg::testing::quoted;
@@ -222,4 +221,123 @@ TEST(SweepCli, SweepFileErrorsNameTheKeyAndWriteNothing) {
   const auto r = run_cli("sweep " + quoted(dir / "missing.toml"), dir);
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+}
+
+namespace {
+
+fs::path case_folder(const fs::path& out, const std::string& id) { return out / "cases" / id; }
+
+void edit_json(const fs::path& file, const std::function<void(nlohmann::json&)>& edit) {
+  auto j = nlohmann::json::parse(read_file(file));
+  edit(j);
+  write_file(file, j.dump(2) + "\n");
+}
+
+}  // namespace
+
+// Issue 15, defect 7: --resume trusts no case folder: a summary that is missing, truncated or
+// of another case, a record with wrong types, a case killed by a signal are all run again; a
+// failed case only with --retry-failed. The index is rebuilt from the folders.
+TEST(SweepCli, ResumeRevalidatesEveryCaseAndRerunsTheDamagedOnes) {
+  const auto dir = scratch_dir("sweep-damage");
+  write_file(dir / "six.toml",
+             sweep_text("bore.clearance = ['12 um', '13 um', '14 um', '15 um', '16 um', "
+                        "'17 um']\n"));
+  const auto out = dir / "out";
+  const auto first =
+      run_cli("sweep " + quoted(dir / "six.toml") + " -j 2 --quiet --out " + quoted(out), dir);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  edit_json(case_folder(out, "c000") / "summary.json",
+            [](nlohmann::json& j) { j["case_hash"] = "fnv1a64:0000000000000000"; });
+  fs::remove(case_folder(out, "c001") / "summary.json");
+  const std::string s2 = read_file(case_folder(out, "c002") / "summary.json");
+  write_file(case_folder(out, "c002") / "summary.json", s2.substr(0, s2.size() / 2));
+  edit_json(case_folder(out, "c003") / "sweep_case.json",
+            [](nlohmann::json& j) { j["status"] = 5; });
+  edit_json(case_folder(out, "c004") / "sweep_case.json", [](nlohmann::json& j) {
+    j["status"] = "failed";
+    j["exit_code"] = 137;
+  });
+  edit_json(case_folder(out, "c005") / "sweep_case.json", [](nlohmann::json& j) {
+    j["status"] = "failed";
+    j["exit_code"] = 1;
+    j["reason"] = "made to fail by the test";
+  });
+  const auto resumed =
+      run_cli("sweep " + quoted(dir / "six.toml") + " -j 2 --resume --out " + quoted(out), dir);
+  EXPECT_EQ(resumed.exit_code, 1) << "c005 stays failed without --retry-failed\n" << resumed.err;
+  for (const char* expected :
+       {"case c000: run again: its summary.json is of another case (case_hash differs)",
+        "case c001: run again: its summary.json is missing",
+        "case c002: run again: its summary.json is unreadable",
+        "case c003: run again: its sweep_case.json does not hold a valid record",
+        "case c004: run again: its process was killed (exit code 137)", "1 skipped"}) {
+    EXPECT_NE(resumed.err.find(expected), std::string::npos) << expected << "\n" << resumed.err;
+  }
+  auto index = nlohmann::json::parse(read_file(out / "index.json"));
+  ASSERT_EQ(index["rows"].size(), 6u);
+  for (const auto& r : index["rows"]) {
+    EXPECT_EQ(r["status"], r["id"] == "c005" ? "failed" : "converged") << r["id"];
+  }
+  EXPECT_EQ(index["rows"][5]["reason"], "made to fail by the test");
+  const auto retried = run_cli(
+      "sweep " + quoted(dir / "six.toml") + " -j 2 --resume --retry-failed --out " + quoted(out),
+      dir);
+  EXPECT_EQ(retried.exit_code, 0) << retried.err;
+  EXPECT_NE(retried.err.find("case c005: run again: it failed (--retry-failed)"), std::string::npos)
+      << retried.err;
+  index = nlohmann::json::parse(read_file(out / "index.json"));
+  for (const auto& r : index["rows"]) EXPECT_EQ(r["status"], "converged") << r["id"];
+  // --retry-failed means nothing without --resume.
+  const auto alone = run_cli(
+      "sweep " + quoted(dir / "six.toml") + " --retry-failed --out " + quoted(dir / "other"), dir);
+  EXPECT_EQ(alone.exit_code, 3);
+  EXPECT_NE(alone.err.find("--retry-failed: only with --resume"), std::string::npos) << alone.err;
+}
+
+// Issue 15, defect 7: a second sweep on a folder in use is refused at once (and deletes
+// nothing of the live one); SIGINT stops the sweep, its running cases record "interrupted",
+// and --resume runs them again.
+TEST(SweepCli, ASecondSweepIsRefusedAndASignalLeavesAResumableFolder) {
+  const auto dir = scratch_dir("sweep-signal");
+  // Dynamic, 20 revolutions that never reach ε: each case runs for seconds.
+  write_file(dir / "three.toml",
+             sweep_text("bore.clearance = ['12 um', '13 um', '14 um']\n",
+                        ", 'dynamics.model=\"dynamic\"', 'periodic.max_revolutions=20', "
+                        "'periodic.tolerance=1e-14'"));
+  const auto out = dir / "out";
+  const pg::testing::Background sweep = pg::testing::spawn_cli(
+      {"sweep", (dir / "three.toml").string(), "-j", "2", "--quiet", "--out", out.string()}, dir,
+      "sweep");
+  ASSERT_GT(sweep.pid, 0);
+  // Both workers are computing: two staging folders of case runs.
+  ASSERT_TRUE(pg::testing::wait_until([&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out / "cases", ec)) {
+      if (e.path().filename().string().find(".partial-") != std::string::npos) ++n;
+    }
+    return n == 2;
+  }));
+  const auto second =
+      run_cli("sweep " + quoted(dir / "three.toml") + " --resume --out " + quoted(out), dir);
+  EXPECT_EQ(second.exit_code, 3);
+  EXPECT_NE(second.err.find("is being written by another pistongap process"), std::string::npos)
+      << second.err;
+  ::kill(sweep.pid, SIGINT);
+  EXPECT_EQ(pg::testing::wait_exit(sweep), 130) << read_file(sweep.err);
+  EXPECT_NE(read_file(sweep.err).find("continue it with --resume"), std::string::npos);
+  const auto index = nlohmann::json::parse(read_file(out / "index.json"));
+  ASSERT_EQ(index["rows"].size(), 2u) << "the third case never started";
+  for (const auto& r : index["rows"]) EXPECT_EQ(r["status"], "interrupted") << r["id"];
+  for (const auto& e : fs::directory_iterator(out / "cases")) {
+    EXPECT_EQ(e.path().filename().string().front() == '.' ? 0 : 1, 1) << e.path() << " left";
+  }
+  const auto resumed =
+      run_cli("sweep " + quoted(dir / "three.toml") + " -j 2 --resume --out " + quoted(out), dir);
+  EXPECT_EQ(resumed.exit_code, 1) << "the cases end not periodic\n" << resumed.err;
+  EXPECT_NE(resumed.err.find("0 skipped"), std::string::npos) << resumed.err;
+  const auto final_index = nlohmann::json::parse(read_file(out / "index.json"));
+  ASSERT_EQ(final_index["rows"].size(), 3u);
+  for (const auto& r : final_index["rows"]) EXPECT_EQ(r["status"], "not periodic") << r["id"];
 }

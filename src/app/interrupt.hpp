@@ -1,0 +1,22 @@
+// SIGINT and SIGTERM end a run or a sweep cleanly (docs/user-guide.md, "Exit codes"): the
+// first one is recorded here and the work stops at its next check; the handler is then reset,
+// so a second one ends the process at once.
+#pragma once
+
+#include <string>
+
+namespace pg::app {
+
+/// Installs the handlers for SIGINT and SIGTERM (idempotent).
+void install_interrupt_handlers();
+
+/// The signal received (SIGINT, SIGTERM), or 0.
+int interrupt_signal();
+
+/// "SIGINT" / "SIGTERM" received, as the reason of an interrupted run; "" when none was.
+std::string interrupt_reason();
+
+/// The exit code for a run ended by the received signal: 128 + its number (130, 143).
+int interrupt_exit_code();
+
+}  // namespace pg::app
