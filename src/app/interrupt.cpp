@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
+
 namespace pg::app {
 
 namespace {
@@ -44,5 +46,8 @@ std::string interrupt_reason() {
 }
 
 int interrupt_exit_code() { return 128 + interrupt_signal(); }
+
+// The documented codes (core/error.hpp, docs/outputs.md) are these.
+static_assert(kExitInterrupted == 128 + SIGINT && kExitTerminated == 128 + SIGTERM);
 
 }  // namespace pg::app

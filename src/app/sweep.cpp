@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "io/loader.hpp"
 #include "io/result_folder.hpp"
+#include "sim/recorder.hpp"
 #include "study/runner.hpp"
 #include "study/sweep.hpp"
 
@@ -75,7 +76,7 @@ int run_sweep(const SweepOptions& options) {
   s.fixed.insert(s.fixed.end(), options.overrides.begin(), options.overrides.end());
   // The base case with the fixed overrides must be valid, its geometry included: a bad key
   // there would make every case invalid, so it is an error of the sweep (exit 3), named here.
-  (void)load_checked_case(s.base_case.string(), s.fixed);
+  const io::LoadedCase base = load_checked_case(s.base_case.string(), s.fixed);
   study::RunnerOptions o;
   o.out_dir = options.out_dir.empty() ? std::filesystem::path("results") / s.name
                                       : std::filesystem::path(options.out_dir);
@@ -95,8 +96,11 @@ int run_sweep(const SweepOptions& options) {
       fmt::print(stderr, "pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name,
                  s.cases.size(), o.jobs, o.out_dir.string());
     }
-    // One sweep at a time per folder: a second one is refused at once.
+    // One sweep at a time per folder: a second one is refused at once. Room for every case
+    // (at the base case's size) is checked before the first one starts.
     const io::FolderLock lock(o.out_dir, "--out");
+    io::check_free_space(o.out_dir.has_parent_path() ? o.out_dir.parent_path() : ".",
+                         sim::estimated_run_folder_bytes(base.value) * s.cases.size(), "--out");
     study::prepare_sweep_folder(s, o);
     const study::SweepTally t = study::run_cases(s, o);
     return finish(s, o, options.quiet, t.signal);
@@ -118,6 +122,8 @@ int run_sweep(const SweepOptions& options) {
     }
     try {
       lock.emplace(o.out_dir, "--out");
+      io::check_free_space(o.out_dir.has_parent_path() ? o.out_dir.parent_path() : ".",
+                           sim::estimated_run_folder_bytes(base.value) * s.cases.size(), "--out");
       study::prepare_sweep_folder(s, o);
     } catch (const std::exception& e) {
       ok = 0;

@@ -22,9 +22,11 @@ class SolverError : public std::runtime_error {
 /// Process exit codes of the pistongap CLI (documented in docs/user-guide.md).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitFailure = 1,       // a computation failed midway (partial results are kept)
-  kExitUsage = 2,         // wrong command-line usage
-  kExitInvalidInput = 3,  // the case or another input file is invalid
+  kExitFailure = 1,        // a computation failed midway (partial results are kept)
+  kExitUsage = 2,          // wrong command-line usage
+  kExitInvalidInput = 3,   // the case or another input file is invalid, or --out cannot be used
+  kExitInterrupted = 130,  // SIGINT (128 + 2); SIGTERM gives 143 (128 + 15)
+  kExitTerminated = 143,
 };
 
 }  // namespace pg

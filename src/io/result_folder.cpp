@@ -77,6 +77,24 @@ std::string system_reason(int error_number) { return std::strerror(error_number)
 
 std::uintmax_t space_needed(std::uintmax_t bytes) { return bytes + bytes / 2 + (1u << 20); }
 
+void check_free_space(const fs::path& dir, std::uintmax_t bytes, const std::string& key) {
+  struct statvfs vfs {};
+  if (::statvfs(dir.c_str(), &vfs) != 0) return;  // nothing to say: the writes will tell
+  if ((vfs.f_flag & ST_RDONLY) != 0) {
+    throw InputError(
+        fmt::format("{}: cannot write into \"{}\": {}", key, dir.string(), system_reason(EROFS)));
+  }
+  const std::uintmax_t free_bytes =
+      static_cast<std::uintmax_t>(vfs.f_bavail) * static_cast<std::uintmax_t>(vfs.f_frsize);
+  const std::uintmax_t need = space_needed(bytes);
+  if (bytes > 0 && free_bytes < need) {
+    throw InputError(fmt::format(
+        "{}: \"{}\" has {} free, but the results need about {} (estimated from the mesh, the "
+        "sample interval and the snapshots); free some space or choose another place",
+        key, dir.string(), megabytes(free_bytes), megabytes(need)));
+  }
+}
+
 FolderLock::FolderLock(const fs::path& target, const std::string& key) {
   const fs::path t = prepared_target(target, key);
   file_ = parent_of(t) / ("." + t.filename().string() + ".lock");
@@ -165,22 +183,7 @@ ResultFolder::ResultFolder(fs::path target, ResultFolderOptions options)
     throw InputError(fmt::format("{}: \"{}\" exists and is not a folder", key, target_.string()));
   }
   // Writable, and room for the results, before anything is computed.
-  struct statvfs vfs {};
-  if (::statvfs(parent.c_str(), &vfs) == 0) {
-    if ((vfs.f_flag & ST_RDONLY) != 0) {
-      throw InputError(fmt::format("{}: cannot write into \"{}\": {}", key, parent.string(),
-                                   system_reason(EROFS)));
-    }
-    const std::uintmax_t free_bytes =
-        static_cast<std::uintmax_t>(vfs.f_bavail) * static_cast<std::uintmax_t>(vfs.f_frsize);
-    const std::uintmax_t need = space_needed(options_.estimated_bytes);
-    if (options_.estimated_bytes > 0 && free_bytes < need) {
-      throw InputError(fmt::format(
-          "{}: \"{}\" has {} free, but the results need about {} (estimated from the mesh, "
-          "the sample interval and the snapshots); free some space or choose another place",
-          key, parent.string(), megabytes(free_bytes), megabytes(need)));
-    }
-  }
+  check_free_space(parent, options_.estimated_bytes, key);
   // Staging folders of writers killed before they finished: the lock is ours, so no live
   // writer owns them.
   const std::string stale_prefix = "." + name + ".partial-";

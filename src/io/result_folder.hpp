@@ -81,6 +81,12 @@ class ResultFolder {
   bool keep_staging_ = false;  // a commit failed: the results stay where they are
 };
 
+/// Checks that results of about `bytes` fit on the file system of `dir` (an existing
+/// folder) and that it is writable: pg::InputError naming `key` and the free space
+/// otherwise. Used by ResultFolder and, for all its cases at once, by a sweep.
+void check_free_space(const std::filesystem::path& dir, std::uintmax_t bytes,
+                      const std::string& key);
+
 /// The file-system reason of an error code, or of errno, in a sentence fragment.
 std::string system_reason(int error_number);
 

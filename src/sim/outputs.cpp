@@ -105,7 +105,12 @@ constexpr std::array kExitCodes = {
                  "a computation failed or did not converge; partial results are kept"},
     ExitCodeInfo{"usage", kExitUsage, "wrong command-line usage"},
     ExitCodeInfo{"invalid_input", kExitInvalidInput,
-                 "an input file or override is invalid; nothing is written"},
+                 "an input file or override is invalid, or the result folder cannot be used "
+                 "(exists, locked, read-only, too little space); nothing is written"},
+    ExitCodeInfo{"interrupted", kExitInterrupted,
+                 "stopped by SIGINT; the result folder says \"interrupted\""},
+    ExitCodeInfo{"terminated", kExitTerminated,
+                 "stopped by SIGTERM; the result folder says \"interrupted\""},
 };
 
 }  // namespace

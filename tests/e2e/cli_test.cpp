@@ -145,8 +145,9 @@ TEST(Cli, PathProblemsAndHugeKeysGiveClearMessages) {
   r = run_cli("sweep " + quoted(dir / "ratio.toml") + " --quiet --out " + quoted(dir / "s"), dir);
   EXPECT_NE(r.exit_code, 0);
   const std::string index = pg::testing::read_file(dir / "s" / "index.csv");
-  EXPECT_NE(index.find("parameters.cylinder_length_ratio = 1e+308 gives bore.cylinder_length = inf mm"),
-            std::string::npos)
+  EXPECT_NE(
+      index.find("parameters.cylinder_length_ratio = 1e+308 gives bore.cylinder_length = inf mm"),
+      std::string::npos)
       << index << r.err;
   pg::testing::write_file(dir / "nan_ratio.toml", "[sweep]\nname = \"ratio\"\nbase = '" +
                                                       baseline_case().string() +
@@ -158,4 +159,18 @@ TEST(Cli, PathProblemsAndHugeKeysGiveClearMessages) {
   EXPECT_NE(pg::testing::read_file(dir / "s2" / "index.csv").find("must be a finite number"),
             std::string::npos)
       << r.err;
+}
+
+// Issue 15, defect 15: `check > /dev/full` is a failure (exit 1, with the reason), not 0.
+TEST(Cli, StandardOutputThatCannotBeWrittenIsAFailure) {
+  if (!std::filesystem::is_character_file("/dev/full")) GTEST_SKIP() << "no /dev/full here";
+  const auto dir = scratch_dir("cli-dev-full");
+  const auto err = dir / "stderr.txt";
+  const std::string cmd = std::string("'") + PG_BINARY + "' check " + quoted(baseline_case()) +
+                          " >/dev/full 2>" + quoted(err);
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(pg::testing::read_file(err).find("cannot write the standard output"), std::string::npos)
+      << pg::testing::read_file(err);
 }
