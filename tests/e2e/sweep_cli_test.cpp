@@ -297,47 +297,55 @@ TEST(SweepCli, ResumeRevalidatesEveryCaseAndRerunsTheDamagedOnes) {
 
 // Issue 15, defect 7: a second sweep on a folder in use is refused at once (and deletes
 // nothing of the live one); SIGINT stops the sweep, its running cases record "interrupted",
-// and --resume runs them again.
+// and --resume runs them again (stopped in turn by SIGTERM: the cases never end by
+// themselves, so that the signals always meet them mid-run, also under the sanitizers).
 TEST(SweepCli, ASecondSweepIsRefusedAndASignalLeavesAResumableFolder) {
   const auto dir = scratch_dir("sweep-signal");
-  // Dynamic, 20 revolutions that never reach ε: each case runs for seconds.
   write_file(dir / "three.toml",
              sweep_text("bore.clearance = ['12 um', '13 um', '14 um']\n",
-                        ", 'dynamics.model=\"dynamic\"', 'periodic.max_revolutions=20', "
+                        ", 'dynamics.model=\"dynamic\"', 'periodic.max_revolutions=100000', "
                         "'periodic.tolerance=1e-14'"));
   const auto out = dir / "out";
-  const pg::testing::Background sweep = pg::testing::spawn_cli(
-      {"sweep", (dir / "three.toml").string(), "-j", "2", "--quiet", "--out", out.string()}, dir,
-      "sweep");
-  ASSERT_GT(sweep.pid, 0);
   // Both workers are computing: two staging folders of case runs.
-  ASSERT_TRUE(pg::testing::wait_until([&] {
+  auto two_running = [&] {
     int n = 0;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(out / "cases", ec)) {
       if (e.path().filename().string().find(".partial-") != std::string::npos) ++n;
     }
     return n == 2;
-  }));
+  };
+  const pg::testing::Background sweep = pg::testing::spawn_cli(
+      {"sweep", (dir / "three.toml").string(), "-j", "2", "--quiet", "--out", out.string()}, dir,
+      "sweep");
+  ASSERT_GT(sweep.pid, 0);
+  ASSERT_TRUE(pg::testing::wait_until(two_running));
   const auto second =
       run_cli("sweep " + quoted(dir / "three.toml") + " --resume --out " + quoted(out), dir);
   EXPECT_EQ(second.exit_code, 3);
   EXPECT_NE(second.err.find("is being written by another pistongap process"), std::string::npos)
       << second.err;
+  EXPECT_TRUE(two_running()) << "the refused sweep touched the live one's folders";
   ::kill(sweep.pid, SIGINT);
   EXPECT_EQ(pg::testing::wait_exit(sweep), 130) << read_file(sweep.err);
   EXPECT_NE(read_file(sweep.err).find("continue it with --resume"), std::string::npos);
-  const auto index = nlohmann::json::parse(read_file(out / "index.json"));
+  auto index = nlohmann::json::parse(read_file(out / "index.json"));
   ASSERT_EQ(index["rows"].size(), 2u) << "the third case never started";
   for (const auto& r : index["rows"]) EXPECT_EQ(r["status"], "interrupted") << r["id"];
   for (const auto& e : fs::directory_iterator(out / "cases")) {
-    EXPECT_EQ(e.path().filename().string().front() == '.' ? 0 : 1, 1) << e.path() << " left";
+    EXPECT_NE(e.path().filename().string().front(), '.') << e.path() << " left behind";
   }
-  const auto resumed =
-      run_cli("sweep " + quoted(dir / "three.toml") + " -j 2 --resume --out " + quoted(out), dir);
-  EXPECT_EQ(resumed.exit_code, 1) << "the cases end not periodic\n" << resumed.err;
-  EXPECT_NE(resumed.err.find("0 skipped"), std::string::npos) << resumed.err;
-  const auto final_index = nlohmann::json::parse(read_file(out / "index.json"));
-  ASSERT_EQ(final_index["rows"].size(), 3u);
-  for (const auto& r : final_index["rows"]) EXPECT_EQ(r["status"], "not periodic") << r["id"];
+  // --resume runs both interrupted cases again.
+  const pg::testing::Background resumed = pg::testing::spawn_cli(
+      {"sweep", (dir / "three.toml").string(), "-j", "2", "--resume", "--out", out.string()}, dir,
+      "resumed");
+  ASSERT_TRUE(pg::testing::wait_until(two_running));
+  ::kill(resumed.pid, SIGTERM);
+  EXPECT_EQ(pg::testing::wait_exit(resumed), 143) << read_file(resumed.err);
+  const std::string err = read_file(resumed.err);
+  EXPECT_NE(err.find("case c000: run again: it was interrupted"), std::string::npos) << err;
+  EXPECT_NE(err.find("case c001: run again: it was interrupted"), std::string::npos) << err;
+  index = nlohmann::json::parse(read_file(out / "index.json"));
+  ASSERT_EQ(index["rows"].size(), 2u);
+  for (const auto& r : index["rows"]) EXPECT_EQ(r["status"], "interrupted") << r["id"];
 }
