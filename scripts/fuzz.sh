@@ -2,7 +2,7 @@
 # Fuzzes the parsers with libFuzzer under ASan + UBSan (docs/reliability.md).
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET ...]
 # TARGET is case, pose, sweep, table, set or units (default: all); SECONDS defaults to 20
-# (CI: 6 targets x 20 s = 2 minutes). The seed corpus is fuzz/seeds/<target> plus the
+# (CI runs 10: 6 targets x 10 s = 1 minute). The seed corpus is fuzz/seeds/<target> plus the
 # shipped files of cases/; what a run adds to the corpus stays in build/fuzz/corpus/<target>
 # (a later run continues from it). A crash, a timeout (10 s per input) or memory above
 # 2 GB stops that target, leaves the input in build/fuzz/artifacts/<target>/ and fails the
@@ -23,7 +23,12 @@ for t in "${targets[@]}"; do
   corpus=build/fuzz/corpus/$t
   artifacts=build/fuzz/artifacts/$t
   mkdir -p "$corpus" "$artifacts"
-  seeds=(fuzz/seeds/$t fuzz/regressions/$t)
+  # Seed folders that exist (git keeps no empty folder: case, pose and sweep are seeded
+  # from cases/ below).
+  seeds=()
+  for d in fuzz/seeds/$t fuzz/regressions/$t; do
+    [ -d "$d" ] && seeds+=("$d")
+  done
   case $t in
     case) cp cases/zhao2021_*.toml "$corpus"/ 2>/dev/null || true ;;
     pose) cp cases/example_pose.toml "$corpus"/ ;;
@@ -33,7 +38,7 @@ for t in "${targets[@]}"; do
   set +e
   "./build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -max_len=65536 -print_final_stats=1 -artifact_prefix="$artifacts/" \
-    "$corpus" "${seeds[@]}" >"$log" 2>&1
+    "$corpus" ${seeds[@]+"${seeds[@]}"} >"$log" 2>&1
   rc=$?
   set -e
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)

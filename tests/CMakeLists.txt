@@ -85,3 +85,13 @@ pg_test_suite(pg_fuzz_corpus_tests unit
   unit/fuzz_corpus_test.cpp
 )
 target_link_libraries(pg_fuzz_corpus_tests PRIVATE pg_fuzz_entries)
+
+# The solids' finite elements (deal.II) against closed forms: their own executable, the only
+# one that loads deal.II's libraries. Not under the sanitizers: deal.II itself is not
+# instrumented, and its templates take minutes to compile with them (.ci/run).
+if(NOT PISTONGAP_SANITIZE)
+  pg_test_suite(pg_elastic_tests verification
+    verification/elastic_lame_test.cpp
+  )
+  target_link_libraries(pg_elastic_tests PRIVATE pg_elastic_fe)
+endif()
