@@ -14,6 +14,7 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -249,21 +250,34 @@ void prepare_sweep_folder(const Sweep& s, const RunnerOptions& o) {
   fs::copy_file(s.file, o.out_dir / "sweep.toml", fs::copy_options::overwrite_existing);
 }
 
+namespace {
+
+// The JSON file `name` of a case folder; none, with `problem` said, if it is missing
+// (`missing`) or does not parse.
+std::optional<ordered_json> case_json(const fs::path& dir, const std::string& name,
+                                      const std::string& missing, std::string& problem) {
+  std::error_code ec;
+  if (!fs::exists(dir / name, ec)) {
+    problem = missing;
+    return std::nullopt;
+  }
+  try {
+    return ordered_json::parse(io::read_text_file(dir / name, "sweep case"));
+  } catch (const std::exception& e) {
+    problem = fmt::format("its {} is unreadable ({})", name, e.what());
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
 CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expected_hash,
                                   bool retry_failed) {
   CaseFolderCheck r;
-  std::error_code ec;
-  if (!fs::exists(dir / "sweep_case.json", ec)) {
-    r.problem = "its folder has no sweep_case.json";
-    return r;
-  }
-  ordered_json rec;
-  try {
-    rec = ordered_json::parse(io::read_text_file(dir / "sweep_case.json", "sweep case record"));
-  } catch (const std::exception& e) {
-    r.problem = fmt::format("its sweep_case.json is unreadable ({})", e.what());
-    return r;
-  }
+  const auto record =
+      case_json(dir, "sweep_case.json", "its folder has no sweep_case.json", r.problem);
+  if (!record) return r;
+  const ordered_json& rec = *record;
   const bool typed = rec.is_object() && rec.contains("status") && rec["status"].is_string() &&
                      (!rec.contains("reason") || rec["reason"].is_string()) &&
                      (!rec.contains("exit_code") || rec["exit_code"].is_number_integer()) &&
@@ -295,17 +309,9 @@ CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expect
     case RunStatus::kNotPeriodic:
       break;
   }
-  if (!fs::exists(dir / "summary.json", ec)) {
-    r.problem = "its summary.json is missing";
-    return r;
-  }
-  ordered_json sum;
-  try {
-    sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "summary"));
-  } catch (const std::exception& e) {
-    r.problem = fmt::format("its summary.json is unreadable ({})", e.what());
-    return r;
-  }
+  const auto summary = case_json(dir, "summary.json", "its summary.json is missing", r.problem);
+  if (!summary) return r;
+  const ordered_json& sum = *summary;
   if (!sum.is_object() || !sum.contains("status") || sum["status"] != r.status ||
       !sum.contains("statistics") || !sum["statistics"].is_object()) {
     r.problem = "its summary.json does not match its record (status, statistics)";
