@@ -145,3 +145,24 @@ TEST(FilmCli, BadPoseFilesAreRejected) {
   EXPECT_EQ(missing.exit_code, 3);
   EXPECT_NE(missing.err.find("cannot open pose file"), std::string::npos);
 }
+
+// The result-folder contract holds for `film --out` too (docs/user-guide.md): a second
+// write into the folder is refused, --overwrite replaces it whole.
+TEST(FilmCli, OutFolderIsRefusedThenReplacedWithOverwrite) {
+  const auto dir = scratch_dir("film-overwrite");
+  const auto out = dir / "film";
+  const std::string args =
+      "film " + quoted(baseline_case()) + " " + quoted(kPose) + " --out " + quoted(out);
+  ASSERT_EQ(run_cli(args, dir).exit_code, 0);
+  pg::testing::write_file(out / "stale.txt", "of an older run\n");
+  const auto refused = run_cli(args, dir);
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find("already holds a result; pass --overwrite"), std::string::npos)
+      << refused.err;
+  EXPECT_TRUE(refused.out.empty()) << "nothing printed before the refusal: " << refused.out;
+  EXPECT_TRUE(std::filesystem::exists(out / "stale.txt"));
+  const auto replaced = run_cli(args + " --overwrite", dir);
+  EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "stale.txt")) << "replaced whole";
+  EXPECT_TRUE(std::filesystem::exists(out / "results.json"));
+}
