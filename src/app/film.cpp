@@ -17,6 +17,7 @@
 #include "io/schema.hpp"
 #include "pistongap/version.hpp"
 #include "sim/outputs.hpp"
+#include "sim/recorder.hpp"
 
 namespace pg::app {
 
@@ -87,10 +88,9 @@ int run_film(const FilmOptions& options) {
   // The result folder is checked and locked before the solve (docs/user-guide.md).
   std::optional<io::ResultFolder> folder;
   if (!options.out_dir.empty()) {
-    const double nodes = (c.film.elements_circumferential + 1.0) * (c.film.elements_axial + 1.0);
     folder.emplace(options.out_dir,
                    io::ResultFolderOptions{"--out", options.overwrite, "results.json",
-                                           static_cast<std::uintmax_t>(1.25 * 280.0 * nodes)});
+                                           sim::estimated_field_bytes(c)});
   }
   const auto t0 = std::chrono::steady_clock::now();
   const film::FilmLoads loads = solver.solve(state);

@@ -89,6 +89,11 @@ int run_sweep(const SweepOptions& options) {
   o.quiet = options.quiet;
   o.interrupted = [] { return interrupt_signal(); };
   o.executable = self_executable();
+  // Room for every case (at the base case's size), checked before the first one starts.
+  auto check_space = [&] {
+    io::check_free_space(o.out_dir.has_parent_path() ? o.out_dir.parent_path() : ".",
+                         sim::estimated_run_folder_bytes(base.value) * s.cases.size(), "--out");
+  };
   if (!launched_by_mpi()) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     o.jobs = options.jobs > 0 ? options.jobs : cores;
@@ -96,11 +101,9 @@ int run_sweep(const SweepOptions& options) {
       fmt::print(stderr, "pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name,
                  s.cases.size(), o.jobs, o.out_dir.string());
     }
-    // One sweep at a time per folder: a second one is refused at once. Room for every case
-    // (at the base case's size) is checked before the first one starts.
+    // One sweep at a time per folder: a second one is refused at once.
     const io::FolderLock lock(o.out_dir, "--out");
-    io::check_free_space(o.out_dir.has_parent_path() ? o.out_dir.parent_path() : ".",
-                         sim::estimated_run_folder_bytes(base.value) * s.cases.size(), "--out");
+    check_space();
     study::prepare_sweep_folder(s, o);
     const study::SweepTally t = study::run_cases(s, o);
     return finish(s, o, options.quiet, t.signal);
@@ -122,8 +125,7 @@ int run_sweep(const SweepOptions& options) {
     }
     try {
       lock.emplace(o.out_dir, "--out");
-      io::check_free_space(o.out_dir.has_parent_path() ? o.out_dir.parent_path() : ".",
-                           sim::estimated_run_folder_bytes(base.value) * s.cases.size(), "--out");
+      check_space();
       study::prepare_sweep_folder(s, o);
     } catch (const std::exception& e) {
       ok = 0;

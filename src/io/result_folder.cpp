@@ -219,6 +219,11 @@ void ResultFolder::clear_staging() {
   }
 }
 
+SolverError ResultFolder::move_failed(int error_number) const {
+  return SolverError(fmt::format("cannot move the results into \"{}\": {}; they are in \"{}\"",
+                                 target_.string(), system_reason(error_number), staging_.string()));
+}
+
 void ResultFolder::commit() {
   // If the rename fails the staging folder is kept, and named, with the results in it.
   keep_staging_ = true;
@@ -230,8 +235,7 @@ void ResultFolder::commit() {
     if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0) {
       const int e = errno;
       if (e != EINVAL && e != ENOSYS) {
-        throw SolverError(fmt::format("cannot move the results into \"{}\": {}; they are in \"{}\"",
-                                      target_.string(), system_reason(e), staging_.string()));
+        throw move_failed(e);
       }
       // A file system without the exchange: move the old one aside first.
       const fs::path old = parent_of(target_) /
@@ -239,8 +243,7 @@ void ResultFolder::commit() {
       if (::rename(target_.c_str(), old.c_str()) != 0 ||
           ::rename(staging_.c_str(), target_.c_str()) != 0) {
         const int e2 = errno;
-        throw SolverError(fmt::format("cannot move the results into \"{}\": {}; they are in \"{}\"",
-                                      target_.string(), system_reason(e2), staging_.string()));
+        throw move_failed(e2);
       }
       fs::remove_all(old, ec);
     } else {
@@ -248,8 +251,7 @@ void ResultFolder::commit() {
     }
   } else if (::rename(staging_.c_str(), target_.c_str()) != 0) {
     const int e = errno;
-    throw SolverError(fmt::format("cannot move the results into \"{}\": {}; they are in \"{}\"",
-                                  target_.string(), system_reason(e), staging_.string()));
+    throw move_failed(e);
   }
   committed_ = true;
   sync_folder(parent_of(target_));

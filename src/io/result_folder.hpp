@@ -13,6 +13,8 @@
 #include <filesystem>
 #include <string>
 
+#include "core/error.hpp"
+
 namespace pg::io {
 
 /// An exclusive advisory lock (flock) on "<parent>/.<name>.lock" for a target folder.
@@ -72,6 +74,9 @@ class ResultFolder {
   bool committed() const { return committed_; }
 
  private:
+  // The error of a rename that failed with `error_number` (the results stay in staging).
+  SolverError move_failed(int error_number) const;
+
   std::filesystem::path target_;
   std::filesystem::path staging_;
   ResultFolderOptions options_;

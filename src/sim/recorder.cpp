@@ -177,11 +177,16 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
   return summary;
 }
 
+std::uintmax_t estimated_field_bytes(const io::Case& c) {
+  const double nodes = (c.film.elements_circumferential + 1.0) * (c.film.elements_axial + 1.0);
+  return static_cast<std::uintmax_t>(1.25 * 280.0 * nodes);
+}
+
 std::uintmax_t estimated_run_folder_bytes(const io::Case& c) {
   const double rows = std::ceil(2.0 * std::numbers::pi / c.output.sample_interval) + 1.0;
-  const double nodes = (c.film.elements_circumferential + 1.0) * (c.film.elements_axial + 1.0);
   const double snapshots = static_cast<double>(c.output.snapshot_angles.size()) + 1.0;
-  const double bytes = 1.25 * (620.0 * rows + 280.0 * nodes * snapshots) + 65536.0;
+  const double bytes =
+      1.25 * 620.0 * rows + static_cast<double>(estimated_field_bytes(c)) * snapshots + 65536.0;
   return static_cast<std::uintmax_t>(bytes);
 }
 

@@ -41,6 +41,9 @@ nlohmann::ordered_json run_summary(const io::Case& c, const RunResult& r, const 
 /// (620 B per time-series row, 280 B per mesh node and snapshot) with a margin of 1.25.
 std::uintmax_t estimated_run_folder_bytes(const io::Case& c);
 
+/// The part of it one field snapshot takes (CSV and two VTU): also a `film --out` folder.
+std::uintmax_t estimated_field_bytes(const io::Case& c);
+
 /// Writes the result folder `dir` (created if needed): every file above. Field snapshots are
 /// solved again from the recorded film states at output.snapshot_angles and at the minimum
 /// MOFT, in a workspace of their own. Returns the summary that was written.

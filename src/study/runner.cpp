@@ -271,12 +271,28 @@ std::optional<ordered_json> case_json(const fs::path& dir, const std::string& na
 
 }  // namespace
 
-CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expected_hash,
-                                  bool retry_failed) {
-  CaseFolderCheck r;
+namespace {
+
+// A case folder read once: the check, and the record and summary as parsed (empty objects
+// where a file is missing or does not parse), which the index shows.
+struct CaseFolder {
+  CaseFolderCheck check;
+  ordered_json record = ordered_json::object();
+  ordered_json summary = ordered_json::object();
+};
+
+CaseFolder inspect_case_folder(const fs::path& dir, const std::string& expected_hash,
+                               bool retry_failed) {
+  CaseFolder folder;
+  CaseFolderCheck& r = folder.check;
   const auto record =
       case_json(dir, "sweep_case.json", "its folder has no sweep_case.json", r.problem);
-  if (!record) return r;
+  if (!record) return folder;
+  if (record->is_object()) folder.record = *record;
+  std::string summary_problem;
+  const auto summary =
+      case_json(dir, "summary.json", "its summary.json is missing", summary_problem);
+  if (summary && summary->is_object()) folder.summary = *summary;
   const ordered_json& rec = *record;
   const bool typed = rec.is_object() && rec.contains("status") && rec["status"].is_string() &&
                      (!rec.contains("reason") || rec["reason"].is_string()) &&
@@ -285,17 +301,17 @@ CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expect
   const auto status = typed ? parse_run_status(rec["status"].get<std::string>()) : std::nullopt;
   if (!status) {
     r.problem = "its sweep_case.json does not hold a valid record (status, reason, exit_code)";
-    return r;
+    return folder;
   }
   r.status = to_string(*status);
   const int code = rec.value("exit_code", 0);
   switch (*status) {
     case RunStatus::kInterrupted:
       r.problem = "it was interrupted";
-      return r;
+      return folder;
     case RunStatus::kInvalid:
       r.finished = true;  // the same input is invalid again
-      return r;
+      return folder;
     case RunStatus::kFailed:
       if (code > 128) {
         r.problem = fmt::format("its process was killed (exit code {})", code);
@@ -304,25 +320,34 @@ CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expect
       } else {
         r.finished = true;
       }
-      return r;
+      return folder;
     case RunStatus::kConverged:
     case RunStatus::kNotPeriodic:
       break;
   }
-  const auto summary = case_json(dir, "summary.json", "its summary.json is missing", r.problem);
-  if (!summary) return r;
+  if (!summary) {
+    r.problem = summary_problem;
+    return folder;
+  }
   const ordered_json& sum = *summary;
   if (!sum.is_object() || !sum.contains("status") || sum["status"] != r.status ||
       !sum.contains("statistics") || !sum["statistics"].is_object()) {
     r.problem = "its summary.json does not match its record (status, statistics)";
-    return r;
+    return folder;
   }
   if (!expected_hash.empty() && sum.value("case_hash", ordered_json()) != expected_hash) {
     r.problem = "its summary.json is of another case (case_hash differs)";
-    return r;
+    return folder;
   }
   r.finished = true;
-  return r;
+  return folder;
+}
+
+}  // namespace
+
+CaseFolderCheck check_case_folder(const fs::path& dir, const std::string& expected_hash,
+                                  bool retry_failed) {
+  return inspect_case_folder(dir, expected_hash, retry_failed).check;
 }
 
 SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
@@ -494,18 +519,10 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
     if (!fs::exists(fs::symlink_status(dir, ec))) continue;
     // What the folder holds, checked (a record that says converged beside a missing or
     // foreign summary is listed as failed, with the reason).
-    const CaseFolderCheck check = check_case_folder(dir, "", false);
-    ordered_json rec = ordered_json::object();
-    ordered_json sum = ordered_json::object();
-    try {
-      rec = ordered_json::parse(io::read_text_file(dir / "sweep_case.json", "sweep"));
-      if (fs::exists(dir / "summary.json")) {
-        sum = ordered_json::parse(io::read_text_file(dir / "summary.json", "sweep"));
-      }
-    } catch (const std::exception&) {
-    }
-    if (!rec.is_object()) rec = ordered_json::object();
-    if (!sum.is_object()) sum = ordered_json::object();
+    CaseFolder folder = inspect_case_folder(dir, "", false);
+    const CaseFolderCheck& check = folder.check;
+    const ordered_json& rec = folder.record;
+    ordered_json& sum = folder.summary;
     std::string status =
         check.status.empty() ? std::string(to_string(RunStatus::kFailed)) : check.status;
     std::string reason =
