@@ -18,6 +18,7 @@ endfunction()
 
 pg_test_suite(pg_unit_tests unit
   unit/units_test.cpp
+  unit/elastic_test.cpp
   unit/flow_factors_test.cpp
   unit/contact_test.cpp
   unit/schema_test.cpp
@@ -36,7 +37,7 @@ pg_test_suite(pg_unit_tests unit
   unit/input_files_test.cpp
 )
 # Every layer from core/ to study/ has unit tests here; study/ and sim/ bring the layers below.
-target_link_libraries(pg_unit_tests PRIVATE pg_study pg_sim nlohmann_json::nlohmann_json)
+target_link_libraries(pg_unit_tests PRIVATE pg_app pg_study pg_sim nlohmann_json::nlohmann_json)
 
 # Heap allocations in the time loop, counted by interposing malloc: not under the
 # sanitizers, which interpose it themselves.
@@ -92,6 +93,7 @@ target_link_libraries(pg_fuzz_corpus_tests PRIVATE pg_fuzz_entries)
 if(NOT PISTONGAP_SANITIZE)
   pg_test_suite(pg_elastic_tests verification
     verification/elastic_lame_test.cpp
+    verification/elastic_operator_test.cpp
   )
   target_link_libraries(pg_elastic_tests PRIVATE pg_elastic_fe)
 endif()

@@ -54,6 +54,22 @@ int run_simulation(const RunOptions& options);
 /// solves per revolution, time per film solve and per revolution.
 int run_bench(const RunOptions& options);
 
+struct ElasticOptions {
+  std::string case_path;
+  std::vector<std::string> overrides;
+  std::string out_dir;    // "" = no folder (table only)
+  std::string cache_dir;  // "" = elastic::default_cache_dir()
+  bool rebuild = false;   // build even when the cache holds the operators
+  bool overwrite = false;
+  bool quiet = false;
+  std::string command_line;
+};
+
+/// `pistongap elastic`: the bushing's and the piston's influence operators (from the cache,
+/// or built by the pistongap-solid helper), their sizes, build times and largest
+/// displacements per MPa; with --out, VTU fields and elastic.json.
+int run_elastic(const ElasticOptions& options);
+
 struct PlotOptions {
   std::string folder;  // a run folder (pistongap run) or a sweep folder
   bool quiet = false;

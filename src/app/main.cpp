@@ -60,6 +60,24 @@ int run(int argc, char** argv) {
   bench_cmd->add_option("--set", bench.overrides,
                         "Override a case key: --set KEY=VALUE (repeatable)");
 
+  pg::app::ElasticOptions elastic;
+  auto* elastic_cmd = app.add_subcommand(
+      "elastic", "Influence operators of the elastic bushing and piston (docs/model.md §13)");
+  elastic_cmd->add_option("case", elastic.case_path, "Case file (TOML)")->required();
+  elastic_cmd->add_option("--set", elastic.overrides,
+                          "Override a case key: --set KEY=VALUE (repeatable)");
+  elastic_cmd->add_option("--out", elastic.out_dir,
+                          "Write elastic.json, VTU fields (uniform and patch loads) and the "
+                          "resolved case here");
+  elastic_cmd->add_option("--cache-dir", elastic.cache_dir,
+                          "Operator cache folder (default $PISTONGAP_CACHE_DIR, else "
+                          "$XDG_CACHE_HOME/pistongap, else ~/.cache/pistongap)");
+  elastic_cmd->add_flag("--rebuild", elastic.rebuild,
+                        "Build the operators even when the cache holds them");
+  elastic_cmd->add_flag("--overwrite", elastic.overwrite,
+                        "Replace an existing --out result folder whole (default: refuse)");
+  elastic_cmd->add_flag("--quiet", elastic.quiet, "No progress output from the solids");
+
   pg::app::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand(
       "plot", "Figures (PNG, SVG) and report.md/report.html of a run or sweep folder");
@@ -105,6 +123,11 @@ int run(int argc, char** argv) {
       return pg::app::run_simulation(run);
     }
     if (bench_cmd->parsed()) return pg::app::run_bench(bench);
+    if (elastic_cmd->parsed()) {
+      pg::app::install_interrupt_handlers();
+      for (int i = 0; i < argc; ++i) elastic.command_line += (i ? " " : "") + std::string(argv[i]);
+      return pg::app::run_elastic(elastic);
+    }
     if (plot_cmd->parsed()) return pg::app::run_plot(plot);
     if (sweep_cmd->parsed()) return pg::app::run_sweep(sweep);
     if (film_cmd->parsed()) {

@@ -122,6 +122,32 @@ struct OutputSpec {
   std::vector<double> snapshot_angles;  // [rad]
 };
 
+enum class BushingSupportChoice { kRigidOuter, kBlockRing };
+enum class UserMeshOperator { kDense, kCirculant };
+
+/// The elastic solids (docs/model.md §13): the bushing and the piston, their supports,
+/// solid meshes and surface grids. Materials are surfaces.*_youngs_modulus / *_poisson.
+struct ElasticSpec {
+  std::optional<double> bushing_outer_radius;  // b [m]; derived R_c + 3 mm when absent
+  BushingSupportChoice bushing_support = BushingSupportChoice::kRigidOuter;
+  std::optional<double> block_ring_outer_radius;  // [m]; derived b + 10 mm with a block ring
+  double block_youngs_modulus = 0;                // [Pa]
+  double block_poisson = 0;
+  double piston_bore_radius = 0;  // [m], 0: a solid piston
+  int grid_circumferential = 0;
+  int grid_axial = 0;
+  int cells_per_patch_circumferential = 0;
+  int cells_per_patch_axial = 0;
+  int bushing_radial_cells = 0;
+  int piston_radial_cells = 0;
+  std::string bushing_mesh;           // as written (relative to the case file); "" = built-in
+  std::string bushing_mesh_resolved;  // absolute
+  int bushing_mesh_lubricated_tag = 0;
+  int bushing_mesh_fixed_tag = 0;
+  double bushing_mesh_unit = 0;  // [m] per mesh coordinate unit
+  UserMeshOperator bushing_mesh_operator = UserMeshOperator::kDense;
+};
+
 struct Case {
   std::string name;
   std::string description;
@@ -136,6 +162,7 @@ struct Case {
   DynamicsSpec dynamics;
   PeriodicSpec periodic;
   OutputSpec output;
+  ElasticSpec elastic;
 };
 
 }  // namespace pg::io

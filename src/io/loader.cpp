@@ -386,6 +386,56 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
     }
   }
 
+  // The elastic solids (docs/model.md §13): derived sizes, then the rules between keys.
+  {
+    ElasticSpec& el = c.elastic;
+    const double bore_radius = c.piston.radius + c.bore.clearance;
+    if (!el.bushing_outer_radius) {
+      el.bushing_outer_radius = bore_radius + 3e-3;
+      out.origin["elastic.bushing_outer_radius"] = Origin::kDerived;
+    } else if (*el.bushing_outer_radius <= bore_radius) {
+      problems.add(src, "elastic.bushing_outer_radius",
+                   fmt::format("{} must exceed the bore radius R_c = R_p + c = {}",
+                               units::format(*el.bushing_outer_radius, "mm", units::kLength),
+                               units::format(bore_radius, "mm", units::kLength)));
+    }
+    if (el.bushing_support == BushingSupportChoice::kBlockRing) {
+      if (!el.block_ring_outer_radius) {
+        el.block_ring_outer_radius = *el.bushing_outer_radius + 10e-3;
+        out.origin["elastic.block_ring_outer_radius"] = Origin::kDerived;
+      } else if (*el.block_ring_outer_radius <= *el.bushing_outer_radius) {
+        problems.add(src, "elastic.block_ring_outer_radius",
+                     fmt::format("{} must exceed the bushing's outer radius {}",
+                                 units::format(*el.block_ring_outer_radius, "mm", units::kLength),
+                                 units::format(*el.bushing_outer_radius, "mm", units::kLength)));
+      }
+    } else if (is_given("elastic.block_ring_outer_radius")) {
+      problems.add(src, "elastic.block_ring_outer_radius",
+                   "is only used with elastic.bushing_support = \"block_ring\"");
+    }
+    if (el.piston_bore_radius >= c.piston.radius) {
+      problems.add(src, "elastic.piston_bore_radius",
+                   fmt::format("{} must be below the piston radius {}",
+                               units::format(el.piston_bore_radius, "mm", units::kLength),
+                               units::format(c.piston.radius, "mm", units::kLength)));
+    } else if (el.piston_bore_radius == 0 && el.cells_per_patch_circumferential % 2 != 0) {
+      problems.add(src, "elastic.cells_per_patch_circumferential",
+                   fmt::format("{} is odd; a solid piston's mesh needs an even number (its core "
+                               "has one cell per two surface cells)",
+                               el.cells_per_patch_circumferential));
+    }
+    if (!el.bushing_mesh.empty()) {
+      std::filesystem::path p(el.bushing_mesh);
+      if (p.is_relative()) p = base_dir / p;
+      el.bushing_mesh_resolved = std::filesystem::absolute(p).lexically_normal().string();
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(p, ec)) {
+        problems.add(src, "elastic.bushing_mesh",
+                     fmt::format("no such file '{}'", el.bushing_mesh_resolved));
+      }
+    }
+  }
+
   // Output sampling divides the revolution into whole samples.
   const double samples = kTwoPi / c.output.sample_interval;
   if (std::abs(samples - std::round(samples)) > 1e-6 * samples) {

@@ -560,6 +560,107 @@ std::vector<Field> build_schema() {
     };
     f.push_back(s);
   }
+
+  // [elastic]
+  f.push_back(optional_quantity(
+      Spec{"elastic.bushing_outer_radius", P::kOptional, "\"11.015 mm\"",
+           "Outer radius b of the bushing (docs/model.md §13); absent: R_c + 3 mm."},
+      u::kLength, "mm", positive(),
+      [](auto& c) -> auto& { return c.elastic.bushing_outer_radius; }));
+  f.push_back(choice(
+      Spec{"elastic.bushing_support", P::kDefaulted, "\"rigid_outer\"",
+           "How the block holds the bushing: its outer surface held rigidly (u = 0), or "
+           "embedded in a ring of block material (elastic.block_*) held at its outer radius. "
+           "The ends are free in both."},
+      {"rigid_outer", "block_ring"}, [](auto& c) -> auto& { return c.elastic.bushing_support; }));
+  {
+    Field r = optional_quantity(
+        Spec{"elastic.block_ring_outer_radius", P::kOptional, "\"21.015 mm\"",
+             "Outer radius of the block ring around the bushing (elastic.bushing_support = "
+             "\"block_ring\"); absent: the bushing's outer radius + 10 mm."},
+        u::kLength, "mm", positive(),
+        [](auto& c) -> auto& { return c.elastic.block_ring_outer_radius; });
+    r.get = [](const Case& c) -> std::optional<Value> {
+      if (c.elastic.bushing_support != BushingSupportChoice::kBlockRing ||
+          !c.elastic.block_ring_outer_radius) {
+        return std::nullopt;
+      }
+      return Value{.number = *c.elastic.block_ring_outer_radius};
+    };
+    f.push_back(r);
+  }
+  f.push_back(quantity(
+      Spec{"elastic.block_youngs_modulus", P::kDefaulted, "\"210 GPa\"",
+           "Young's modulus of the block ring (steel)."},
+      u::kPressure, "GPa", positive(),
+      [](auto& c) -> auto& { return c.elastic.block_youngs_modulus; }));
+  f.push_back(number(
+      Spec{"elastic.block_poisson", P::kDefaulted, "0.3", "Poisson ratio of the block ring."},
+      open(0.0, 0.5), [](auto& c) -> auto& { return c.elastic.block_poisson; }));
+  f.push_back(quantity(
+      Spec{"elastic.piston_bore_radius", P::kDefaulted, "\"0 mm\"",
+           "Radius of a hollow piston's bore (open to the chamber, so loaded by p_DC); 0: a solid "
+           "piston."},
+      u::kLength, "mm", non_negative(),
+      [](auto& c) -> auto& { return c.elastic.piston_bore_radius; }));
+  f.push_back(integer(
+      Spec{"elastic.grid_circumferential", P::kDefaulted, "32",
+           "Patches around the surface grid of each body's influence operator."},
+      closed(4, 512), [](auto& c) -> auto& { return c.elastic.grid_circumferential; }));
+  f.push_back(integer(
+      Spec{"elastic.grid_axial", P::kDefaulted, "24",
+           "Patches along the surface grid of each body (over its whole length)."},
+      closed(2, 512), [](auto& c) -> auto& { return c.elastic.grid_axial; }));
+  f.push_back(integer(
+      Spec{"elastic.cells_per_patch_circumferential", P::kDefaulted, "2",
+           "Q2 cells of the built-in solid meshes per patch, around (even for a solid piston, "
+           "whose core has one cell per two surface cells)."},
+      closed(1, 16), [](auto& c) -> auto& { return c.elastic.cells_per_patch_circumferential; }));
+  f.push_back(integer(
+      Spec{"elastic.cells_per_patch_axial", P::kDefaulted, "1",
+           "Q2 cells of the built-in solid meshes per patch, along."},
+      closed(1, 16), [](auto& c) -> auto& { return c.elastic.cells_per_patch_axial; }));
+  f.push_back(integer(
+      Spec{"elastic.bushing_radial_cells", P::kDefaulted, "2",
+           "Q2 cells through the bushing's wall (and at least 2 through a block ring)."},
+      closed(1, 32), [](auto& c) -> auto& { return c.elastic.bushing_radial_cells; }));
+  f.push_back(integer(
+      Spec{"elastic.piston_radial_cells", P::kDefaulted, "2",
+           "Q2 cells through a hollow piston's wall, or through the outer half of a solid one "
+           "(around its core)."},
+      closed(1, 32), [](auto& c) -> auto& { return c.elastic.piston_radial_cells; }));
+  {
+    Field m = text(
+        Spec{"elastic.bushing_mesh", P::kOptional, "\"bushing.msh\"",
+             "A gmsh mesh (.msh, hexahedra) of the bushing or of a block segment around the bore, "
+             "relative to the case file, replacing the built-in bushing: the bore surface "
+             "(r = R_c around the z axis, 0 ≤ z ≤ L_cyl from the case-side end) and the held "
+             "surface carry the physical tags below; every other boundary is free."},
+        Kind::kPath, [](auto& c) -> auto& { return c.elastic.bushing_mesh; });
+    m.get = [](const Case& c) -> std::optional<Value> {
+      if (c.elastic.bushing_mesh.empty()) return std::nullopt;
+      return Value{.text = c.elastic.bushing_mesh_resolved};
+    };
+    f.push_back(m);
+  }
+  f.push_back(integer(
+      Spec{"elastic.bushing_mesh_lubricated_tag", P::kDefaulted, "1",
+           "Physical tag of the bore surface in elastic.bushing_mesh."},
+      closed(0, 255), [](auto& c) -> auto& { return c.elastic.bushing_mesh_lubricated_tag; }));
+  f.push_back(integer(
+      Spec{"elastic.bushing_mesh_fixed_tag", P::kDefaulted, "2",
+           "Physical tag of the held surface (u = 0) in elastic.bushing_mesh."},
+      closed(0, 255), [](auto& c) -> auto& { return c.elastic.bushing_mesh_fixed_tag; }));
+  f.push_back(quantity(
+      Spec{"elastic.bushing_mesh_unit", P::kDefaulted, "\"1 mm\"",
+           "Length of one coordinate unit of elastic.bushing_mesh."},
+      u::kLength, "mm", positive(), [](auto& c) -> auto& { return c.elastic.bushing_mesh_unit; }));
+  f.push_back(choice(
+      Spec{"elastic.bushing_mesh_operator", P::kDefaulted, "\"dense\"",
+           "The user mesh's operator: dense (one solve per patch: any body), or circulant (one "
+           "solve per ring of patches: only for a mesh you know to be symmetric under a "
+           "rotation by one patch)."},
+      {"dense", "circulant"}, [](auto& c) -> auto& { return c.elastic.bushing_mesh_operator; }));
   return f;
 }
 
@@ -608,6 +709,7 @@ const std::vector<Section>& case_sections() {
       {"dynamics", "Micro-motion model and integrator (docs/model.md §8)."},
       {"periodic", "Periodic steady state (docs/model.md §8)."},
       {"output", "What a run writes."},
+      {"elastic", "Elastic solids for `pistongap elastic` (docs/model.md §13, docs/theory.md)."},
   };
   return sections;
 }
