@@ -11,7 +11,7 @@ packages=(
   python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin
   clang-format clang-tidy clang libclang-rt-dev
-  libdeal.ii-dev libfftw3-dev pkg-config
+  libdeal.ii-dev libfftw3-dev libgmsh-dev libsuitesparse-dev pkg-config
 )
 
 missing=()

@@ -94,6 +94,17 @@ if(NOT PISTONGAP_SANITIZE)
   pg_test_suite(pg_elastic_tests verification
     verification/elastic_lame_test.cpp
     verification/elastic_operator_test.cpp
+    verification/elastic_user_mesh_test.cpp
   )
-  target_link_libraries(pg_elastic_tests PRIVATE pg_elastic_fe)
+  # gmsh's C++ API (libgmsh-dev, which deal.II reads .msh files with) writes the user mesh.
+  find_library(GMSH_LIBRARY gmsh REQUIRED)
+  target_link_libraries(pg_elastic_tests PRIVATE pg_elastic_fe ${GMSH_LIBRARY})
+
+  # `pistongap elastic` end to end: it needs the pistongap-solid helper, which is not built
+  # under the sanitizers either.
+  pg_test_suite(pg_elastic_cli_tests e2e
+    e2e/elastic_cli_test.cpp
+  )
+  add_dependencies(pg_elastic_cli_tests pistongap pistongap-solid)
+  target_link_libraries(pg_elastic_cli_tests PRIVATE pg_core nlohmann_json::nlohmann_json)
 endif()

@@ -193,7 +193,11 @@ void read_user_mesh(const BodySpec& b, Triangulation<3>& tria) {
   GridIn<3> in;
   in.attach_triangulation(tria);
   try {
-    in.read_msh(m.path);
+    // deal.II's own reader of gmsh's ASCII formats 2.2 and 4.1: it carries the physical tags
+    // of boundary faces over as boundary ids (its gmsh-API reader, read_msh(file name), did
+    // not in deal.II 9.4 with gmsh 4.8: every face came out as 0).
+    std::ifstream file(m.path);
+    in.read_msh(file);
   } catch (const std::exception& e) {
     throw InputError(
         fmt::format("elastic.bushing_mesh: cannot read '{}' as a gmsh mesh: {}", m.path, e.what()));
@@ -201,6 +205,7 @@ void read_user_mesh(const BodySpec& b, Triangulation<3>& tria) {
   GridTools::scale(m.length_scale, tria);
   std::size_t lubricated = 0;
   std::size_t fixed = 0;
+  std::map<int, std::size_t> tags;  // every boundary tag met, for the message
   const double tol_r = 0.01 * b.surface_radius;
   const double tol_z = 1e-6 * b.length + 1e-12;
   for (const auto& cell : tria.active_cell_iterators()) {
@@ -215,6 +220,7 @@ void read_user_mesh(const BodySpec& b, Triangulation<3>& tria) {
       const auto face = cell->face(f);
       if (!face->at_boundary()) continue;
       const int tag = face->boundary_id();
+      ++tags[tag];
       if (tag == m.lubricated_tag) {
         for (const unsigned v : face->vertex_indices()) {
           const Point<3>& x = face->vertex(v);
@@ -240,11 +246,15 @@ void read_user_mesh(const BodySpec& b, Triangulation<3>& tria) {
     }
   }
   if (lubricated == 0 || fixed == 0) {
-    throw InputError(
-        fmt::format("elastic.bushing_mesh: '{}' has {} boundary faces tagged {} (lubricated, "
-                    "elastic.bushing_mesh_lubricated_tag) and {} tagged {} (held, "
-                    "elastic.bushing_mesh_fixed_tag); both must be present",
-                    m.path, lubricated, m.lubricated_tag, fixed, m.fixed_tag));
+    std::string found;
+    for (const auto& [tag, count] : tags) {
+      found += fmt::format("{}{} × {}", found.empty() ? "" : ", ", count, tag);
+    }
+    throw InputError(fmt::format(
+        "elastic.bushing_mesh: '{}' has {} boundary faces tagged {} (lubricated, "
+        "elastic.bushing_mesh_lubricated_tag) and {} tagged {} (held, "
+        "elastic.bushing_mesh_fixed_tag); both must be present (its boundary faces by tag: {})",
+        m.path, lubricated, m.lubricated_tag, fixed, m.fixed_tag, found.empty() ? "none" : found));
   }
 }
 

@@ -1,0 +1,177 @@
+// `pistongap elastic` end to end: operators built by the helper into the cache, then loaded
+// from it without deal.II; a damaged cache file rebuilt, never used; bad input refused
+// before any work; the result-folder contract; the baseline case itself.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "e2e/run_cli.hpp"
+
+using pg::testing::baseline_case;
+using pg::testing::quoted;
+using pg::testing::read_file;
+using pg::testing::run_cli;
+using pg::testing::scratch_dir;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// 8 × 4 patches: a few seconds for both bodies.
+const std::string kCoarse =
+    " --set elastic.grid_circumferential=8 --set elastic.grid_axial=4 "
+    "--set elastic.bushing_radial_cells=1 --set elastic.piston_radial_cells=1";
+
+std::string elastic(const fs::path& cache, const std::string& more = "") {
+  return "elastic " + quoted(baseline_case()) + kCoarse + " --cache-dir " + quoted(cache) + more;
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// The VTU structure deal.II writes (base64 zlib blocks, so the values are not read here):
+// an UnstructuredGrid with the displacement vector, its radial part and the cells' material.
+std::string vtu_problem(const fs::path& file) {
+  const std::string text = read_file(file);
+  if (text.find("<VTKFile type=\"UnstructuredGrid\"") == std::string::npos) return "not a VTU";
+  for (const char* a : {"Name=\"displacement\" NumberOfComponents=\"3\"",
+                        "Name=\"radial_displacement\"", "Name=\"material\""}) {
+    if (text.find(a) == std::string::npos) return std::string("no ") + a;
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ElasticCli, BuildsIntoTheCacheThenLoadsWithoutTheHelper) {
+  const auto dir = scratch_dir("elastic-cache");
+  const auto cache = dir / "cache";
+  const auto out = dir / "out";
+  const auto r = run_cli(elastic(cache, " --out " + quoted(out)), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(count(r.out, "missing (no cache file): building"), 2) << r.out;
+  EXPECT_EQ(count(r.out, " built  "), 2) << r.out;
+  for (const char* f : {"elastic.json", "case.resolved.toml", "command.txt", "bushing_uniform.vtu",
+                        "bushing_patch.vtu", "piston_uniform.vtu", "piston_patch.vtu"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  for (const char* f : {"bushing_uniform.vtu", "piston_patch.vtu"}) {
+    EXPECT_EQ(vtu_problem(out / f), "") << f;
+  }
+  const auto j = nlohmann::json::parse(read_file(out / "elastic.json"));
+  ASSERT_EQ(j["bodies"].size(), 2U);
+  for (const auto& b : j["bodies"]) {
+    EXPECT_EQ(b["operator"], "circulant");
+    EXPECT_EQ(b["grid_circumferential"], 8);
+    EXPECT_GT(b["uniform_displacement_per_MPa_m"].get<double>(), 0.0);
+    EXPECT_TRUE(fs::exists(b["cache_file"].get<std::string>()));
+  }
+  // The resolved case reproduces the bodies: it loads, and gives the same cache files.
+  const auto again = run_cli(
+      "elastic " + quoted(out / "case.resolved.toml") + " --cache-dir " + quoted(cache), dir);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(count(again.out, " loaded  "), 2) << again.out;
+  EXPECT_EQ(again.out.find("meshing"), std::string::npos) << "the helper ran: " << again.out;
+}
+
+TEST(ElasticCli, ADamagedCacheFileIsRebuiltNeverUsed) {
+  const auto dir = scratch_dir("elastic-damaged");
+  const auto cache = dir / "cache";
+  ASSERT_EQ(run_cli(elastic(cache), dir).exit_code, 0);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(cache)) files.push_back(e.path());
+  ASSERT_EQ(files.size(), 2U);
+  {
+    std::fstream f(files[0], std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x7f');
+  }
+  const auto r = run_cli(elastic(cache), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(count(r.out, "corrupt (checksum mismatch"), 1) << r.out;
+  EXPECT_EQ(count(r.out, " built  "), 1) << r.out;
+  EXPECT_EQ(count(r.out, " loaded  "), 1) << r.out;
+  const auto after = run_cli(elastic(cache), dir);
+  EXPECT_EQ(count(after.out, " loaded  "), 2) << after.out;
+}
+
+TEST(ElasticCli, BadInputIsRefusedBeforeAnyWork) {
+  const auto dir = scratch_dir("elastic-bad");
+  const auto out = dir / "out";
+  const auto cache = dir / "cache";
+  auto r = run_cli(elastic(cache, " --set elastic.grid_axial=1 --out " + quoted(out)), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("elastic.grid_axial"), std::string::npos) << r.err;
+  r = run_cli(elastic(cache, " --set elastic.grid_axail=10"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("elastic.grid_axial"), std::string::npos) << "no suggestion: " << r.err;
+  r = run_cli(elastic(cache, " --set 'elastic.bushing_outer_radius=\"11\"'"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("unit"), std::string::npos) << r.err;
+  r = run_cli(elastic(cache, " --set 'elastic.bushing_mesh=\"nothing.msh\"'"), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(cache));
+}
+
+TEST(ElasticCli, AnExistingResultFolderIsReplacedOnlyWithOverwrite) {
+  const auto dir = scratch_dir("elastic-out");
+  const auto out = dir / "out";
+  const auto cache = dir / "cache";
+  ASSERT_EQ(run_cli(elastic(cache, " --out " + quoted(out)), dir).exit_code, 0);
+  const std::string before = read_file(out / "elastic.json");
+  auto r = run_cli(elastic(cache, " --out " + quoted(out)), dir);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(read_file(out / "elastic.json"), before);
+  r = run_cli(elastic(cache, " --out " + quoted(out) + " --overwrite"), dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_file(out / "elastic.json"), before);  // "cache": "loaded" now
+}
+
+TEST(ElasticCli, AMissingHelperIsAClearFailure) {
+  const auto dir = scratch_dir("elastic-helper");
+  ::setenv("PISTONGAP_SOLID", "/nonexistent/pistongap-solid", 1);
+  const auto r = run_cli(elastic(dir / "cache", " --out " + quoted(dir / "out")), dir);
+  ::unsetenv("PISTONGAP_SOLID");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("/nonexistent/pistongap-solid"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(ElasticCli, TheBaselineCaseBuildsBothBodiesAndWritesTheFields) {
+  // The command on the paper's case at the default grids (about 50 s: the solid
+  // piston's factorisation is most of it).
+  const auto dir = scratch_dir("elastic-baseline");
+  const auto out = dir / "out";
+  const auto r = run_cli("elastic " + quoted(baseline_case()) + " --cache-dir " +
+                             quoted(dir / "cache") + " --out " + quoted(out),
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(read_file(out / "elastic.json"));
+  const auto& bushing = j["bodies"][0];
+  const auto& piston = j["bodies"][1];
+  EXPECT_EQ(bushing["grid_circumferential"], 32);
+  EXPECT_EQ(bushing["grid_axial"], 24);
+  // Under 1 MPa everywhere the bushing's bore grows by Lamé's 23 nm (plane strain, held
+  // outside: 0.0232 um/MPa at a = 8.015, b = 11.015 mm, brass) and the free end of the solid
+  // steel piston shrinks by p R (1 − ν) / E = 26.7 nm; 2 % covers the ends' departures from
+  // those states and the mesh.
+  EXPECT_NEAR(bushing["uniform_displacement_per_MPa_m"].get<double>(), 2.32e-8, 0.02 * 2.32e-8);
+  EXPECT_NEAR(piston["uniform_displacement_per_MPa_m"].get<double>(), 2.67e-8, 0.02 * 2.67e-8);
+  for (const char* f :
+       {"bushing_uniform.vtu", "bushing_patch.vtu", "piston_uniform.vtu", "piston_patch.vtu"}) {
+    EXPECT_EQ(vtu_problem(out / f), "") << f;
+  }
+}
