@@ -96,6 +96,7 @@ struct BodyResult {
   std::string first_reason;
   std::optional<elastic::InfluenceOperator> op;
   double uniform_max = 0;  // largest |δ| under 1 MPa on every patch [m]
+  double uniform_mid = 0;  // δ at mid-length (θ = 0) under 1 MPa on every patch [m]
   double patch_max = 0;    // largest |C| × 1 MPa [m]
   double chamber_max = 0;  // largest |d| × 1 MPa [m]
   double load_seconds = 0;
@@ -202,6 +203,12 @@ int run_elastic(const ElasticOptions& options) {
     std::vector<double> delta(n);
     b.op->apply(p, 0.0, delta);
     for (const double d : delta) b.uniform_max = std::max(b.uniform_max, std::abs(d));
+    // Mid-length: the middle ring, or the mean of the two middle rings for an even count.
+    const int nt = b.op->grid().n_theta;
+    const int na = b.op->grid().n_axial;
+    b.uniform_mid = na % 2 == 1 ? delta[static_cast<std::size_t>(nt) * (na / 2)]
+                                : 0.5 * (delta[static_cast<std::size_t>(nt) * (na / 2 - 1)] +
+                                         delta[static_cast<std::size_t>(nt) * (na / 2)]);
     b.patch_max = b.op->data().largest_coefficient() * 1e6;
     for (const double d : b.op->data().chamber_response) {
       b.chamber_max = std::max(b.chamber_max, std::abs(d) * 1e6);
@@ -243,6 +250,7 @@ int run_elastic(const ElasticOptions& options) {
            {"cache_file", b.cache_file.string()},
            {"cache_load_seconds", b.load_seconds},
            {"uniform_displacement_per_MPa_m", b.uniform_max},
+           {"uniform_mid_length_displacement_per_MPa_m", b.uniform_mid},
            {"patch_displacement_per_MPa_m", b.patch_max},
            {"chamber_displacement_per_MPa_m", b.chamber_max},
            {"vtu",

@@ -137,8 +137,9 @@ void InfluenceOperator::apply_circulant(std::span<const double> p, std::span<dou
     for (int m = 0; m < n_modes_; ++m) {
       const std::complex<double>* s = &spectrum_[(static_cast<std::size_t>(l) * n_modes_ + m) * na];
       std::complex<double> acc{};
-      for (int j = 0; j < na; ++j)
+      for (int j = 0; j < na; ++j) {
         acc += s[j] * modes_in_[static_cast<std::size_t>(j) * n_modes_ + m];
+      }
       modes_out_[static_cast<std::size_t>(l) * n_modes_ + m] = acc;
     }
   }

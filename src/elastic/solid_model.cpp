@@ -167,18 +167,15 @@ void classify_builtin_boundary(const BodySpec& b, Triangulation<3>& tria) {
         at_outer = at_outer && std::abs(r - outer) < tol;
       }
       types::boundary_id id = kFree;
-      if (b.kind == BodyKind::kBushing) {
-        if (at_surface && !z0 && !z1)
-          id = kLubricated;
-        else if (at_outer && !z0 && !z1)
-          id = kFixed;
+      const bool lateral = !z0 && !z1;
+      if (at_surface && lateral) {
+        id = kLubricated;
+      } else if (b.kind == BodyKind::kBushing) {
+        if (at_outer && lateral) id = kFixed;
       } else {
-        if (at_surface && !z0 && !z1)
-          id = kLubricated;
-        else if (z0)
-          id = kFixed;  // the head end: held by the ball joint
-        else
-          id = kChamber;  // the chamber-side end face, and a hollow piston's bore
+        // The head end is held by the ball joint; the chamber-side end face and a hollow
+        // piston's bore carry p_DC.
+        id = z0 ? kFixed : kChamber;
       }
       face->set_boundary_id(id);
     }
@@ -481,8 +478,9 @@ struct SolidModel::Impl {
                                     patch_pressure.size(), patch_loads.size()));
     }
     rhs = 0;
-    for (std::size_t p = 0; p < patch_loads.size(); ++p)
+    for (std::size_t p = 0; p < patch_loads.size(); ++p) {
       load_patch(static_cast<int>(p), patch_pressure[p]);
+    }
     if (chamber_pressure != 0) rhs.add(chamber_pressure, chamber_load);
   }
 };

@@ -25,7 +25,8 @@ void hat_shares(double ta, double h, double alpha, double beta, double width, do
   right = h * half_sq / width;
 }
 
-int wrap(int i, int n) { return ((i % n) + n) % n; }
+// i mod n in [0, n); n ≥ 1 (the grid and the film have at least one column).
+int wrap(int i, int n) { return n <= 0 ? 0 : ((i % n) + n) % n; }
 
 // Adds column `col` (unwrapped index) to row r's touched range [first, first + count).
 void touch(std::vector<int>& first, std::vector<int>& count, int r, int col) {

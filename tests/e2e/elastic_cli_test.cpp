@@ -164,12 +164,15 @@ TEST(ElasticCli, TheBaselineCaseBuildsBothBodiesAndWritesTheFields) {
   const auto& piston = j["bodies"][1];
   EXPECT_EQ(bushing["grid_circumferential"], 32);
   EXPECT_EQ(bushing["grid_axial"], 24);
-  // Under 1 MPa everywhere the bushing's bore grows by Lamé's 23 nm (plane strain, held
-  // outside: 0.0232 um/MPa at a = 8.015, b = 11.015 mm, brass) and the free end of the solid
-  // steel piston shrinks by p R (1 − ν) / E = 26.7 nm; 2 % covers the ends' departures from
-  // those states and the mesh.
-  EXPECT_NEAR(bushing["uniform_displacement_per_MPa_m"].get<double>(), 2.32e-8, 0.02 * 2.32e-8);
-  EXPECT_NEAR(piston["uniform_displacement_per_MPa_m"].get<double>(), 2.67e-8, 0.02 * 2.67e-8);
+  // Under 1 MPa everywhere, at mid-length: the bushing's bore grows by Lamé's 19.04 nm (plane
+  // strain, outer surface held: a = 8.015, b = 11.015 mm, brass); the solid steel piston,
+  // free in z beyond its held head, shrinks by p R (1 − ν) / E = 26.67 nm. 0.5 % is the
+  // issue's bound for Lamé; 1 % for the piston, 33 mm (4 radii) from its held end (observed:
+  // 19.037 and 26.666 nm). The largest values are at the free ends (23.2 and 26.9 nm).
+  EXPECT_NEAR(bushing["uniform_mid_length_displacement_per_MPa_m"].get<double>(), 19.04e-9,
+              0.005 * 19.04e-9);
+  EXPECT_NEAR(piston["uniform_mid_length_displacement_per_MPa_m"].get<double>(), 26.67e-9,
+              0.01 * 26.67e-9);
   for (const char* f :
        {"bushing_uniform.vtu", "bushing_patch.vtu", "piston_uniform.vtu", "piston_patch.vtu"}) {
     EXPECT_EQ(vtu_problem(out / f), "") << f;

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "elastic/influence_operator.hpp"
@@ -25,9 +27,10 @@ using pg::elastic::OperatorData;
 using pg::elastic::OperatorForm;
 using pg::elastic::SolidModel;
 
-// Round-off of a direct solve and of the FFT, relative to the largest coefficient: the
-// factorisation's backward error (about 1e-13 here) times the condition of the surface map.
-constexpr double kRoundOff = 1e-9;
+// Round-off of a direct solve and of the FFT, relative to the largest coefficient: observed
+// 1e-16 to 2e-14 (docs/verification.md); 1e-11 leaves three orders for other machines'
+// BLAS and orderings and still catches any real asymmetry or a wrong column.
+constexpr double kRoundOff = 1e-11;
 
 BodySpec small_bushing() {
   BodySpec b;
@@ -59,6 +62,12 @@ BodySpec small_piston(double bore) {
   return b;
 }
 
+std::string sci(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2e", v);
+  return b;
+}
+
 double max_abs(const std::vector<double>& v) {
   double m = 0;
   for (double x : v) m = std::max(m, std::abs(x));
@@ -86,6 +95,7 @@ void expect_forms_agree(const BodySpec& spec) {
   for (std::size_t i = 0; i < c.size(); ++i)
     worst = std::max(worst, std::abs(c[i] - dense.coefficients[i]));
   EXPECT_LT(worst / dense.largest_coefficient(), kRoundOff) << spec.name();
+  ::testing::Test::RecordProperty("circulant_vs_dense", sci(worst / dense.largest_coefficient()));
 
   const int n = spec.grid().size();
   const std::vector<double> p = random_field(n, 7);
@@ -99,6 +109,10 @@ void expect_forms_agree(const BodySpec& spec) {
   full.apply(p, p_dc, by_dense);
   const double scale = max_abs(direct);
   ASSERT_GT(scale, 0.0);
+  double worst_fft = 0;
+  for (int i = 0; i < n; ++i)
+    worst_fft = std::max(worst_fft, std::abs(by_fft[i] - direct[i]) / scale);
+  ::testing::Test::RecordProperty("fft_vs_direct", sci(worst_fft));
   for (int i = 0; i < n; ++i) {
     EXPECT_NEAR(by_fft[i], direct[i], kRoundOff * scale) << spec.name() << " patch " << i;
     EXPECT_NEAR(by_dense[i], direct[i], kRoundOff * scale) << spec.name() << " patch " << i;
@@ -139,6 +153,7 @@ TEST(ElasticOperator, AreaWeightedOperatorIsSymmetric) {
       }
     }
     EXPECT_LT(worst / scale, kRoundOff) << spec.name();
+    RecordProperty(std::string("asymmetry_") + spec.name(), sci(worst / scale));
   }
 }
 
@@ -174,9 +189,12 @@ TEST(ElasticOperator, UniformPressureMatchesLameAtMidLength) {
   const double exact = pg::elastic::lame_radial_displacement(
       {b.surface_radius, b.outer_radius, b.material}, p, b.surface_radius);
   const int mid = b.grid_axial / 2;
+  double worst = 0;
   for (int k = 0; k < b.grid_theta; ++k) {
     EXPECT_NEAR(delta[k + b.grid_theta * mid] / exact, 1.0, 0.005) << "patch " << k;
+    worst = std::max(worst, std::abs(delta[k + b.grid_theta * mid] / exact - 1));
   }
+  RecordProperty("lame_error", sci(worst));
 }
 
 namespace {
