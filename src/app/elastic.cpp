@@ -261,11 +261,7 @@ int run_elastic(const ElasticOptions& options) {
     j["bodies"] = list;
     const fs::path dir = folder->staging();
     io::write_text_atomically(dir / "elastic.json", j.dump(2) + "\n");
-    io::write_text_atomically(
-        dir / "case.resolved.toml",
-        io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
-                                   "command: " + options.command_line}));
-    io::write_text_atomically(dir / "command.txt", options.command_line + "\n");
+    io::write_case_provenance(dir, c, options.command_line);
     folder->commit();
     fmt::print("  wrote {}\n", folder->target().string());
   }

@@ -173,12 +173,8 @@ int run_film(const FilmOptions& options) {
     if (options.wrapped_vtu) {
       film::write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
     }
-    io::write_text_atomically(
-        dir / "case.resolved.toml",
-        io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
-                                   "command: " + options.command_line}));
+    io::write_case_provenance(dir, c, options.command_line);
     io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
-    io::write_text_atomically(dir / "command.txt", options.command_line + "\n");
     folder->commit();
     fmt::print("  wrote {}\n", folder->target().string());
   }

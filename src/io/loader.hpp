@@ -44,6 +44,11 @@ PressureTable read_pressure_table_text(std::string_view text, const std::filesys
 /// again gives the same Case. Header comments record `provenance` lines (version, command).
 std::string resolved_case_toml(const Case& c, const std::vector<std::string>& provenance = {});
 
+/// Writes what reproduces a result into its folder `dir`: case.resolved.toml (headed by the
+/// version and the command) and command.txt.
+void write_case_provenance(const std::filesystem::path& dir, const Case& c,
+                           const std::string& command_line);
+
 /// A fingerprint of the resolved case (every key's value, no provenance lines): 64-bit
 /// FNV-1a of resolved_case_toml(c), as "fnv1a64:<16 hex digits>". summary.json records it;
 /// a sweep's --resume compares it with the case it would run.

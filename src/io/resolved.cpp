@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include "io/fields.hpp"
 #include "io/loader.hpp"
 #include "io/schema.hpp"
+#include "pistongap/version.hpp"
 
 namespace pg::io {
 
@@ -21,6 +23,15 @@ std::string resolved_case_toml(const Case& c, const std::vector<std::string>& pr
     if (!body.empty()) out += fmt::format("\n[{}]\n{}", section.name, body);
   }
   return out;
+}
+
+void write_case_provenance(const std::filesystem::path& dir, const Case& c,
+                           const std::string& command_line) {
+  write_text_atomically(
+      dir / "case.resolved.toml",
+      resolved_case_toml(
+          c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit), "command: " + command_line}));
+  write_text_atomically(dir / "command.txt", command_line + "\n");
 }
 
 std::string case_hash(const Case& c) {

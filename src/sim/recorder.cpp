@@ -242,11 +242,7 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
   }
   summary["snapshots"] = snaps;
   io::write_text_atomically(dir / "summary.json", summary.dump(2) + "\n");
-  io::write_text_atomically(
-      dir / "case.resolved.toml",
-      io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
-                                 "command: " + info.command_line}));
-  io::write_text_atomically(dir / "command.txt", info.command_line + "\n");
+  io::write_case_provenance(dir, c, info.command_line);
 
   return summary;
 }

@@ -3,6 +3,7 @@
 // before any work; the result-folder contract; the baseline case itself.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -176,5 +177,34 @@ TEST(ElasticCli, TheBaselineCaseBuildsBothBodiesAndWritesTheFields) {
   for (const char* f :
        {"bushing_uniform.vtu", "bushing_patch.vtu", "piston_uniform.vtu", "piston_patch.vtu"}) {
     EXPECT_EQ(vtu_problem(out / f), "") << f;
+  }
+}
+
+TEST(ElasticCli, ASignalStopsTheBuildCleanly) {
+  // SIGINT or SIGTERM to pistongap alone while the helper factorises the baseline's bushing:
+  // pistongap passes it on, exits 130 or 143, leaves no --out folder (the staging folder is
+  // removed) and no cache file, whole or partial (cache files are renamed into place).
+  using pg::testing::count_prefixed;
+  using pg::testing::spawn_cli;
+  using pg::testing::wait_exit;
+  using pg::testing::wait_until;
+  for (const auto& [sig, code] : {std::pair{SIGINT, 130}, std::pair{SIGTERM, 143}}) {
+    const auto dir = scratch_dir("elastic-signal-" + std::to_string(sig));
+    const auto cache = dir / "cache";
+    const auto b = spawn_cli({"elastic", baseline_case().string(), "--cache-dir", cache.string(),
+                              "--out", (dir / "out").string()},
+                             dir, "elastic");
+    ASSERT_GT(b.pid, 0);
+    ASSERT_TRUE(wait_until([&] {
+      return read_file(b.out).find("bushing: meshing") != std::string::npos;
+    })) << read_file(b.out)
+        << read_file(b.err);
+    ::kill(b.pid, sig);
+    EXPECT_EQ(wait_exit(b), code) << read_file(b.err);
+    EXPECT_NE(read_file(b.err).find("ended by signal"), std::string::npos) << read_file(b.err);
+    EXPECT_FALSE(fs::exists(dir / "out"));
+    EXPECT_EQ(count_prefixed(dir, ".out"), 0);
+    EXPECT_EQ(count_prefixed(cache, "bushing"), 0);
+    EXPECT_EQ(count_prefixed(cache, "."), 0);
   }
 }
