@@ -21,6 +21,7 @@ pg_test_suite(pg_unit_tests unit
   unit/elastic_test.cpp
   unit/flow_factors_test.cpp
   unit/contact_test.cpp
+  unit/viscosity_test.cpp
   unit/schema_test.cpp
   unit/loader_test.cpp
   unit/kinematics_test.cpp

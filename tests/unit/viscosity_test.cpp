@@ -1,0 +1,102 @@
+// Pressure-dependent viscosity laws (tribology/viscosity, docs/model.md §13): values,
+// derivatives against central differences, Roelands' initial coefficient, and the Barus
+// closed form of the concentric leakage against a quadrature of the law itself.
+#include "tribology/viscosity.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace {
+
+using pg::tribology::Viscosity;
+using pg::tribology::ViscosityLaw;
+
+constexpr double kMu0 = 0.03;  // Pa s, the baseline's oil
+
+Viscosity law(ViscosityLaw l) {
+  Viscosity v;
+  v.law = l;
+  v.mu0 = kMu0;
+  v.alpha = 2e-8;
+  return v;
+}
+
+// ∫_0^p dq / μ(q) by composite Simpson with n (even) intervals.
+double inverse_viscosity_integral(const Viscosity& v, double p, int n) {
+  const double h = p / n;
+  double sum = 1.0 / v.at(0) + 1.0 / v.at(p);
+  for (int i = 1; i < n; ++i) sum += (i % 2 == 1 ? 4.0 : 2.0) / v.at(i * h);
+  return sum * h / 3.0;
+}
+
+}  // namespace
+
+TEST(Viscosity, LawsAtZeroAndAtPressure) {
+  for (const auto l : {ViscosityLaw::kConstant, ViscosityLaw::kBarus, ViscosityLaw::kRoelands}) {
+    EXPECT_DOUBLE_EQ(law(l).at(0.0), kMu0);
+    EXPECT_DOUBLE_EQ(law(l).at(-5e6), kMu0);  // a negative gauge pressure counts as 0
+  }
+  EXPECT_DOUBLE_EQ(law(ViscosityLaw::kConstant).at(300e6), kMu0);
+  EXPECT_NEAR(law(ViscosityLaw::kBarus).at(100e6) / (kMu0 * std::exp(2.0)), 1.0, 1e-14);
+  // Roelands at p = p_r: μ0 exp[(ln μ0 + 9.67)(2^Z − 1)].
+  const Viscosity r = law(ViscosityLaw::kRoelands);
+  EXPECT_NEAR(r.at(r.p_r) / (kMu0 * std::exp((std::log(kMu0) + 9.67) * (std::pow(2.0, 0.6) - 1))),
+              1.0, 1e-14);
+  // Roelands grows more slowly than Barus with the same initial slope at high pressure.
+  Viscosity b = law(ViscosityLaw::kBarus);
+  b.alpha = r.initial_coefficient();
+  EXPECT_LT(r.at(500e6), b.at(500e6));
+}
+
+TEST(Viscosity, DerivativesMatchCentralDifferences) {
+  // Central differences with h = 1 kPa: truncation (h² μ''' / 6) and round-off both below
+  // 1e-7 of the derivative at these pressures.
+  for (const auto l : {ViscosityLaw::kBarus, ViscosityLaw::kRoelands}) {
+    const Viscosity v = law(l);
+    for (const double p : {1e6, 50e6, 200e6, 600e6}) {
+      const double h = 1e3;
+      const double fd = (v.at(p + h) - v.at(p - h)) / (2 * h);
+      EXPECT_NEAR(v.derivative(p) / fd, 1.0, 1e-7) << static_cast<int>(l) << " at " << p;
+    }
+  }
+  EXPECT_EQ(law(ViscosityLaw::kConstant).derivative(1e8), 0.0);
+}
+
+TEST(Viscosity, RoelandsInitialCoefficientIsTheSlopeOfLnMuAtZero) {
+  const Viscosity r = law(ViscosityLaw::kRoelands);
+  const double expected = (std::log(kMu0) + 9.67) * 0.6 / 1.96e8;  // 1.887e-8 1/Pa
+  EXPECT_NEAR(r.initial_coefficient() / expected, 1.0, 1e-15);
+  EXPECT_NEAR(r.initial_coefficient(), 1.887e-8, 0.001e-8);  // mineral oil's order, α ≈ 2e-8
+  const double h = 1.0;  // 1 Pa: one-sided, the curvature's error is α*² h / 2 ≈ 1e-16
+  EXPECT_NEAR((std::log(r.at(h)) - std::log(r.at(0))) / h / expected, 1.0, 1e-6);
+}
+
+TEST(Viscosity, BarusLeakageClosedFormMatchesTheQuadratureOfTheLaw) {
+  // Concentric, smooth, no sliding: the flux per unit circumference q = −c³/(12 μ(p)) dp/dz
+  // is uniform, so ∫_0^p_DC dp / μ(p) = 12 q L / c³ and Q = 2π R c³ / (12 L) ∫ dp / μ.
+  const double R = 8e-3;
+  const double c = 15e-6;
+  const double L = 40e-3;
+  const double p_dc = 35e6;
+  const Viscosity v = law(ViscosityLaw::kBarus);
+  const double closed = pg::tribology::barus_concentric_leakage(R, c, L, kMu0, v.alpha, p_dc);
+  auto quad = [&](int n) {
+    return 2 * std::numbers::pi * R * c * c * c / (12 * L) * inverse_viscosity_integral(v, p_dc, n);
+  };
+  // Simpson's rule: fourth order; observed 4.0 between 8, 16 and 32 intervals.
+  const double e8 = std::abs(quad(8) - closed);
+  const double e16 = std::abs(quad(16) - closed);
+  const double e32 = std::abs(quad(32) - closed);
+  EXPECT_NEAR(std::log2(e8 / e16), 4.0, 0.1);
+  EXPECT_NEAR(std::log2(e16 / e32), 4.0, 0.1);
+  EXPECT_LT(e32 / closed, 1e-8);
+  // α → 0: the constant-viscosity leakage 2π R c³ p_DC / (12 μ L), to round-off.
+  const double constant = 2 * std::numbers::pi * R * c * c * c * p_dc / (12 * kMu0 * L);
+  EXPECT_NEAR(pg::tribology::barus_concentric_leakage(R, c, L, kMu0, 1e-20, p_dc) / constant, 1.0,
+              1e-12);
+  EXPECT_DOUBLE_EQ(pg::tribology::barus_concentric_leakage(R, c, L, kMu0, 0.0, p_dc), constant);
+  // A thicker oil leaks less.
+  EXPECT_LT(closed, constant);
+}
