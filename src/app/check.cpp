@@ -39,6 +39,18 @@ double physical_memory_bytes() {
 
 }  // namespace
 
+int report_failure(const std::exception& e) {
+  std::fflush(stdout);
+  fmt::print(stderr, "error: {}\n", e.what());
+  return dynamic_cast<const InputError*>(&e) != nullptr ? kExitInvalidInput : kExitFailure;
+}
+
+std::string command_line(int argc, char** argv) {
+  std::string line;
+  for (int i = 0; i < argc; ++i) line += (i ? " " : "") + std::string(argv[i]);
+  return line;
+}
+
 io::LoadedCase load_checked_case(const std::string& path,
                                  const std::vector<std::string>& overrides) {
   io::LoadedCase loaded = io::load_case(path, overrides);

@@ -1,12 +1,20 @@
 // The pistongap subcommands. Each returns a process exit code (core/error.hpp).
 #pragma once
 
+#include <exception>
 #include <string>
 #include <vector>
 
 #include "io/loader.hpp"
 
 namespace pg::app {
+
+/// Prints "error: <what>" on stderr (after flushing stdout) and returns the exit code of the
+/// failure: kExitInvalidInput for a pg::InputError, kExitFailure otherwise.
+int report_failure(const std::exception& e);
+
+/// The program's arguments joined by spaces, as recorded in command.txt.
+std::string command_line(int argc, char** argv);
 
 /// Loads a case file with --set overrides and checks its geometry over a revolution
 /// (io::load_case + pump::validate_geometry). Throws pg::InputError.

@@ -119,31 +119,25 @@ int run(int argc, char** argv) {
     if (check_cmd->parsed()) return pg::app::run_check(check);
     if (run_cmd->parsed() || sweep_cmd->parsed()) pg::app::install_interrupt_handlers();
     if (run_cmd->parsed()) {
-      for (int i = 0; i < argc; ++i) run.command_line += (i ? " " : "") + std::string(argv[i]);
+      run.command_line = pg::app::command_line(argc, argv);
       return pg::app::run_simulation(run);
     }
     if (bench_cmd->parsed()) return pg::app::run_bench(bench);
     if (elastic_cmd->parsed()) {
       pg::app::install_interrupt_handlers();
-      for (int i = 0; i < argc; ++i) elastic.command_line += (i ? " " : "") + std::string(argv[i]);
+      elastic.command_line = pg::app::command_line(argc, argv);
       return pg::app::run_elastic(elastic);
     }
     if (plot_cmd->parsed()) return pg::app::run_plot(plot);
     if (sweep_cmd->parsed()) return pg::app::run_sweep(sweep);
     if (film_cmd->parsed()) {
-      for (int i = 0; i < argc; ++i) film.command_line += (i ? " " : "") + std::string(argv[i]);
+      film.command_line = pg::app::command_line(argc, argv);
       return pg::app::run_film(film);
     }
     if (app.got_subcommand("case-reference")) return pg::app::run_case_reference();
     if (outputs_cmd->parsed()) return pg::app::run_output_reference(outputs_json);
-  } catch (const pg::InputError& e) {
-    std::fflush(stdout);
-    fmt::print(stderr, "error: {}\n", e.what());
-    return pg::kExitInvalidInput;
   } catch (const std::exception& e) {
-    std::fflush(stdout);
-    fmt::print(stderr, "error: {}\n", e.what());
-    return pg::kExitFailure;
+    return pg::app::report_failure(e);
   }
   return pg::kExitUsage;
 }
