@@ -92,8 +92,10 @@ int run_helper(const std::vector<std::string>& args) {
 struct BodyResult {
   elastic::BodySpec spec;
   fs::path cache_file;
+  std::string description;  // canonical_description(spec), computed once (it reads a user mesh)
   elastic::CacheStatus first_status = elastic::CacheStatus::kMissing;
   std::string first_reason;
+  elastic::OperatorData cached;  // the operator read at the start, when first_status is kLoaded
   std::optional<elastic::InfluenceOperator> op;
   double uniform_max = 0;  // largest |δ| under 1 MPa on every patch [m]
   double uniform_mid = 0;  // δ at mid-length (θ = 0) under 1 MPa on every patch [m]
@@ -132,15 +134,18 @@ int run_elastic(const ElasticOptions& options) {
   std::vector<std::string> to_build;
   for (auto& b : bodies) {
     elastic::validate(b.spec);
-    b.cache_file = cache_dir / elastic::cache_file_name(b.spec);
+    b.description = elastic::canonical_description(b.spec);
+    b.cache_file = cache_dir / elastic::cache_file_name(b.spec, b.description);
     if (options.rebuild) {
       b.first_status = elastic::CacheStatus::kMissing;
       b.first_reason = "--rebuild";
     } else {
-      const elastic::CacheRead r =
-          elastic::read_operator(b.cache_file, elastic::canonical_description(b.spec));
+      const auto t0 = std::chrono::steady_clock::now();
+      elastic::CacheRead r = elastic::read_operator(b.cache_file, b.description);
+      b.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       b.first_status = r.status;
       b.first_reason = r.reason;
+      if (r.status == elastic::CacheStatus::kLoaded) b.cached = std::move(r.data);
     }
     if (b.first_status != elastic::CacheStatus::kLoaded) to_build.emplace_back(b.spec.name());
   }
@@ -187,17 +192,20 @@ int run_elastic(const ElasticOptions& options) {
   }
 
   for (auto& b : bodies) {
-    const auto t0 = std::chrono::steady_clock::now();
-    elastic::CacheRead r =
-        elastic::read_operator(b.cache_file, elastic::canonical_description(b.spec));
-    if (r.status != elastic::CacheStatus::kLoaded) {
-      throw SolverError(fmt::format(
-          "elastic: the {} operator is not usable after building it: "
-          "'{}' is {} ({})",
-          b.spec.name(), b.cache_file.string(), elastic::to_string(r.status), r.reason));
+    if (b.first_status != elastic::CacheStatus::kLoaded) {
+      // Built by the helper just now: read back what it wrote.
+      const auto t0 = std::chrono::steady_clock::now();
+      elastic::CacheRead r = elastic::read_operator(b.cache_file, b.description);
+      b.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (r.status != elastic::CacheStatus::kLoaded) {
+        throw SolverError(fmt::format(
+            "elastic: the {} operator is not usable after building it: "
+            "'{}' is {} ({})",
+            b.spec.name(), b.cache_file.string(), elastic::to_string(r.status), r.reason));
+      }
+      b.cached = std::move(r.data);
     }
-    b.op.emplace(std::move(r.data));
-    b.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    b.op.emplace(std::move(b.cached));
     const int n = b.op->grid().size();
     std::vector<double> p(n, 1e6);
     std::vector<double> delta(n);

@@ -14,15 +14,6 @@ namespace pg::elastic {
 
 double SurfaceGrid::dtheta() const { return 2.0 * std::numbers::pi / n_theta; }
 
-std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 namespace {
 
 std::string file_digest(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/hash.hpp"
 #include "elastic/lame.hpp"
 
 namespace pg::elastic {
@@ -82,10 +83,6 @@ struct BodySpec {
 /// Every input that changes the operator, one line each with full precision (the user mesh
 /// by its path and the FNV-1a of its bytes): the cache key's text.
 std::string canonical_description(const BodySpec& b);
-
-/// FNV-1a 64 of a byte string.
-std::uint64_t fnv1a64(const void* data, std::size_t size,
-                      std::uint64_t h = 14695981039346656037ULL);
 
 /// Checks a spec's numbers (positive radii in order, grid ≥ 2 × 1, mesh counts ≥ 1, the
 /// solid piston's even cell count around): throws pg::InputError naming the quantity.

@@ -94,9 +94,12 @@ const char* to_string(CacheStatus s) {
   return "?";
 }
 
+std::string cache_file_name(const BodySpec& b, const std::string& description) {
+  return fmt::format("{}-{:016x}.pgop", b.name(), fnv1a64(description.data(), description.size()));
+}
+
 std::string cache_file_name(const BodySpec& b) {
-  const std::string d = canonical_description(b);
-  return fmt::format("{}-{:016x}.pgop", b.name(), fnv1a64(d.data(), d.size()));
+  return cache_file_name(b, canonical_description(b));
 }
 
 std::filesystem::path default_cache_dir() {

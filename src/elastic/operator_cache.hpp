@@ -15,6 +15,8 @@ inline constexpr std::uint32_t kCacheFormatVersion = 1;
 
 /// The cache file's name for a body: "<bushing|piston>-<16 hex digits>.pgop".
 std::string cache_file_name(const BodySpec& b);
+/// The same, from the body's canonical_description() already computed.
+std::string cache_file_name(const BodySpec& b, const std::string& description);
 
 /// The default cache folder: $PISTONGAP_CACHE_DIR, else $XDG_CACHE_HOME/pistongap, else
 /// ~/.cache/pistongap, else ./.pistongap-cache.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/hash.hpp"
 #include "io/fields.hpp"
 #include "io/loader.hpp"
 #include "io/schema.hpp"
@@ -35,12 +36,8 @@ void write_case_provenance(const std::filesystem::path& dir, const Case& c,
 }
 
 std::string case_hash(const Case& c) {
-  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a offset basis and prime
-  for (const char ch : resolved_case_toml(c)) {
-    h ^= static_cast<unsigned char>(ch);
-    h *= 1099511628211ULL;
-  }
-  return fmt::format("fnv1a64:{:016x}", h);
+  const std::string text = resolved_case_toml(c);
+  return fmt::format("fnv1a64:{:016x}", fnv1a64(text.data(), text.size()));
 }
 
 }  // namespace pg::io

@@ -296,7 +296,7 @@ TEST(ElasticCache, DamagedOrForeignFilesAreNeverUsed) {
   const std::uint32_t v = el::kCacheFormatVersion + 1;
   std::memcpy(b.data() + 8, &v, sizeof v);
   const std::size_t body = b.size() - 8;
-  const std::uint64_t sum = el::fnv1a64(b.data(), body);
+  const std::uint64_t sum = pg::fnv1a64(b.data(), body);
   std::memcpy(b.data() + body, &sum, sizeof sum);
   write_bytes(f, b);
   const el::CacheRead r = el::read_operator(f, d.description);
