@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/elastic_bodies.hpp"
+#include "film/elastic_bodies.hpp"
 #include "elastic/influence_operator.hpp"
 #include "elastic/operator_cache.hpp"
 #include "elastic/solid_model.hpp"
@@ -34,7 +34,7 @@ std::vector<BodySpec> bodies() {
     for (std::string item; std::getline(in, item, ',');) sets.push_back(item);
   }
   const auto c = pg::app::load_checked_case(PG_SOURCE_DIR "/cases/zhao2021_baseline.toml", sets);
-  return {pg::app::bushing_body(c.value), pg::app::piston_body(c.value)};
+  return {pg::film::bushing_body(c.value), pg::film::piston_body(c.value)};
 }
 
 fs::path cache_file(const BodySpec& b) {

@@ -52,6 +52,7 @@ endif()
 pg_test_suite(pg_verification_tests verification
   verification/fem_mms_test.cpp
   verification/film_verification_test.cpp
+  verification/ehd_verification_test.cpp
   verification/stiff_integrator_test.cpp
   verification/pump_simulation_test.cpp
 )

@@ -2,7 +2,6 @@
 add_library(pg_app STATIC
   check.cpp
   elastic.cpp
-  elastic_bodies.cpp
   film.cpp
   plot.cpp
   sweep.cpp

@@ -78,6 +78,13 @@ struct ElasticOptions {
 /// displacements per MPa; with --out, VTU fields and elastic.json.
 int run_elastic(const ElasticOptions& options);
 
+/// With elastic.model = "finite_element": builds the case's body operators that are not in
+/// the default cache with the helper pistongap-solid (as `pistongap elastic` does), so that
+/// the film model finds them. Throws on a failed build.
+void ensure_elastic_operators(const std::string& case_path,
+                              const std::vector<std::string>& overrides, const io::Case& c,
+                              bool quiet);
+
 struct PlotOptions {
   std::string folder;  // a run folder (pistongap run) or a sweep folder
   bool quiet = false;

@@ -22,11 +22,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
-#include "app/elastic_bodies.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "elastic/influence_operator.hpp"
 #include "elastic/operator_cache.hpp"
+#include "film/elastic_bodies.hpp"
 #include "io/fields.hpp"
 #include "io/loader.hpp"
 #include "io/result_folder.hpp"
@@ -122,6 +122,41 @@ std::uintmax_t estimated_vtu_bytes(const std::vector<BodyResult>& bodies) {
 
 }  // namespace
 
+void ensure_elastic_operators(const std::string& case_path,
+                              const std::vector<std::string>& overrides, const io::Case& c,
+                              bool quiet) {
+  if (c.elastic.model != io::ElasticModel::kFiniteElement) return;
+  const fs::path cache_dir = elastic::default_cache_dir();
+  std::vector<std::string> to_build;
+  for (const elastic::BodySpec& spec : {film::bushing_body(c), film::piston_body(c)}) {
+    elastic::validate(spec);
+    const std::string description = elastic::canonical_description(spec);
+    const fs::path file = cache_dir / elastic::cache_file_name(spec, description);
+    const elastic::CacheRead r = elastic::read_operator(file, description);
+    if (r.status != elastic::CacheStatus::kLoaded) {
+      fmt::print("  {} operator: {} ({}): building it with the finite-element helper\n",
+                 spec.name(), elastic::to_string(r.status), r.reason);
+      to_build.emplace_back(spec.name());
+    }
+  }
+  if (to_build.empty()) return;
+  std::vector<std::string> args{case_path};
+  for (const auto& o : overrides) args.insert(args.end(), {"--set", o});
+  args.insert(args.end(), {"--cache-dir", cache_dir.string()});
+  for (const auto& name : to_build) args.insert(args.end(), {"--build", name});
+  if (quiet) args.emplace_back("--quiet");
+  const int code = run_helper(args);
+  if (code > 128) {
+    throw SolverError(fmt::format("the finite-element helper ended by signal {}", code - 128));
+  }
+  if (code == kExitInvalidInput) {
+    throw InputError("the finite-element helper rejected the case's [elastic] bodies");
+  }
+  if (code != kExitOk) {
+    throw SolverError(fmt::format("the finite-element helper failed (exit {})", code));
+  }
+}
+
 int run_elastic(const ElasticOptions& options) {
   const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
   const io::Case& c = loaded.value;
@@ -129,8 +164,8 @@ int run_elastic(const ElasticOptions& options) {
       options.cache_dir.empty() ? elastic::default_cache_dir() : fs::path(options.cache_dir);
 
   std::vector<BodyResult> bodies(2);
-  bodies[0].spec = bushing_body(c);
-  bodies[1].spec = piston_body(c);
+  bodies[0].spec = film::bushing_body(c);
+  bodies[1].spec = film::piston_body(c);
   std::vector<std::string> to_build;
   for (auto& b : bodies) {
     elastic::validate(b.spec);

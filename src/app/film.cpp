@@ -127,6 +127,8 @@ int run_film(const FilmOptions& options) {
                  {"rows_in_gap", solver.fem().row_hi() - solver.fem().row_lo() + 1},
                  {"factorizations", loads.factorizations},
                  {"active_set_iterations", loads.active_set_iterations},
+                 {"coupled_iterations", loads.coupled_iterations},
+                 {"coupled_residual", loads.coupled_residual},
                  {"wall_time_s", wall}};
   // No result file holds NaN or inf: a non-finite load is a failed solve (exit 1).
   for (const auto& [name, value] : results.items()) {
@@ -162,6 +164,14 @@ int run_film(const FilmOptions& options) {
   fmt::print(
       "  cavitated        {:12.4f} of the area; p_max {:.3f} MPa; {} factorisation(s), {:.2f} ms\n",
       loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
+  if (solver.model().coupled()) {
+    fmt::print(
+        "  coupled          {} Reynolds solve(s), residual {:.2e} (elastic.tolerance); δ_bore "
+        "{:.3f} … {:.3f} um, δ_piston {:.3f} … {:.3f} um, μ_max {:.4g} Pa s\n",
+        loads.coupled_iterations, loads.coupled_residual, loads.bore_deformation_min * 1e6,
+        loads.bore_deformation_max * 1e6, loads.piston_deformation_min * 1e6,
+        loads.piston_deformation_max * 1e6, loads.viscosity_max);
+  }
 
   if (!options.json_path.empty()) io::write_text_atomically(options.json_path, json_text);
   if (folder) {

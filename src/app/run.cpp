@@ -118,6 +118,7 @@ int run_simulation(const RunOptions& options) {
         kVersion, io::choice_name(c, "dynamics.model"), c.film.elements_circumferential,
         c.film.elements_axial, c.periodic.tolerance, c.periodic.max_revolutions, dir.string());
   }
+  ensure_elastic_operators(options.case_path, options.overrides, c, options.quiet);
   sim::Simulation simulation(c);
   ProgressPrinter printer(options.quiet, c.periodic.tolerance);
   const sim::RunResult r = simulation.run([&](const sim::Progress& p) { printer.update(p); },
@@ -188,6 +189,7 @@ int run_bench(const RunOptions& options) {
   fmt::print("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
              io::choice_name(c, "dynamics.model"), io::choice_name(c, "film.mesh"),
              c.film.elements_circumferential, c.film.elements_axial);
+  ensure_elastic_operators(options.case_path, options.overrides, c, options.quiet);
   sim::Simulation simulation(c);
   const sim::RunResult r = simulation.run();
   const double revs = std::max(r.revolutions, 1);

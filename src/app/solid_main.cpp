@@ -16,10 +16,10 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
-#include "app/elastic_bodies.hpp"
 #include "core/error.hpp"
 #include "elastic/operator_cache.hpp"
 #include "elastic/solid_model.hpp"
+#include "film/elastic_bodies.hpp"
 
 namespace {
 
@@ -48,8 +48,8 @@ int run(int argc, char** argv) {
   }
 
   const pg::io::LoadedCase loaded = pg::app::load_checked_case(case_path, overrides);
-  const std::vector<pg::elastic::BodySpec> specs = {pg::app::bushing_body(loaded.value),
-                                                    pg::app::piston_body(loaded.value)};
+  const std::vector<pg::elastic::BodySpec> specs = {pg::film::bushing_body(loaded.value),
+                                                    pg::film::piston_body(loaded.value)};
   for (const auto& spec : specs) {
     const std::string name = spec.name();
     const bool wanted = std::find(build.begin(), build.end(), name) != build.end();

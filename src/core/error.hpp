@@ -19,6 +19,14 @@ class SolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A failed evaluation at one state that a smaller time step may avoid (a coupled film solve
+/// that did not converge at a trial state): the integrator retries with a smaller step and
+/// reports this message if it cannot go on.
+class RecoverableSolverError : public SolverError {
+ public:
+  using SolverError::SolverError;
+};
+
 /// Process exit codes of the pistongap CLI (documented in docs/user-guide.md).
 enum ExitCode : int {
   kExitOk = 0,

@@ -192,9 +192,32 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
     const auto ii = static_cast<std::size_t>(i);
     dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
   }
-  // Position columns by forward differences of film solves, in the probe workspace.
   const Vec6 Q0 = generalised_forces(base.loads, base.film.chamber_pressure);
   const double c = clearance_;
+  if (film().coupled()) {
+    // A coupled film (deformation, μ(p)): the back-substitutions above hold the deformation
+    // and the viscosity fixed, so the velocity columns are forward differences of coupled
+    // solves instead, each started from the base solve (docs/theory.md, coupled solver).
+    // Steps of 1e−3 of the rates' scales: at 1e−4 the coupled solve's tolerance (1e−6 of the
+    // deformation) shows in the differences (measured 0.5 % against central differences).
+    double scales[12];
+    state_scales(scales);
+    double vsteps[6];
+    for (int j = 0; j < 6; ++j) vsteps[j] = 1e-3 * scales[6 + j];
+    for (int j = 0; j < 6; ++j) {
+      Vec6 qdot = base.qdot;
+      qdot[static_cast<std::size_t>(j)] += vsteps[j];
+      film::FilmState s;
+      film_state(base.q.data(), qdot.data(), s);
+      ws.probe.warm_start_from(ws.film);
+      const Vec6 Q = generalised_forces(film::solve(film(), ws.probe, s), s.chamber_pressure);
+      for (int i = 0; i < 6; ++i) {
+        const auto ii = static_cast<std::size_t>(i);
+        dq_dqdot[static_cast<std::size_t>(j)][ii] = (Q[ii] - Q0[ii]) / vsteps[j];
+      }
+    }
+  }
+  // Position columns by forward differences of film solves, in the probe workspace.
   const double steps[6] = {
       1e-4 * c, 1e-4 * c, 1e-4 * c, 1e-4 * c / piston_length_, 1e-4 * c / piston_length_, 1e-7};
   std::array<Vec6, 6> dq_dq{};

@@ -40,6 +40,7 @@ struct StiffIntegrator::Impl {
   std::string last_message;    // CVODE's last error message
   long user_jacobians = 0;
   bool non_finite = false;
+  std::string recoverable_message;  // the last recoverable failure of a callback
   int max_restarts = 0;
   long max_steps = 0;    // per CVode call
   long creep_steps = 0;  // per CVode call while restarts remain; 0: no creep limit
@@ -104,6 +105,9 @@ struct StiffIntegrator::Impl {
         }
       }
       return 0;
+    } catch (const RecoverableSolverError& e) {
+      self->recoverable_message = e.what();
+      return 1;  // recoverable: CVODE retries with a smaller step
     } catch (...) {
       self->pending = std::current_exception();
       return -1;
@@ -117,6 +121,9 @@ struct StiffIntegrator::Impl {
       self->jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), SUNDenseMatrix_Data(jac));
       ++self->user_jacobians;
       return 0;
+    } catch (const RecoverableSolverError& e) {
+      self->recoverable_message = e.what();
+      return 1;
     } catch (...) {
       self->pending = std::current_exception();
       return -1;
@@ -201,6 +208,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   Impl& m = *impl_;
   m.pending = nullptr;
   m.non_finite = false;
+  m.recoverable_message.clear();
   sunrealtype t_reached = t_;
   for (;;) {
     const int flag = CVode(m.cvode, t_out, m.y, &t_reached, CV_NORMAL);
@@ -211,6 +219,8 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
+    if (!m.recoverable_message.empty())
+      reason += "; last failed evaluation: " + m.recoverable_message;
     // Creep restarts and failure restarts have a budget of max_restarts each, so that
     // creeping early in a run cannot use up the restarts a later failed step needs.
     const bool creeping = flag == CV_TOO_MUCH_WORK && m.creep_steps > 0;

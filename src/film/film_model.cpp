@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "elastic/operator_cache.hpp"
 
 namespace pg::film {
 
@@ -35,7 +36,8 @@ int rows_for_case(const io::Case& c, const pump::Kinematics& k) {
 
 }  // namespace
 
-FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump)
+FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump,
+                     std::shared_ptr<const GapElasticity> elastic)
     : case_(c),
       pump_(pump ? std::move(pump) : pump::make_pump_model(c)),
       coeffs_(&tribology::coefficients(c.surfaces.peklenik)),
@@ -80,6 +82,24 @@ FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> p
     heights.insert(n_rows_ - 2);
   }
   band_heights_.assign(heights.begin(), heights.end());
+
+  viscosity_law_.mu0 = c.fluid.viscosity;
+  viscosity_law_.alpha = c.fluid.pressure_viscosity_coefficient;
+  viscosity_law_.p_r = c.fluid.roelands_reference_pressure;
+  viscosity_law_.z = c.fluid.roelands_index;
+  switch (c.fluid.viscosity_law) {
+    case io::ViscosityLawChoice::kConstant:
+      viscosity_law_.law = tribology::ViscosityLaw::kConstant;
+      break;
+    case io::ViscosityLawChoice::kBarus:
+      viscosity_law_.law = tribology::ViscosityLaw::kBarus;
+      break;
+    case io::ViscosityLawChoice::kRoelands:
+      viscosity_law_.law = tribology::ViscosityLaw::kRoelands;
+      break;
+  }
+  variable_viscosity_ = viscosity_law_.law != tribology::ViscosityLaw::kConstant;
+  elastic_ = elastic ? std::move(elastic) : make_gap_elasticity(c, elastic::default_cache_dir());
 }
 
 void FilmModel::check_edges(const FilmState& s) const {
@@ -100,6 +120,7 @@ FilmState FilmModel::state_at(double shaft_angle, double z_com) const {
   const pump::GapEdges e = pump_->kinematics().edges_at_z(z_com);
   s.outer_edge = e.outer;
   s.inner_edge = e.inner;
+  s.bore_shift = e.outer - (pump_->kinematics().block_position() - z_com);
   s.sliding_velocity = pump_->kinematics().sliding_velocity();
   s.case_pressure = 0.0;
   s.chamber_pressure = pump_->chamber_pressure(shaft_angle);

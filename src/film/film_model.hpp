@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "film/film_types.hpp"
+#include "film/gap_elasticity.hpp"
 #include "io/case.hpp"
 #include "pump/pump_model.hpp"
 #include "tribology/factor_table.hpp"
 #include "tribology/flow_factors.hpp"
+#include "tribology/viscosity.hpp"
 
 namespace pg::film {
 
@@ -37,7 +39,18 @@ class FilmModel {
  public:
   /// For the snapped mesh the piston body is meshed so that the shortest gap of the nominal
   /// revolution holds film.elements_axial elements. `pump` defaults to the case's own.
-  explicit FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump = nullptr);
+  /// With elastic.model = "finite_element" the bodies' operators are read from `elastic`
+  /// when given, otherwise from the default cache (make_gap_elasticity; throws pg::InputError
+  /// when they are not there).
+  explicit FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump = nullptr,
+                     std::shared_ptr<const GapElasticity> elastic = nullptr);
+
+  /// Whether every film solve is a coupled, nonlinear one: deformable bodies or a
+  /// pressure-dependent viscosity (docs/theory.md, coupled solver).
+  bool coupled() const { return elastic_ != nullptr || variable_viscosity_; }
+  /// The elastic part (nullptr: rigid bodies).
+  const GapElasticity* elasticity() const { return elastic_.get(); }
+  const tribology::Viscosity& viscosity_law() const { return viscosity_law_; }
 
   /// The film state at shaft angle φ with the piston's COM at axial position z_O (docs/model.md
   /// §2.1, §7): the lubrication edges, p_DC(φ), the case pressure 0 and u = ω R_p; pose,
@@ -97,6 +110,9 @@ class FilmModel {
   std::array<std::array<double, 3>, 3> bary_{};
   std::array<std::array<double, 3>, 2> eta_{};
   std::vector<int> band_heights_;
+  tribology::Viscosity viscosity_law_;
+  bool variable_viscosity_ = false;
+  std::shared_ptr<const GapElasticity> elastic_;
 };
 
 }  // namespace pg::film

@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
 
+#include <Eigen/Cholesky>
+
 #include "core/error.hpp"
+#include "tribology/contact.hpp"
 
 namespace pg::film {
 
@@ -16,6 +20,11 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kCavitationMaxIterations = 200;
+// Largest change of the deformation in one coupled iteration, in clearances.
+constexpr double kMaxCoupledStep = 0.25;
+// GMRES of the Newton step: Krylov dimension before a restart, and iterations at most.
+constexpr int kGmresRestart = 30;
+constexpr int kGmresMaxIterations = 90;
 
 // A nodal field on one triangle: its vertex values and its (constant) P1 gradient.
 struct TriangleField {
@@ -64,6 +73,78 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
   for (auto& g : load_weight_) g = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
   for (const int h : m.expected_band_heights()) fem_.prepare_band(h);
+  if (m.coupled()) {
+    const Eigen::Index n = fem_.num_nodes();
+    for (Eigen::VectorXd* v : {&delta_, &response_bore_, &response_piston_, &p_mu_, &h_rigid_node_,
+                               &node_load_, &node_area_}) {
+      *v = Eigen::VectorXd::Zero(n);
+    }
+    node_sin_.assign(static_cast<std::size_t>(nt), 0.0);
+    node_cos_.assign(static_cast<std::size_t>(nt), 0.0);
+    rows_bore_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
+    rows_piston_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
+    precondition_ = Eigen::VectorXd::Ones(n);
+    for (auto* v : {&dax_q_, &day_q_, &dpsi_h_q_, &dpsi_g_q_}) v->assign(n_points, 0.0);
+    for (Eigen::VectorXd* v : {&contact_slope_, &nk_v_, &nk_dr_, &nk_dp_, &nk_load_, &nk_bore_,
+                               &nk_piston_, &nk_step_, &nk_w_, &nk_b_}) {
+      *v = Eigen::VectorXd::Zero(n);
+    }
+    krylov_ = Eigen::MatrixXd::Zero(n, kGmresRestart + 1);
+    hessenberg_ = Eigen::MatrixXd::Zero(kGmresRestart + 1, kGmresRestart);
+    givens_c_ = Eigen::VectorXd::Zero(kGmresRestart);
+    givens_s_ = Eigen::VectorXd::Zero(kGmresRestart);
+    gmres_g_ = Eigen::VectorXd::Zero(kGmresRestart + 1);
+    const GapElasticity* el = m.elasticity();
+    if (el != nullptr) self_compliance_ = el->bore_compliance + el->piston_compliance;
+    if (el != nullptr && el->model == io::ElasticModel::kFiniteElement) {
+      bushing_op_.emplace(*el->bushing);
+      piston_op_.emplace(*el->piston);
+      bushing_transfer_.emplace(el->bushing->grid, nt, fem_.n_rows());
+      piston_transfer_.emplace(el->piston->grid, nt, fem_.n_rows());
+      bore_patch_p_.assign(static_cast<std::size_t>(el->bushing->grid.size()), 0.0);
+      bore_patch_d_.assign(bore_patch_p_.size(), 0.0);
+      piston_patch_p_.assign(static_cast<std::size_t>(el->piston->grid.size()), 0.0);
+      piston_patch_d_.assign(piston_patch_p_.size(), 0.0);
+      const auto& g = el->piston->grid;
+      for (int k = 0; k < g.n_theta; ++k) {
+        ring_cos_.push_back(std::cos(g.theta_centre(k)));
+        ring_sin_.push_back(std::sin(g.theta_centre(k)));
+      }
+      // The self-compliance of a patch at mid-length, both bodies (the piston's without its
+      // rigid motion): the coupled solve's preconditioner.
+      const int lb = el->bushing->grid.n_axial / 2;
+      const int rb = el->bushing->grid.n_theta * lb;
+      self_compliance_ = el->bushing->at(rb, rb);
+      const int lp = g.n_axial / 2;
+      const auto rp = static_cast<std::size_t>(g.n_theta * lp);
+      std::fill(piston_patch_p_.begin(), piston_patch_p_.end(), 0.0);
+      piston_patch_p_[rp] = 1.0;
+      piston_op_->apply(piston_patch_p_, 0.0, piston_patch_d_);
+      if (el->remove_piston_rigid_motion) remove_rigid_motion(piston_patch_d_);
+      self_compliance_ += piston_patch_d_[rp];
+      std::fill(piston_patch_p_.begin(), piston_patch_p_.end(), 0.0);
+      std::fill(piston_patch_d_.begin(), piston_patch_d_.end(), 0.0);
+    }
+    const Eigen::Index nv = 2 * n;  // deformation and pressure parts at most
+    const int depth = std::max(m.case_.elastic.anderson_depth, 1);
+    for (Eigen::VectorXd* v : {&aa_x_, &aa_f_, &aa_x_prev_, &aa_f_prev_}) {
+      *v = Eigen::VectorXd::Zero(nv);
+    }
+    aa_dx_ = Eigen::MatrixXd::Zero(nv, depth);
+    aa_df_ = Eigen::MatrixXd::Zero(nv, depth);
+  }
+}
+
+void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
+  fem_.copy_cavitation(other.fem_);
+  if (!model_->coupled() || !other.coupled_warm_) return;
+  delta_ = other.delta_;
+  response_bore_ = other.response_bore_;
+  response_piston_ = other.response_piston_;
+  p_mu_ = other.p_mu_;
+  bore_patch_d_ = other.bore_patch_d_;
+  piston_patch_d_ = other.piston_patch_d_;
+  coupled_warm_ = true;
 }
 
 void FilmWorkspace::check_model(const FilmModel& m) const {
@@ -184,11 +265,16 @@ void FilmWorkspace::for_each_point(const FilmModel& m, OnTriangle&& on_triangle,
 // docs/model.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
 //   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
 //   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
+// Coupled film (docs/theory.md): h += δ (nodal, P1) with its gradient in the wedge terms, and
+// μ = μ(p) at every point from the pressure iterate p_mu_.
 void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool same_geometry) {
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
-  const double inv12mu = 1.0 / (12.0 * m.viscosity_);
+  const bool deformed = m.elastic_ != nullptr;
+  const bool variable_mu = m.variable_viscosity_;
   auto& inputs = fem_.inputs();
+  TriangleField df;  // δ on the triangle
+  TriangleField pf;  // the pressure μ is evaluated at
   // same_geometry: only the velocities changed, so h, the flow factors and the element
   // stiffness are those of the last solve (cached per point); only the loads are rebuilt.
   for_each_point(
@@ -200,6 +286,8 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         } else {
           in = {};
         }
+        if (deformed) df.gather(delta_, tri);
+        if (variable_mu) pf.gather(p_mu_, tri);
       },
       [&](const TriangleView& tri, const PointView& pt) {
         fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
@@ -209,10 +297,18 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         const double ex = s.ecc_x_at(zeta);
         const double ey = s.ecc_y_at(zeta);
         const double dhdt = -s.ecc_x_rate_at(zeta) * st - s.ecc_y_rate_at(zeta) * ct;
-        const double dhdx = (-ex * ct + ey * st) / m.radius_;
-        const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+        double dhdx = (-ex * ct + ey * st) / m.radius_;
+        double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+        const auto& bary = m.bary_[static_cast<std::size_t>(pt.q)];
+        if (deformed) {
+          dhdx += df.dx;
+          dhdy += df.dy;
+        }
         if (!same_geometry) {
-          const double h = m.film_thickness(s, st, ct, zeta);
+          double h = m.film_thickness(s, st, ct, zeta);
+          if (deformed) h += df.at(bary);
+          const double mu = variable_mu ? m.viscosity_law_.at(pf.at(bary)) : m.viscosity_;
+          const double inv12mu = 1.0 / (12.0 * mu);
           h_q_[pt.qi] = h;
           const double hf = std::max(h, m.h_floor_);
           double phi_x = 1.0;
@@ -239,10 +335,35 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
             fp = shear.phi_fp;
             h_couette = H_shear * m.sigma_;
           }
+          if (deformed) {
+            // ∂/∂h of the Poiseuille coefficients and of φc, σ∂φs/∂H (the Newton step of the
+            // coupled solve): the tables by central differences in H, 0 on the floor.
+            double dax = 0, day = 0, dphic = 0, ddphis = 0;
+            if (h > m.h_floor_) {
+              double dphix = 0, dphiy = 0;
+              if (!m.smooth_) {
+                const double H = hf / m.sigma_;
+                constexpr double kDh = 1e-5;
+                const tribology::Factors up = m.factors_.at(H + kDh);
+                const tribology::Factors dn = m.factors_.at(H - kDh);
+                const double inv = 1.0 / (2.0 * kDh * m.sigma_);
+                dphix = (up.phi_x - dn.phi_x) * inv;
+                dphiy = (up.phi_y - dn.phi_y) * inv;
+                dphic = (up.phi_c - dn.phi_c) * inv;
+                ddphis = m.variance_diff_ * (up.dphi_s - dn.dphi_s) * inv;
+              }
+              dax = (dphix * hf + 3.0 * phi_x) * hf * hf * inv12mu;
+              day = (dphiy * hf + 3.0 * phi_y) * hf * hf * inv12mu;
+            }
+            dax_q_[pt.qi] = dax;
+            day_q_[pt.qi] = day;
+            dpsi_h_q_[pt.qi] = dphic;  // completed with the wedge terms below
+            dpsi_g_q_[pt.qi] = ddphis;
+          }
           phi_c_q_[pt.qi] = phi_c;
           dphis_q_[pt.qi] = dphis;
-          shear_p_q_[pt.qi] = fp * 0.5 * hf;                       // Φfp h_f / 2
-          shear_v_q_[pt.qi] = m.viscosity_ * couette / h_couette;  // μ (Φf − φfs)/h_c
+          shear_p_q_[pt.qi] = fp * 0.5 * hf;             // Φfp h_f / 2
+          shear_v_q_[pt.qi] = mu * couette / h_couette;  // μ (Φf − φfs)/h_c
           const double h3 = hf * hf * hf * inv12mu;
           in.kx += tri.w * phi_x * h3;
           in.ky += tri.w * phi_y * h3;
@@ -254,21 +375,55 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         for (int k = 0; k < 3; ++k) {
           in.f[static_cast<std::size_t>(k)] -= tri.w * m.bary_[pt.q][k] * psi;
         }
+        if (deformed && !same_geometry) {
+          // ∂ψ/∂δ[v] = c_h v + c_g (½u ∂v/∂x − ½v_p ∂v/∂y) at the point.
+          const double w1 = 0.5 * u * dhdx - 0.5 * v * dhdy + dhdt;
+          const double w2 = -0.5 * u * dhdx + 0.5 * v * dhdy;
+          dpsi_h_q_[pt.qi] = dpsi_h_q_[pt.qi] * w1 + dpsi_g_q_[pt.qi] * w2;
+          dpsi_g_q_[pt.qi] = phi_c - dphis;
+        }
       });
 }
 
-const FilmLoads& FilmWorkspace::solve(const FilmModel& m, const FilmState& s) {
-  ++solve_count_;
-  // A state that differs from the last solved one only in its velocities has the same
-  // mesh, film thickness and stiffness matrix (docs/model.md §8: the loads are affine in the
-  // velocities); the per-point factors are then reused and the FEM reuses its factorisation.
-  const bool same_geometry = geometry_valid_ && s.same_geometry(last_state_);
-  geometry_valid_ = false;  // until this solve has completed
-  if (!same_geometry) ++geometry_count_;
-  if (!same_geometry && m.graded_columns_) place_columns(m, s);
-  place_rows(m, s);
-  assemble_inputs(m, s, same_geometry);
-  fem_.assemble();
+// ∂(K p − F)/∂δ · v at the last assembly and solve (docs/theory.md, coupled solver): per
+// triangle dK[v] p − dF[v] from the per-point derivatives of assemble_inputs().
+void FilmWorkspace::residual_derivative(const FilmModel& m, const FilmState& s,
+                                        const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+  out.setZero();
+  const auto& p = fem_.pressure();
+  const double u = s.sliding_velocity;
+  const double vp = s.axial_velocity;
+  TriangleField vf;
+  TriangleField pf;
+  double dkx = 0, dky = 0;
+  std::array<double, 3> df{};
+  for_each_point(
+      m,
+      [&](const TriangleView& tri) {
+        vf.gather(v, tri);
+        pf.gather(p, tri);
+        dkx = 0;
+        dky = 0;
+        df = {};
+      },
+      [&](const TriangleView& tri, const PointView& pt) {
+        const auto& bary = m.bary_[static_cast<std::size_t>(pt.q)];
+        const double vq = vf.at(bary);
+        dkx += tri.w * dax_q_[pt.qi] * vq;
+        dky += tri.w * day_q_[pt.qi] * vq;
+        const double dpsi =
+            dpsi_h_q_[pt.qi] * vq + dpsi_g_q_[pt.qi] * (0.5 * u * vf.dx - 0.5 * vp * vf.dy);
+        for (std::size_t a = 0; a < 3; ++a) df[a] -= tri.w * bary[a] * dpsi;
+        if (pt.q == 2) {
+          for (std::size_t a = 0; a < 3; ++a) {
+            out[tri.nodes[a]] +=
+                dkx * tri.grad[0][a] * pf.dx + dky * tri.grad[1][a] * pf.dy - df[a];
+          }
+        }
+      });
+}
+
+void FilmWorkspace::solve_reynolds(const FilmModel& m) {
   const double p_cav = m.case_.film.cavitation_pressure;
   switch (m.case_.film.cavitation) {
     case io::Cavitation::kNone:
@@ -288,8 +443,448 @@ const FilmLoads& FilmWorkspace::solve(const FilmModel& m, const FilmState& s) {
       fem_.solve_complementarity(p_cav, kCavitationMaxIterations);
       break;
   }
+}
+
+const FilmLoads& FilmWorkspace::solve(const FilmModel& m, const FilmState& s) {
+  ++solve_count_;
+  if (m.coupled()) return solve_coupled(m, s);
+  // A state that differs from the last solved one only in its velocities has the same
+  // mesh, film thickness and stiffness matrix (docs/model.md §8: the loads are affine in the
+  // velocities); the per-point factors are then reused and the FEM reuses its factorisation.
+  const bool same_geometry = geometry_valid_ && s.same_geometry(last_state_);
+  geometry_valid_ = false;  // until this solve has completed
+  if (!same_geometry) ++geometry_count_;
+  if (!same_geometry && m.graded_columns_) place_columns(m, s);
+  place_rows(m, s);
+  assemble_inputs(m, s, same_geometry);
+  fem_.assemble();
+  solve_reynolds(m);
   last_state_ = s;
   compute_loads(m, s, same_geometry);
+  geometry_valid_ = true;
+  return loads_;
+}
+
+void FilmWorkspace::coupled_geometry(const FilmModel& m, const FilmState& s) {
+  const int nt = fem_.n_theta();
+  const auto& y = fem_.row_y();
+  for (int i = 0; i < nt; ++i) {
+    node_sin_[static_cast<std::size_t>(i)] = std::sin(theta_[static_cast<std::size_t>(i)]);
+    node_cos_[static_cast<std::size_t>(i)] = std::cos(theta_[static_cast<std::size_t>(i)]);
+  }
+  for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+    const double zeta = y[static_cast<std::size_t>(j)];
+    const auto r = static_cast<std::size_t>(j - fem_.row_lo());
+    rows_bore_[r] = zeta - s.outer_edge + s.bore_shift;  // the bushing's s (0 at z_case)
+    rows_piston_[r] = zeta - m.body_start_;              // the piston's s (0 at its head end)
+    for (int i = 0; i < nt; ++i) {
+      h_rigid_node_[fem_.node(i, j)] = m.film_thickness(
+          s, node_sin_[static_cast<std::size_t>(i)], node_cos_[static_cast<std::size_t>(i)], zeta);
+    }
+  }
+  // Lumped nodal areas: a third of every triangle to each vertex (tri.w = area / 3).
+  node_area_.setZero();
+  for_each_point(
+      m,
+      [&](const TriangleView& tri) {
+        for (const int n : tri.nodes) node_area_[n] += tri.w;
+      },
+      [](const TriangleView&, const PointView&) {});
+}
+
+void FilmWorkspace::coupled_warm_start(const FilmModel& m, const FilmState& s) {
+  if (!coupled_warm_) {
+    delta_.setZero();
+    p_mu_.setZero();
+    return;
+  }
+  // The deformation is carried in the bodies' own coordinates: the last solve's patch
+  // displacements, transferred to the moved mesh. The local bed and μ's pressure are nodal.
+  const GapElasticity* el = m.elasticity();
+  if (el != nullptr && el->model == io::ElasticModel::kFiniteElement) {
+    const int nt = fem_.n_theta();
+    const int rows = fem_.row_hi() - fem_.row_lo() + 1;
+    const int n0 = fem_.node(0, fem_.row_lo());
+    const std::span<const double> theta(theta_.data(), static_cast<std::size_t>(nt));
+    const auto nb = static_cast<std::size_t>(rows) * static_cast<std::size_t>(nt);
+    bushing_transfer_->to_film(
+        bore_patch_d_, theta,
+        std::span<const double>(rows_bore_.data(), static_cast<std::size_t>(rows)),
+        std::span<double>(response_bore_.data() + n0, nb));
+    piston_transfer_->to_film(
+        piston_patch_d_, theta,
+        std::span<const double>(rows_piston_.data(), static_cast<std::size_t>(rows)),
+        std::span<double>(response_piston_.data() + n0, nb));
+    delta_.segment(n0, static_cast<Eigen::Index>(nb)) =
+        response_bore_.segment(n0, static_cast<Eigen::Index>(nb)) +
+        response_piston_.segment(n0, static_cast<Eigen::Index>(nb));
+  }
+  (void)s;
+}
+
+// The rigid translation and tilt of the piston axis in a piston patch field: per ring, the
+// first circumferential harmonic (a_l cos θ + b_l sin θ); a_l and b_l fitted by straight
+// lines in s over the rings (least squares) and the lines' harmonic subtracted.
+void FilmWorkspace::remove_rigid_motion(std::span<double> d) const {
+  const auto& g = model_->elasticity()->piston->grid;
+  const int nt = g.n_theta;
+  const int na = g.n_axial;
+  double s_mean = 0.0;
+  for (int l = 0; l < na; ++l) s_mean += g.s_centre(l) / na;
+  double sa = 0, sb = 0, ssa = 0, ssb = 0, ss = 0;
+  for (int l = 0; l < na; ++l) {
+    double a = 0.0;
+    double b = 0.0;
+    for (int k = 0; k < nt; ++k) {
+      const double v = d[static_cast<std::size_t>(k + nt * l)];
+      a += v * ring_cos_[static_cast<std::size_t>(k)];
+      b += v * ring_sin_[static_cast<std::size_t>(k)];
+    }
+    a *= 2.0 / nt;
+    b *= 2.0 / nt;
+    const double x = g.s_centre(l) - s_mean;
+    sa += a;
+    sb += b;
+    ssa += x * a;
+    ssb += x * b;
+    ss += x * x;
+  }
+  const double a0 = sa / na;
+  const double b0 = sb / na;
+  const double a1 = ss > 0 ? ssa / ss : 0.0;
+  const double b1 = ss > 0 ? ssb / ss : 0.0;
+  for (int l = 0; l < na; ++l) {
+    const double x = g.s_centre(l) - s_mean;
+    const double a = a0 + a1 * x;
+    const double b = b0 + b1 * x;
+    for (int k = 0; k < nt; ++k) {
+      d[static_cast<std::size_t>(k + nt * l)] -=
+          a * ring_cos_[static_cast<std::size_t>(k)] + b * ring_sin_[static_cast<std::size_t>(k)];
+    }
+  }
+}
+
+// docs/model.md §13: the bodies' displacement under p + p_c on the gap and p_DC beyond it.
+void FilmWorkspace::elastic_response(const FilmModel& m, const FilmState& s) {
+  compliance(m, node_load_, s.case_pressure, s.chamber_pressure, s.chamber_pressure, response_bore_,
+             response_piston_);
+}
+
+void FilmWorkspace::compliance(const FilmModel& m, const Eigen::VectorXd& node_load,
+                               double p_before, double p_after, double p_dc, Eigen::VectorXd& bore,
+                               Eigen::VectorXd& piston) {
+  const GapElasticity& el = *m.elasticity();
+  const int nt = fem_.n_theta();
+  const int rows = fem_.row_hi() - fem_.row_lo() + 1;
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(rows) * nt;
+  if (el.model == io::ElasticModel::kLocal) {
+    bore.segment(n0, nb) = el.bore_compliance * node_load.segment(n0, nb);
+    piston.segment(n0, nb) = el.piston_compliance * node_load.segment(n0, nb);
+    return;
+  }
+  const std::span<const double> theta(theta_.data(), static_cast<std::size_t>(nt));
+  const std::span<const double> load(node_load.data() + n0, static_cast<std::size_t>(nb));
+  const std::span<const double> rows_b(rows_bore_.data(), static_cast<std::size_t>(rows));
+  const std::span<const double> rows_p(rows_piston_.data(), static_cast<std::size_t>(rows));
+  bushing_transfer_->to_patches(theta, rows_b, load, p_before, p_after, bore_patch_p_);
+  bushing_op_->apply(bore_patch_p_, p_dc, bore_patch_d_);
+  bushing_transfer_->to_film(bore_patch_d_, theta, rows_b,
+                             std::span<double>(bore.data() + n0, static_cast<std::size_t>(nb)));
+  piston_transfer_->to_patches(theta, rows_p, load, p_before, p_after, piston_patch_p_);
+  piston_op_->apply(piston_patch_p_, p_dc, piston_patch_d_);
+  if (el.remove_piston_rigid_motion) remove_rigid_motion(piston_patch_d_);
+  piston_transfer_->to_film(piston_patch_d_, theta, rows_p,
+                            std::span<double>(piston.data() + n0, static_cast<std::size_t>(nb)));
+}
+
+void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
+                                    const Eigen::VectorXd& z, Eigen::VectorXd& out) {
+  const double c = m.clearance_;
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
+  nk_v_.setZero();
+  nk_v_.segment(n0, nb) = c * z.segment(n0, nb);
+  residual_derivative(m, s, nk_v_, nk_dr_);
+  nk_dr_ = -nk_dr_;
+  fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dp = −K⁻¹ ∂R/∂δ v at the fixed active set
+  nk_load_.setZero();
+  nk_load_.segment(n0, nb) =
+      nk_dp_.segment(n0, nb) + contact_slope_.segment(n0, nb).cwiseProduct(nk_v_.segment(n0, nb));
+  compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_);
+  out.setZero();
+  out.segment(n0, nb) =
+      z.segment(n0, nb) - (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
+}
+
+// Restarted GMRES with Givens rotations (Saad, Iterative Methods, §6.5), right-preconditioned
+// by diag(precondition_), over the gap's nodes. Allocation-free.
+int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b,
+                         Eigen::VectorXd& z, double relative_tolerance) {
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
+  const auto M = precondition_.segment(n0, nb);
+  z.setZero();
+  const double b_norm = b.segment(n0, nb).norm();
+  if (b_norm == 0.0) return 0;
+  int total = 0;
+  while (total < kGmresMaxIterations) {
+    // r = b − J z
+    newton_operator(m, s, z, nk_w_);
+    nk_w_.segment(n0, nb) = b.segment(n0, nb) - nk_w_.segment(n0, nb);
+    const double beta = nk_w_.segment(n0, nb).norm();
+    if (beta <= relative_tolerance * b_norm) break;
+    krylov_.col(0).segment(n0, nb) = nk_w_.segment(n0, nb) / beta;
+    gmres_g_.setZero();
+    gmres_g_[0] = beta;
+    int k = 0;
+    for (; k < kGmresRestart && total < kGmresMaxIterations; ++k, ++total) {
+      nk_step_.setZero();
+      nk_step_.segment(n0, nb) = M.cwiseProduct(krylov_.col(k).segment(n0, nb));
+      newton_operator(m, s, nk_step_, nk_w_);
+      for (int i = 0; i <= k; ++i) {
+        hessenberg_(i, k) = nk_w_.segment(n0, nb).dot(krylov_.col(i).segment(n0, nb));
+        nk_w_.segment(n0, nb) -= hessenberg_(i, k) * krylov_.col(i).segment(n0, nb);
+      }
+      const double h_next = nk_w_.segment(n0, nb).norm();
+      hessenberg_(k + 1, k) = h_next;
+      if (h_next > 0) krylov_.col(k + 1).segment(n0, nb) = nk_w_.segment(n0, nb) / h_next;
+      for (int i = 0; i < k; ++i) {
+        const double t = givens_c_[i] * hessenberg_(i, k) + givens_s_[i] * hessenberg_(i + 1, k);
+        hessenberg_(i + 1, k) =
+            -givens_s_[i] * hessenberg_(i, k) + givens_c_[i] * hessenberg_(i + 1, k);
+        hessenberg_(i, k) = t;
+      }
+      const double r = std::hypot(hessenberg_(k, k), hessenberg_(k + 1, k));
+      givens_c_[k] = r > 0 ? hessenberg_(k, k) / r : 1.0;
+      givens_s_[k] = r > 0 ? hessenberg_(k + 1, k) / r : 0.0;
+      hessenberg_(k, k) = r;
+      hessenberg_(k + 1, k) = 0.0;
+      gmres_g_[k + 1] = -givens_s_[k] * gmres_g_[k];
+      gmres_g_[k] = givens_c_[k] * gmres_g_[k];
+      if (std::abs(gmres_g_[k + 1]) <= relative_tolerance * b_norm || h_next == 0.0) {
+        ++k;
+        ++total;
+        break;
+      }
+    }
+    // y = H⁻¹ g (upper triangular k × k), z += M V y.
+    for (int i = k - 1; i >= 0; --i) {
+      double t = gmres_g_[i];
+      for (int j = i + 1; j < k; ++j) t -= hessenberg_(i, j) * gmres_g_[j];
+      gmres_g_[i] = t / hessenberg_(i, i);
+    }
+    nk_step_.setZero();
+    for (int i = 0; i < k; ++i)
+      nk_step_.segment(n0, nb) += gmres_g_[i] * krylov_.col(i).segment(n0, nb);
+    z.segment(n0, nb) += M.cwiseProduct(nk_step_.segment(n0, nb));
+    if (k < kGmresRestart) break;  // converged within this cycle
+  }
+  krylov_iterations_ += total;
+  return total;
+}
+
+// The coupled film problem (docs/theory.md, coupled solver). Unknowns: the deformation δ at
+// the gap's nodes (in clearances) and the pressure μ(p) is evaluated at (in p_ref). One
+// evaluation: Reynolds with cavitation at the iterate → p; δ̃ = C (p + p_c(h)) and p̃ = p make
+// G(x), the residual f = G(x) − x. Converged when max|f_δ| ≤ tol, max|f_p| ≤ tol and the
+// normal load (F_x, F_y, M_x/L, M_y/L) of p + p_c changed by at most tol F_ref from the last
+// evaluation, F_ref = max(|F|, |M|/L, p_ref 2 R L).
+// With deformable bodies the step is Newton's: J s = f with J = I − ∂G/∂δ applied matrix-free
+// (the pressure's derivative by one back-substitution with the Reynolds factorisation at the
+// fixed active set, the contact's analytically, the bodies' by their operators), solved by
+// GMRES to 1e−2 relative, the step limited to kMaxCoupledStep clearances per node and halved
+// while the residual does not fall; μ(p) follows the last pressure (Picard). With a rigid
+// gap and μ(p) alone: Anderson-accelerated damped Picard (elastic.relaxation,
+// elastic.anderson_depth). Throws pg::RecoverableSolverError with the pose and the
+// residuals if elastic.max_iterations evaluations pass.
+const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmState& s) {
+  ++geometry_count_;
+  ++coupled_solves_;
+  geometry_valid_ = false;
+  if (m.graded_columns_) place_columns(m, s);
+  place_rows(m, s);
+  coupled_geometry(m, s);
+  coupled_warm_start(m, s);
+
+  const bool deformed = m.elastic_ != nullptr;
+  const bool variable_mu = m.variable_viscosity_;
+  const int nt = fem_.n_theta();
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
+  const Eigen::Index off_p = deformed ? nb : 0;
+  const Eigen::Index nv = off_p + (variable_mu ? nb : 0);
+  const double c = m.clearance_;
+  const double p_ref = std::max({s.chamber_pressure, s.case_pressure, 1e6});
+  const double length = s.inner_edge - s.outer_edge;
+  const io::ElasticSpec& opt = m.case_.elastic;
+  const double tol = opt.tolerance;
+  const double beta = opt.relaxation;
+  const int depth = opt.anderson_depth;
+  const double ke = m.case_.surfaces.contact_modulus;
+  const auto f52 = m.case_.surfaces.f52;
+
+  auto x = aa_x_.head(nv);
+  auto f = aa_f_.head(nv);
+  if (deformed) x.head(nb) = delta_.segment(n0, nb) / c;
+  if (variable_mu) x.segment(off_p, nb) = p_mu_.segment(n0, nb) / p_ref;
+
+  std::array<double, 4> load_prev{};
+  bool have_prev = false;
+  int history = 0;  // Anderson: columns of aa_dx_/aa_df_ in use
+  int next = 0;     // Anderson: the ring buffer's next column
+  double best_norm = std::numeric_limits<double>::infinity();
+  double accepted_norm = std::numeric_limits<double>::infinity();  // Newton
+  double lambda = 1.0;                                             // Newton step length
+  double r_h = 0, r_p = 0, r_f = 0;
+  int iterations = 0;
+  bool converged = false;
+  while (iterations < opt.max_iterations) {
+    ++iterations;
+    try {
+      assemble_inputs(m, s, false);
+      fem_.assemble();
+      solve_reynolds(m);
+    } catch (const SolverError& e) {
+      coupled_warm_ = false;
+      throw RecoverableSolverError(
+          fmt::format("coupled film solve, iteration {}: {}", iterations, e.what()));
+    }
+    const auto& p = fem_.pressure();
+    // G(x): the bodies' response to this pressure, and the pressure itself.
+    std::array<double, 4> load{};
+    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+      const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+      for (int i = 0; i < nt; ++i) {
+        const int n = fem_.node(i, j);
+        const double h = h_rigid_node_[n] + (deformed ? delta_[n] : 0.0);
+        const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
+        node_load_[n] = total;
+        const double w = node_area_[n] * total;
+        load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
+        load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
+        load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
+        load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
+        if (deformed) {
+          // −∂p_c/∂h by a central difference (Greenwood–Tripp is smooth), and the local
+          // stiffness s = −∂(p + p_c)/∂h ≈ −∂p_c/∂h + 2 p / h (p ∝ h⁻² at a fixed flow) of
+          // the diagonal preconditioner 1 / (1 + k_self s).
+          const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
+          const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                                tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                               (2.0 * eps);
+          contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
+          const double stiffness = slope + 2.0 * std::max(p[n], 0.0) / std::max(h, m.h_floor_);
+          precondition_[n] = 1.0 / (1.0 + self_compliance_ * stiffness);
+        }
+      }
+    }
+    if (deformed) {
+      elastic_response(m, s);
+      f.head(nb) =
+          (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x.head(nb);
+    }
+    if (variable_mu) f.segment(off_p, nb) = p.segment(n0, nb) / p_ref - x.segment(off_p, nb);
+    r_h = deformed ? f.head(nb).cwiseAbs().maxCoeff() : 0.0;
+    r_p = variable_mu ? f.segment(off_p, nb).cwiseAbs().maxCoeff() : 0.0;
+    const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
+                                   p_ref * 2.0 * m.radius_ * length});
+    r_f = std::numeric_limits<double>::infinity();
+    if (have_prev) {
+      r_f = 0.0;
+      for (std::size_t a = 0; a < 4; ++a) r_f = std::max(r_f, std::abs(load[a] - load_prev[a]));
+      r_f /= f_ref;
+    }
+    if (!std::isfinite(r_h) || !std::isfinite(r_p)) break;
+    if (r_h <= tol && r_p <= tol && r_f <= tol) {
+      converged = true;
+      break;
+    }
+    load_prev = load;
+    have_prev = true;
+    const double norm = f.norm();
+
+    if (deformed) {
+      // Newton with backtracking from the last accepted iterate.
+      if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
+        lambda *= 0.5;
+        x = aa_x_prev_.head(nv) + lambda * aa_f_prev_.head(nv);
+      } else {
+        accepted_norm = norm;
+        lambda = 1.0;
+        aa_x_prev_.head(nv) = x;
+        // The Newton step on the deformation; μ's pressure takes the new pressure.
+        nk_b_.setZero();
+        nk_b_.segment(n0, nb) = f.head(nb);
+        // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
+        gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
+        auto step = aa_f_prev_.head(nv);
+        step.head(nb) = nk_step_.segment(n0, nb);
+        if (variable_mu) step.segment(off_p, nb) = f.segment(off_p, nb);
+        const double largest = step.head(nb).cwiseAbs().maxCoeff();
+        if (largest > kMaxCoupledStep) step *= kMaxCoupledStep / largest;
+        x += step;
+      }
+    } else {
+      // Anderson-accelerated damped Picard on μ's pressure.
+      if (norm > 10.0 * best_norm) history = 0;  // diverging: restart the history
+      best_norm = std::min(best_norm, norm);
+      if (depth > 0 && iterations > 1) {
+        aa_dx_.col(next).head(nv) = x - aa_x_prev_.head(nv);
+        aa_df_.col(next).head(nv) = f - aa_f_prev_.head(nv);
+        next = (next + 1) % depth;
+        history = std::min(history + 1, depth);
+      }
+      aa_x_prev_.head(nv) = x;
+      aa_f_prev_.head(nv) = f;
+      if (history == 0) {
+        x += beta * f;
+      } else {
+        using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
+        using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1>;
+        const auto dfm = aa_df_.leftCols(history).topRows(nv);
+        const auto dxm = aa_dx_.leftCols(history).topRows(nv);
+        Small a = dfm.transpose() * dfm;
+        const SmallVec b = dfm.transpose() * f;
+        a.diagonal().array() += 1e-12 * a.diagonal().sum() + 1e-300;
+        const SmallVec gamma = a.ldlt().solve(b);
+        if (gamma.allFinite()) {
+          x += beta * f - dxm * gamma - beta * (dfm * gamma);
+        } else {
+          history = 0;
+          x += beta * f;
+        }
+      }
+    }
+    if (deformed) delta_.segment(n0, nb) = c * x.head(nb);
+    if (variable_mu) p_mu_.segment(n0, nb) = p_ref * x.segment(off_p, nb);
+  }
+  coupled_iterations_ += iterations;
+  if (!converged) {
+    coupled_warm_ = false;  // the next solve starts afresh
+    throw RecoverableSolverError(fmt::format(
+        "coupled film solve (elastic.model, fluid.viscosity_law) did not converge in {} "
+        "iterations at ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, "
+        "tilt = ({:.4g}, {:.4g}) mrad, p_DC = {:.3f} MPa: residuals deformation {:.3g} c, "
+        "pressure {:.3g} p_ref, load {:.3g} F_ref (elastic.tolerance = {:g}); a larger "
+        "elastic.max_iterations may help",
+        iterations, s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6,
+        s.tilt_x * 1e3, s.tilt_y * 1e3, s.chamber_pressure * 1e-6, r_h, r_p, r_f, tol));
+  }
+  if (variable_mu) p_mu_.segment(n0, nb) = fem_.pressure().segment(n0, nb);
+  last_state_ = s;
+  compute_loads(m, s, false);
+  loads_.coupled_iterations = iterations;
+  loads_.coupled_residual = std::max({r_h, r_p, r_f});
+  if (deformed) {
+    loads_.bore_deformation_max = response_bore_.segment(n0, nb).maxCoeff();
+    loads_.bore_deformation_min = response_bore_.segment(n0, nb).minCoeff();
+    loads_.piston_deformation_max = response_piston_.segment(n0, nb).maxCoeff();
+    loads_.piston_deformation_min = response_piston_.segment(n0, nb).minCoeff();
+  }
+  loads_.viscosity_max =
+      variable_mu ? m.viscosity_law_.at(std::max(loads_.pressure_max, 0.0)) : m.viscosity_;
+  coupled_warm_ = true;
   geometry_valid_ = true;
   return loads_;
 }
@@ -384,10 +979,17 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   // Leakage (docs/model.md §6): Poiseuille by the consistent reaction, Couette by its formula.
   L.leakage_outer_poiseuille = -edge_poiseuille_flux(m, fem_.row_lo());
   L.leakage_inner_poiseuille = edge_poiseuille_flux(m, fem_.row_hi());
-  auto couette_flux = [&](double zeta) {
+  const bool deformed = m.elastic_ != nullptr;
+  const double gl_f[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
+  auto couette_flux = [&](double zeta, int row) {
     double sum = 0.0;
     for (std::size_t g = 0; g < edge_w_.size(); ++g) {
-      const double h = m.film_thickness(s, edge_sin_[g], edge_cos_[g], zeta);
+      double h = m.film_thickness(s, edge_sin_[g], edge_cos_[g], zeta);
+      if (deformed) {
+        const int i = static_cast<int>(g / 3);
+        const double f = gl_f[g % 3];
+        h += (1.0 - f) * delta_[fem_.node(i, row)] + f * delta_[fem_.node(i + 1, row)];
+      }
       double mean_gap = std::max(h, 0.0);
       if (!m.smooth_) {
         const double H = h / m.sigma_;
@@ -399,8 +1001,8 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
     }
     return -0.5 * v * sum;
   };
-  L.leakage_outer_couette = couette_flux(s.outer_edge);
-  L.leakage_inner_couette = couette_flux(s.inner_edge);
+  L.leakage_outer_couette = couette_flux(s.outer_edge, fem_.row_lo());
+  L.leakage_inner_couette = couette_flux(s.inner_edge, fem_.row_hi());
 
   // MOFT in closed form (h linear in ζ): c − max |e| over the two edges.
   const double eo_x = s.ecc_x_at(s.outer_edge);
@@ -415,6 +1017,22 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   if (theta < 0) theta += kTwoPi;
   L.moft_theta = theta;
   L.moft_zeta = outer ? s.outer_edge : s.inner_edge;
+  if (deformed) {
+    // The deformed film's minimum is at a node (h is P1 in δ), not in closed form.
+    double h_min = 1e300;
+    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+      for (int i = 0; i < fem_.n_theta(); ++i) {
+        const int n = fem_.node(i, j);
+        const double h = h_rigid_node_[n] + delta_[n];
+        if (h < h_min) {
+          h_min = h;
+          L.moft_theta = theta_[static_cast<std::size_t>(i)];
+          L.moft_zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+        }
+      }
+    }
+    L.moft = h_min;
+  }
 
   double pmax = -1e300;
   for (int n = 0; n < fem_.num_nodes(); ++n) {
@@ -470,8 +1088,13 @@ void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
   shear_v_moments_ = {};
   contact_moments_ = {};
   const double r = m.radius_;
+  const bool deformed = m.elastic_ != nullptr;
+  TriangleField df;  // δ: its axial gradient enters the v_p wedge term
   for_each_point(
-      m, [](const TriangleView&) {},
+      m,
+      [&](const TriangleView& tri) {
+        if (deformed) df.gather(delta_, tri);
+      },
       [&](const TriangleView& tri, const PointView& pt) {
         const double w = tri.w;
         const double st = pt.sin_t;
@@ -479,7 +1102,7 @@ void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
         const double zeta = pt.zeta;
         // ∂h/∂t = −(ė_x + ζθ̇_y) sin θ − (ė_y − ζθ̇_x) cos θ.
         const double phi_c = phi_c_q_[pt.qi];
-        const double dhdy = -s.tilt_y * st + s.tilt_x * ct;
+        const double dhdy = -s.tilt_y * st + s.tilt_x * ct + (deformed ? df.dy : 0.0);
         const double dpsi[kNumVelocities] = {-phi_c * st, -phi_c * ct, phi_c * zeta * ct,
                                              -phi_c * zeta * st,
                                              (-0.5 * phi_c + 0.5 * dphis_q_[pt.qi]) * dhdy};
@@ -579,8 +1202,12 @@ FilmFields FilmWorkspace::fields(const FilmModel& m) const {
     for (int i = 0; i < nt; ++i) {
       const int n = fem_.node(i, j);
       const double theta = theta_[static_cast<std::size_t>(i)];
-      const double h = m.film_thickness(last_state_, std::sin(theta), std::cos(theta), zeta);
+      double h = m.film_thickness(last_state_, std::sin(theta), std::cos(theta), zeta);
+      const bool deformed = m.elastic_ != nullptr;
+      if (deformed) h += delta_[n];
       f.h.push_back(h);
+      f.delta_bore.push_back(deformed ? response_bore_[n] : 0.0);
+      f.delta_piston.push_back(deformed ? response_piston_[n] : 0.0);
       f.p.push_back(fem_.pressure()[n]);
       f.p_contact.push_back(tribology::asperity_pressure(
           h, m.sigma_, m.case_.surfaces.contact_modulus, m.case_.surfaces.f52));

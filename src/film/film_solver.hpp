@@ -9,8 +9,12 @@
 #include <Eigen/Core>
 #include <array>
 #include <memory>
+#include <optional>
+#include <span>
 #include <vector>
 
+#include "elastic/influence_operator.hpp"
+#include "elastic/surface_transfer.hpp"
 #include "fem/strip_fem.hpp"
 #include "film/film_model.hpp"
 #include "film/film_types.hpp"
@@ -31,7 +35,12 @@ class FilmWorkspace {
   const fem::PeriodicStripFem& fem() const { return fem_; }
   /// Starts the next solve's cavitation active set from `other`'s last one (a workspace of
   /// the same model), e.g. for perturbed solves about another workspace's state.
-  void warm_start_from(const FilmWorkspace& other) { fem_.copy_cavitation(other.fem_); }
+  /// With a coupled film (FilmModel::coupled()) the deformation and the pressure of the
+  /// viscosity start from `other`'s too.
+  void warm_start_from(const FilmWorkspace& other);
+  /// Coupled solves and their Reynolds solves since construction.
+  long coupled_solves() const { return coupled_solves_; }
+  long coupled_iterations() const { return coupled_iterations_; }
   /// The model this workspace was built for.
   const FilmModel& model() const { return *model_; }
 
@@ -59,6 +68,31 @@ class FilmWorkspace {
 
   void check_model(const FilmModel& m) const;
   const FilmLoads& solve(const FilmModel& m, const FilmState& s);
+  void solve_reynolds(const FilmModel& m);
+  // The coupled solve (docs/theory.md, coupled solver): Anderson-accelerated damped fixed
+  // point on the deformation and the pressure μ(p) is evaluated at.
+  const FilmLoads& solve_coupled(const FilmModel& m, const FilmState& s);
+  // Per geometry: the rigid nodal film, the gap rows in the bodies' axial coordinates and
+  // the nodes' lumped areas.
+  void coupled_geometry(const FilmModel& m, const FilmState& s);
+  // The first iterate: the last solve's deformation on the new mesh, or none.
+  void coupled_warm_start(const FilmModel& m, const FilmState& s);
+  // node_load_ (p + p_c) → response_bore_, response_piston_ over the gap's nodes.
+  void elastic_response(const FilmModel& m, const FilmState& s);
+  void remove_rigid_motion(std::span<double> patch_delta) const;
+  // ∂(K p − F)/∂δ · v (v nodal [m]) at the last assembly.
+  void residual_derivative(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& v,
+                           Eigen::VectorXd& out) const;
+  // The bodies' displacement under a nodal load over the gap (load: all nodes), with
+  // p_before / p_after beyond the gap's rows and p_DC on the chamber-side surfaces.
+  void compliance(const FilmModel& m, const Eigen::VectorXd& load, double p_before, double p_after,
+                  double p_dc, Eigen::VectorXd& bore, Eigen::VectorXd& piston);
+  // J z for the Newton step in clearance units (docs/theory.md): z − C(dp + p_c′ c z) / c.
+  void newton_operator(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& z,
+                       Eigen::VectorXd& out);
+  // GMRES(restart) for J z = b with the diagonal right preconditioner; returns iterations.
+  int gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+            double relative_tolerance);
   void place_rows(const FilmModel& m, const FilmState& s);
   // Columns graded towards the thin-film axis (film.circumferential_grading), and the
   // quadrature tables of the current columns.
@@ -111,6 +145,35 @@ class FilmWorkspace {
   long geometry_count_ = 0;        // solves with a new geometry
   long derivative_geometry_ = -1;  // the geometry the weights were built for
   std::vector<char> clipped_;      // clip mode: node was clipped
+  // Coupled film (unused with a rigid, constant-viscosity model): nodal fields over all
+  // nodes, the gap's band in use.
+  std::optional<elastic::InfluenceOperator> bushing_op_, piston_op_;
+  std::optional<elastic::SurfaceTransfer> bushing_transfer_, piston_transfer_;
+  Eigen::VectorXd delta_;                            // δ_bore + δ_piston in h [m]
+  Eigen::VectorXd response_bore_, response_piston_;  // δ of the last pressure [m]
+  Eigen::VectorXd p_mu_;                             // the pressure of μ(p) [Pa]
+  Eigen::VectorXd h_rigid_node_, node_load_, node_area_;
+  Eigen::VectorXd precondition_;  // 1 / (1 + k_self s) per node
+  // Newton–Krylov: per-point derivatives (∂a_x/∂h, ∂a_y/∂h, ψ's c_h and c_g), the nodal
+  // contact stiffness −∂p_c/∂h, and GMRES work.
+  std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
+  Eigen::VectorXd contact_slope_;
+  Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_;
+  Eigen::MatrixXd krylov_;      // basis, num_nodes × (restart + 1)
+  Eigen::MatrixXd hessenberg_;  // (restart + 1) × restart
+  Eigen::VectorXd givens_c_, givens_s_, gmres_g_;
+  long krylov_iterations_ = 0;
+  double self_compliance_ = 0;               // k_self: a patch's own displacement per pascal [m/Pa]
+  std::vector<double> node_sin_, node_cos_;  // per column
+  std::vector<double> bore_patch_p_, bore_patch_d_, piston_patch_p_, piston_patch_d_;
+  std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]
+  std::vector<double> ring_cos_, ring_sin_;      // piston grid's patch columns
+  bool coupled_warm_ = false;                    // the coupled fields hold a converged solve
+  // Anderson acceleration: the iterate, its residual, and the history of differences.
+  Eigen::VectorXd aa_x_, aa_f_, aa_x_prev_, aa_f_prev_;
+  Eigen::MatrixXd aa_dx_, aa_df_;
+  long coupled_solves_ = 0;
+  long coupled_iterations_ = 0;
   FilmLoads loads_;
   FilmState last_state_;
   bool geometry_valid_ = false;  // the per-point caches hold last_state_'s geometry

@@ -9,8 +9,11 @@ namespace pg::film {
 /// the piston axis relative to the bore axis at the COM (docs/model.md §1): e_x(ζ) = ecc_x + ζ θ_y,
 /// e_y(ζ) = ecc_y − ζ θ_x, and likewise for the rates.
 struct FilmState {
-  double outer_edge = 0;        // ζ_OLE [m]
-  double inner_edge = 0;        // ζ_ILE [m]
+  double outer_edge = 0;  // ζ_OLE [m]
+  double inner_edge = 0;  // ζ_ILE [m]
+  // ζ_OLE minus ζ of the bore's case-side end (0 unless the piston's head end is inside the
+  // bore): the bore's own axial coordinate is s = ζ − ζ_OLE + bore_shift (docs/theory.md).
+  double bore_shift = 0;
   double axial_velocity = 0;    // v_p [m/s], > 0 in the pumping stroke
   double sliding_velocity = 0;  // u = ω R_p [m/s]
   double case_pressure = 0;     // p at the OLE [Pa] (gauge, 0)
@@ -27,8 +30,8 @@ struct FilmState {
   /// Whether two states have the same geometry (edges, pose, boundary pressures): they then
   /// differ at most in their velocities, in which the film loads are affine (docs/model.md §8).
   bool same_geometry(const FilmState& o) const {
-    return outer_edge == o.outer_edge && inner_edge == o.inner_edge && ecc_x == o.ecc_x &&
-           ecc_y == o.ecc_y && tilt_x == o.tilt_x && tilt_y == o.tilt_y &&
+    return outer_edge == o.outer_edge && inner_edge == o.inner_edge && bore_shift == o.bore_shift &&
+           ecc_x == o.ecc_x && ecc_y == o.ecc_y && tilt_x == o.tilt_x && tilt_y == o.tilt_y &&
            case_pressure == o.case_pressure && chamber_pressure == o.chamber_pressure;
   }
 };
@@ -54,8 +57,16 @@ struct FilmLoads {
   double contact_area_fraction = 0, cavitated_area_fraction = 0;
   double pressure_max = 0;
   double gap_length = 0;
-  // Solver counts of this solve.
+  // Deformation (docs/model.md §13; 0 with rigid bodies): extrema over the gap's nodes of
+  // δ_bore (outward) and δ_piston (inward) [m], and the largest viscosity μ(p) [Pa s].
+  double bore_deformation_max = 0, bore_deformation_min = 0;
+  double piston_deformation_max = 0, piston_deformation_min = 0;
+  double viscosity_max = 0;
+  // Solver counts of this solve: factorisations, cavitation active-set iterations, and the
+  // coupled solve's iterations (Reynolds solves; 0 for a rigid, constant-viscosity film).
   int factorizations = 0, active_set_iterations = 0;
+  int coupled_iterations = 0;
+  double coupled_residual = 0;  // the last iterate's scaled residual (≤ elastic.tolerance)
 };
 
 /// Nodal fields of the last solve over the lubricated domain, for output.
@@ -65,6 +76,8 @@ struct FilmFields {
   std::vector<double> theta;                       // [n_theta]
   std::vector<double> zeta;                        // [n_rows]
   std::vector<double> h, p, p_contact, cavitated;  // [n_rows × n_theta], row-major in ζ
+  // Deformation (zeros with rigid bodies): δ_bore outward, δ_piston inward [m]; h includes them.
+  std::vector<double> delta_bore, delta_piston;
 };
 
 /// Derivatives of the loads that enter the piston's generalised forces with respect to one

@@ -43,8 +43,14 @@ struct PumpSpec {
   double block_inertia = 0;  // J_cz [kg m^2]
 };
 
+enum class ViscosityLawChoice { kConstant, kBarus, kRoelands };
+
 struct FluidSpec {
-  double viscosity = 0;  // μ [Pa s]
+  double viscosity = 0;  // μ [Pa s]; μ0 of a pressure-dependent law
+  ViscosityLawChoice viscosity_law = ViscosityLawChoice::kConstant;
+  double pressure_viscosity_coefficient = 0;  // Barus α [1/Pa]
+  double roelands_reference_pressure = 0;     // p_r [Pa]
+  double roelands_index = 0;                  // Z [1]
 };
 
 struct SurfaceSpec {
@@ -127,7 +133,20 @@ enum class UserMeshOperator { kDense, kCirculant };
 
 /// The elastic solids (docs/model.md §13): the bushing and the piston, their supports,
 /// solid meshes and surface grids. Materials are surfaces.*_youngs_modulus / *_poisson.
+enum class ElasticModel { kRigid, kFiniteElement, kLocal };
+enum class PistonRigidMotion { kRemoved, kKept };
+
 struct ElasticSpec {
+  // The gap (docs/model.md §13): rigid bodies (the paper), the finite-element operators of the
+  // bodies below, or a local (Winkler) compliance δ = k (p + p_c) at every film node.
+  ElasticModel model = ElasticModel::kRigid;
+  std::optional<double> bore_compliance;    // local k_b [m/Pa]; derived (Lamé) when absent
+  std::optional<double> piston_compliance;  // local k_p [m/Pa]; derived when absent
+  PistonRigidMotion piston_rigid_motion = PistonRigidMotion::kRemoved;
+  double tolerance = 0;    // coupled-solve tolerance (relative)
+  int max_iterations = 0;  // coupled-solve iteration limit
+  double relaxation = 0;   // fixed-point damping β
+  int anderson_depth = 0;  // Anderson-acceleration history (0: damped fixed point)
   std::optional<double> bushing_outer_radius;  // b [m]; derived R_c + 3 mm when absent
   BushingSupportChoice bushing_support = BushingSupportChoice::kRigidOuter;
   std::optional<double> block_ring_outer_radius;  // [m]; derived b + 10 mm with a block ring

@@ -424,6 +424,32 @@ LoadedCase load_case_text(std::string_view toml_text, std::string_view source_na
                                "has one cell per two surface cells)",
                                el.cells_per_patch_circumferential));
     }
+    // Local (Winkler) compliances: Lamé's plane-strain bushing (outer surface held) and the
+    // piston under external pressure in plane stress (docs/model.md §13, docs/theory.md).
+    if (el.model == ElasticModel::kLocal) {
+      if (!el.bore_compliance) {
+        const double a = bore_radius;
+        const double b = *el.bushing_outer_radius;
+        const double e = c.surfaces.bore_youngs_modulus;
+        const double nu = c.surfaces.bore_poisson;
+        const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu));
+        const double mu = e / (2 * (1 + nu));
+        el.bore_compliance = (b * b - a * a) / a / (2 * (lambda + mu) + 2 * mu * b * b / (a * a));
+        out.origin["elastic.bore_compliance"] = Origin::kDerived;
+      }
+      if (!el.piston_compliance) {
+        const double r = c.piston.radius;
+        const double a = el.piston_bore_radius;
+        const double nu = c.surfaces.piston_poisson;
+        el.piston_compliance = r / c.surfaces.piston_youngs_modulus *
+                               ((1 - nu) * r * r + (1 + nu) * a * a) / (r * r - a * a);
+        out.origin["elastic.piston_compliance"] = Origin::kDerived;
+      }
+    } else {
+      for (const char* key : {"elastic.bore_compliance", "elastic.piston_compliance"}) {
+        if (is_given(key)) problems.add(src, key, "is only used with elastic.model = \"local\"");
+      }
+    }
     if (!el.bushing_mesh.empty()) {
       std::filesystem::path p(el.bushing_mesh);
       if (p.is_relative()) p = base_dir / p;

@@ -234,6 +234,29 @@ std::vector<Field> build_schema() {
            "Dynamic viscosity μ, constant (docs/model.md §3)."},
       u::kViscosity, "Pa s", left_open(0.0, 100.0),
       [](auto& c) -> auto& { return c.fluid.viscosity; }));
+  f.push_back(choice(
+      Spec{"fluid.viscosity_law", P::kDefaulted, "\"constant\"",
+           "μ(p) (docs/model.md §13): constant (the paper's), barus μ0 exp(α p) or roelands "
+           "μ0 exp[(ln μ0 + 9.67)((1 + p/p_r)^Z − 1)], with μ0 = fluid.viscosity. A "
+           "pressure-dependent law makes every film solve a nonlinear one (the coupled solver "
+           "of [elastic])."},
+      {"constant", "barus", "roelands"}, [](auto& c) -> auto& { return c.fluid.viscosity_law; }));
+  f.push_back(quantity(
+      Spec{"fluid.pressure_viscosity_coefficient", P::kDefaulted, "\"2e-8 1/Pa\"",
+           "Barus pressure-viscosity coefficient α (fluid.viscosity_law = \"barus\"); about "
+           "2e-8 1/Pa for a mineral hydraulic oil."},
+      u::inverse(u::kPressure), "1/Pa", closed(0.0, 1e-6),
+      [](auto& c) -> auto& { return c.fluid.pressure_viscosity_coefficient; }));
+  f.push_back(quantity(
+      Spec{"fluid.roelands_reference_pressure", P::kDefaulted, "\"1.96e8 Pa\"",
+           "Roelands reference pressure p_r (fluid.viscosity_law = \"roelands\")."},
+      u::kPressure, "Pa", positive(),
+      [](auto& c) -> auto& { return c.fluid.roelands_reference_pressure; }));
+  f.push_back(number(
+      Spec{"fluid.roelands_index", P::kDefaulted, "0.6",
+           "Roelands pressure-viscosity index Z (fluid.viscosity_law = \"roelands\"); 0.5–0.7 "
+           "for mineral oils."},
+      left_open(0.0, 1.5), [](auto& c) -> auto& { return c.fluid.roelands_index; }));
 
   // [surfaces]
   f.push_back(quantity(
@@ -562,6 +585,59 @@ std::vector<Field> build_schema() {
   }
 
   // [elastic]
+  f.push_back(choice(
+      Spec{"elastic.model", P::kDefaulted, "\"rigid\"",
+           "The bodies in every film solve (docs/model.md §13): rigid (the paper's), "
+           "finite_element (h + δ_bore + δ_piston from the influence operators of the bushing "
+           "and piston described below; built and cached on first use, as by `pistongap "
+           "elastic`), or local (a Winkler bed δ = k (p + p_c) at every film node, "
+           "elastic.bore_compliance and elastic.piston_compliance)."},
+      {"rigid", "finite_element", "local"}, [](auto& c) -> auto& { return c.elastic.model; }));
+  f.push_back(optional_quantity(
+      Spec{"elastic.bore_compliance", P::kOptional, "\"19 nm/MPa\"",
+           "Local compliance k_b of the bore (elastic.model = \"local\"): outward "
+           "displacement per unit pressure. Default: Lamé's plane-strain value of the bushing "
+           "(inner radius R_c, elastic.bushing_outer_radius, outer surface held)."},
+      u::kLength * u::inverse(u::kPressure), "nm/MPa", non_negative(),
+      [](auto& c) -> auto& { return c.elastic.bore_compliance; }));
+  f.push_back(optional_quantity(
+      Spec{"elastic.piston_compliance", P::kOptional, "\"26.7 nm/MPa\"",
+           "Local compliance k_p of the piston (elastic.model = \"local\"): inward "
+           "displacement per unit pressure. Default: R_p (1 − ν)/E of a solid cylinder under "
+           "external pressure (plane stress), or the thick-walled tube's with "
+           "elastic.piston_bore_radius."},
+      u::kLength * u::inverse(u::kPressure), "nm/MPa", non_negative(),
+      [](auto& c) -> auto& { return c.elastic.piston_compliance; }));
+  f.push_back(choice(
+      Spec{"elastic.piston_rigid_motion", P::kDefaulted, "\"removed\"",
+           "The piston operator is built with its head end held, so a load bends it as a "
+           "cantilever; the pose (e, θ) already carries the piston's rigid motion. removed: "
+           "the rigid translation and tilt of the piston axis (the straight-line fit of the "
+           "first circumferential harmonic of δ_piston over its length) is taken out of "
+           "δ_piston, leaving bending curvature, radial and local deformation (docs/theory.md). "
+           "kept: δ_piston as the held body gives it."},
+      {"removed", "kept"}, [](auto& c) -> auto& { return c.elastic.piston_rigid_motion; }));
+  f.push_back(number(
+      Spec{"elastic.tolerance", P::kDefaulted, "1e-6",
+           "Convergence of the coupled film solve (elastic or μ(p)): the change of the "
+           "deformation below tolerance × clearance at every node, of the pressure below "
+           "tolerance × p_ref, and of the normal load (F_x, F_y, M_x/L, M_y/L) below "
+           "tolerance × F_ref (docs/theory.md, coupled solver)."},
+      open(0.0, 1e-2), [](auto& c) -> auto& { return c.elastic.tolerance; }));
+  f.push_back(integer(
+      Spec{"elastic.max_iterations", P::kDefaulted, "200",
+           "Iteration limit of the coupled film solve; beyond it the solve fails with the "
+           "pose and the residual."},
+      closed(1, 100000), [](auto& c) -> auto& { return c.elastic.max_iterations; }));
+  f.push_back(number(
+      Spec{"elastic.relaxation", P::kDefaulted, "0.5",
+           "Damping β of the coupled solve's fixed-point step."},
+      left_open(0.0, 1.0), [](auto& c) -> auto& { return c.elastic.relaxation; }));
+  f.push_back(integer(
+      Spec{"elastic.anderson_depth", P::kDefaulted, "5",
+           "Iterates kept by the Anderson acceleration of the coupled solve (0: the damped "
+           "fixed point alone)."},
+      closed(0, 10), [](auto& c) -> auto& { return c.elastic.anderson_depth; }));
   f.push_back(optional_quantity(
       Spec{"elastic.bushing_outer_radius", P::kOptional, "\"11.015 mm\"",
            "Outer radius b of the bushing (docs/model.md §13); absent: R_c + 3 mm."},
@@ -709,7 +785,9 @@ const std::vector<Section>& case_sections() {
       {"dynamics", "Micro-motion model and integrator (docs/model.md §8)."},
       {"periodic", "Periodic steady state (docs/model.md §8)."},
       {"output", "What a run writes."},
-      {"elastic", "Elastic solids for `pistongap elastic` (docs/model.md §13, docs/theory.md)."},
+      {"elastic",
+       "The elastic gap and its solids (docs/model.md §13, docs/theory.md): the bodies' model, the "
+       "coupled solver, the operators' bodies and grids."},
   };
   return sections;
 }

@@ -72,7 +72,8 @@ TEST(FilmCli, ExamplePoseWritesJsonCsvAndVtu) {
   // CSV: header with units, one row per gap node.
   const std::string csv = read_file(out / "fields.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "theta [rad],zeta [m],h [m],p [Pa],p_contact [Pa],p_total [Pa],cavitated [1]");
+            "theta [rad],zeta [m],h [m],p [Pa],p_contact [Pa],p_total [Pa],cavitated [1],"
+            "delta_bore [m],delta_piston [m]");
   const int rows = j["solver"]["rows_in_gap"].get<int>();
   const int around = j["solver"]["elements_circumferential"].get<int>();
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + rows * around);

@@ -48,7 +48,9 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
             "leakage_outer_poiseuille [m^3/s],leakage_total [m^3/s],"
             "leakage_inner_couette [m^3/s],leakage_inner_poiseuille [m^3/s],"
             "contact_force [N],contact_area_fraction [1],cavitated_area_fraction [1],"
-            "pressure_max [Pa],swash_reaction [N],constraint_residual [m],"
+            "pressure_max [Pa],bore_deformation_max [m],piston_deformation_max [m],"
+            "piston_deformation_min [m],viscosity_max [Pa s],coupled_iterations [1],swash_reaction "
+            "[N],constraint_residual [m],"
             "integrator_steps [1]");
   EXPECT_EQ(count_lines(csv), 1 + 720);  // one row per 0.5° of the converged revolution
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));

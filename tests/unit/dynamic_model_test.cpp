@@ -113,3 +113,52 @@ TEST(DynamicModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   }
   std::printf("worst column error, relative to the column: %.2e\n", worst);
 }
+
+TEST(DynamicModel, CoupledFilmJacobianMatchesFiniteDifferencesOfTheRightHandSide) {
+  // The same check with a deformable (local, 40 nm/MPa per body) gap and a Barus oil: the
+  // velocity columns are then forward differences of coupled solves (the film's
+  // back-substitutions would hold δ and μ fixed), and must still match central differences
+  // of the right-hand side. The coupled solves converge to 1e−10, far below the steps.
+  const pg::io::Case c =
+      pg::io::load_case(
+          pg::testing::baseline_case(),
+          {"film.elements_circumferential=16", "film.elements_axial=12", "elastic.model=\"local\"",
+           "elastic.bore_compliance=40 nm/MPa", "elastic.piston_compliance=40 nm/MPa",
+           "elastic.tolerance=1e-10", "fluid.viscosity_law=\"barus\""})
+          .value;
+  const dyn::DynamicModel model(c, std::make_shared<const pg::film::FilmModel>(c));
+  const auto ws = model.make_workspace();
+  const double t = 60.0 * std::numbers::pi / 180.0 / model.omega();
+  std::array<double, 12> y{};
+  model.state_from_micro({1.5e-6, -2.5e-6, 3e-5, -2e-5}, {2e-4, -1e-4, 2e-3, 1e-3}, y.data());
+  const auto& base = model.evaluate(t, y.data(), *ws);
+  ASSERT_EQ(base.loads.cavitated_area_fraction, 0.0);
+  ASSERT_GT(base.loads.coupled_iterations, 1);
+  std::array<double, 144> jac{};
+  model.jacobian(t, y.data(), jac.data(), *ws);
+  std::array<double, 12> scale{};
+  model.state_scales(scale.data());
+  for (int j = 0; j < 12; ++j) {
+    const double h = 1e-3 * scale[static_cast<std::size_t>(j)];
+    std::array<double, 12> yp = y;
+    std::array<double, 12> ym = y;
+    yp[static_cast<std::size_t>(j)] += h;
+    ym[static_cast<std::size_t>(j)] -= h;
+    std::array<double, 12> fp{};
+    std::array<double, 12> fm{};
+    model.rhs(t, yp.data(), fp.data(), *ws);
+    model.rhs(t, ym.data(), fm.data(), *ws);
+    double norm = 0.0;
+    double err = 0.0;
+    for (int i = 0; i < 12; ++i) {
+      const double fd =
+          (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * h);
+      norm = std::max(norm, std::abs(fd));
+      err = std::max(err, std::abs(fd - jac[static_cast<std::size_t>(i + 12 * j)]));
+    }
+    // Forward differences (steps 1e−4 of the scale for positions, 1e−3 for rates) against
+    // central ones (1e−3): they agree to the loads' curvature over the step, 1e−3 of the
+    // column as in the rigid test (the rates' columns measured within 9e−4).
+    EXPECT_LE(err, 1e-3 * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
+  }
+}

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "app/elastic_bodies.hpp"
+#include "film/elastic_bodies.hpp"
 #include "core/error.hpp"
 #include "elastic/influence_operator.hpp"
 #include "elastic/operator_cache.hpp"
@@ -307,7 +307,7 @@ TEST(ElasticCache, DamagedOrForeignFilesAreNeverUsed) {
 
 TEST(ElasticBodies, EveryInputThatShapesTheOperatorChangesItsKey) {
   const auto base = pg::io::load_case(pg::testing::baseline_case()).value;
-  const std::string key = el::cache_file_name(pg::app::bushing_body(base));
+  const std::string key = el::cache_file_name(pg::film::bushing_body(base));
   for (const std::string set :
        {"elastic.bushing_outer_radius=\"12 mm\"", "surfaces.bore_youngs_modulus=\"110 GPa\"",
         "surfaces.bore_poisson=0.33", "elastic.grid_circumferential=16", "elastic.grid_axial=12",
@@ -315,17 +315,17 @@ TEST(ElasticBodies, EveryInputThatShapesTheOperatorChangesItsKey) {
         "bore.cylinder_length=\"60 mm\"", "bore.clearance=\"0.02 mm\"",
         "elastic.bushing_support=\"block_ring\""}) {
     const auto c = pg::io::load_case(pg::testing::baseline_case(), {set}).value;
-    EXPECT_NE(el::cache_file_name(pg::app::bushing_body(c)), key) << set;
+    EXPECT_NE(el::cache_file_name(pg::film::bushing_body(c)), key) << set;
   }
   // The block moving (a tilt sweep at fixed z_case, or another z_case) does not.
   const auto moved =
       pg::io::load_case(pg::testing::baseline_case(), {"bore.block_position=\"26 mm\""}).value;
-  EXPECT_EQ(el::cache_file_name(pg::app::bushing_body(moved)), key);
-  const std::string piston = el::cache_file_name(pg::app::piston_body(base));
+  EXPECT_EQ(el::cache_file_name(pg::film::bushing_body(moved)), key);
+  const std::string piston = el::cache_file_name(pg::film::piston_body(base));
   const auto hollow =
       pg::io::load_case(pg::testing::baseline_case(), {"elastic.piston_bore_radius=\"4 mm\""})
           .value;
-  EXPECT_NE(el::cache_file_name(pg::app::piston_body(hollow)), piston);
+  EXPECT_NE(el::cache_file_name(pg::film::piston_body(hollow)), piston);
 }
 
 TEST(ElasticCaseKeys, DefaultsAndRulesBetweenKeys) {

@@ -6,9 +6,9 @@
 #include "elastic/body.hpp"
 #include "io/case.hpp"
 
-namespace pg::app {
+namespace pg::film {
 
 elastic::BodySpec bushing_body(const io::Case& c);
 elastic::BodySpec piston_body(const io::Case& c);
 
-}  // namespace pg::app
+}  // namespace pg::film

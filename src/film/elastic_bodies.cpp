@@ -1,6 +1,6 @@
-#include "app/elastic_bodies.hpp"
+#include "film/elastic_bodies.hpp"
 
-namespace pg::app {
+namespace pg::film {
 
 namespace {
 
@@ -53,4 +53,4 @@ elastic::BodySpec piston_body(const io::Case& c) {
   return b;
 }
 
-}  // namespace pg::app
+}  // namespace pg::film

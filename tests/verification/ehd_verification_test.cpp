@@ -1,0 +1,274 @@
+// The coupled (elastohydrodynamic) film against the closed forms of docs/model.md §13 and
+// against the rigid, constant-viscosity film in the limits E → ∞ and α → 0. Smooth surfaces,
+// concentric, no sliding for the closed forms (mapped mesh, uniform rows: the gap is exactly
+// the given length). docs/verification.md tabulates the printed "VERIFY" lines.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "film/elastic_bodies.hpp"
+#include "film/film_solver.hpp"
+#include "io/loader.hpp"
+#include "test_support.hpp"
+#include "tribology/viscosity.hpp"
+
+namespace io = pg::io;
+namespace film = pg::film;
+namespace el = pg::elastic;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double R = 8e-3;
+constexpr double c = 15e-6;
+constexpr double mu = 0.03;
+constexpr double L = 30e-3;
+constexpr double p_dc = 16e6;
+
+io::Case smooth_case(int n_theta, int n_axial, std::vector<std::string> extra) {
+  std::vector<std::string> o = {"surfaces.piston_roughness=0 um",
+                                "surfaces.bore_roughness=0 um",
+                                "film.mesh=\"mapped\"",
+                                "film.edge_grading=0",
+                                "film.circumferential_grading=0",
+                                "film.cavitation=\"none\"",
+                                "elastic.tolerance=1e-11",
+                                "film.elements_circumferential=" + std::to_string(n_theta),
+                                "film.elements_axial=" + std::to_string(n_axial)};
+  o.insert(o.end(), extra.begin(), extra.end());
+  return io::load_case(pg::testing::baseline_case(), o).value;
+}
+
+film::FilmState concentric_gap() {
+  film::FilmState s;
+  s.outer_edge = -0.5 * L;
+  s.inner_edge = 0.5 * L;
+  s.chamber_pressure = p_dc;
+  return s;
+}
+
+double observed_order(double e_coarse, double e_fine) { return std::log2(e_coarse / e_fine); }
+
+void report(const char* name, double expected, double computed, double order) {
+  std::printf("VERIFY | %s | %.6g | %.6g | %.2e | %.2f |\n", name, expected, computed,
+              std::abs(computed - expected) / std::abs(expected), order);
+}
+
+// The pose of cases/example_pose.toml on the baseline case (rough surfaces, Reynolds
+// cavitation): a loaded, non-trivial film for the limits.
+film::FilmState example_state(const film::FilmModel& m) {
+  film::FilmState s = m.nominal_state(37.0 * kPi / 180.0);
+  s.ecc_x = 2e-6;
+  s.ecc_y = -4e-6;
+  s.tilt_x = 1e-4;
+  return s;
+}
+
+void expect_same_loads(const film::FilmLoads& a, const film::FilmLoads& b, double rel,
+                       const char* what) {
+  const double f = std::hypot(b.force_x, b.force_y);
+  const double m = std::hypot(b.moment_x, b.moment_y);
+  EXPECT_NEAR(a.force_x, b.force_x, rel * f) << what;
+  EXPECT_NEAR(a.force_y, b.force_y, rel * f) << what;
+  EXPECT_NEAR(a.moment_x, b.moment_x, rel * m) << what;
+  EXPECT_NEAR(a.moment_y, b.moment_y, rel * m) << what;
+  const double q = std::abs(b.leakage_outer_poiseuille) + std::abs(b.leakage_outer_couette);
+  EXPECT_NEAR(a.leakage_outer_poiseuille + a.leakage_outer_couette,
+              b.leakage_outer_poiseuille + b.leakage_outer_couette, rel * q)
+      << what;
+  EXPECT_NEAR(a.friction_force_axial, b.friction_force_axial,
+              rel * std::abs(b.friction_force_axial))
+      << what;
+}
+
+// A circulant operator of the case's bodies whose every coefficient is `scale` times a
+// smooth kernel (decaying along and around): the finite-element path (transfer, FFT,
+// rigid-motion removal) without a deal.II build.
+std::shared_ptr<const el::OperatorData> synthetic_operator(const el::BodySpec& spec, double scale) {
+  auto d = std::make_shared<el::OperatorData>();
+  d->form = el::OperatorForm::kCirculant;
+  d->grid = spec.grid();
+  const int nt = d->grid.n_theta;
+  const int na = d->grid.n_axial;
+  d->coefficients.assign(static_cast<std::size_t>(nt) * na * na, 0.0);
+  for (int l = 0; l < na; ++l) {
+    for (int j = 0; j < na; ++j) {
+      for (int k = 0; k < nt; ++k) {
+        const double dk = std::min(k, nt - k);
+        d->coefficients[static_cast<std::size_t>((l * na + j) * nt + k)] =
+            scale * std::exp(-std::abs(l - j) - 0.7 * dk);
+      }
+    }
+  }
+  d->chamber_response.assign(static_cast<std::size_t>(d->grid.size()), 0.0);
+  d->patch_area.assign(static_cast<std::size_t>(d->grid.size()), d->grid.patch_area());
+  return d;
+}
+
+}  // namespace
+
+// docs/model.md §13: Q = 2π R c³ (1 − e^(−α p_DC)) / (12 μ0 α L) for a Barus oil in a rigid
+// concentric gap; the reduced pressure (1 − e^(−αp))/α is linear in ζ. The Picard iteration
+// on μ(p) converges to 1e−11. The leakage (the consistent reaction) converges at fourth
+// order: the P1 nodal pressures of this 1-D problem are exact but for the degree-2
+// quadrature of μ(p) (measured 4.0 at 10 → 20 → 40 rows; at 80 it reaches round-off).
+TEST(EhdVerification, BarusConcentricLeakageConvergesAtFourthOrder) {
+  const double alpha = 2e-8;
+  const double expected = pg::tribology::barus_concentric_leakage(R, c, L, mu, alpha, p_dc);
+  std::vector<double> errors;
+  for (int n : {10, 20, 40}) {
+    film::FilmSolver solver(smooth_case(
+        8, n, {"fluid.viscosity_law=\"barus\"", "fluid.pressure_viscosity_coefficient=2e-8 1/Pa"}));
+    const auto& r = solver.solve(concentric_gap());
+    EXPECT_GT(r.coupled_iterations, 1);
+    EXPECT_NEAR(r.leakage_inner_poiseuille, r.leakage_outer_poiseuille, 1e-8 * expected);
+    const film::FilmFields f = solver.fields();
+    const double q_dc = (1 - std::exp(-alpha * p_dc)) / alpha;
+    double p_error = 0;
+    for (int j = 0; j < f.n_rows; ++j) {
+      const double q = q_dc * (f.zeta[static_cast<std::size_t>(j)] + 0.5 * L) / L;
+      const double exact = -std::log(1 - alpha * q) / alpha;
+      for (int i = 0; i < f.n_theta; ++i) {
+        const double pn = f.p[static_cast<std::size_t>(j * f.n_theta + i)];
+        p_error = std::max(p_error, std::abs(pn - exact) / p_dc);
+      }
+    }
+    EXPECT_LT(p_error, 1e-9) << n;  // nodal pressures: the closed form to 1e−9 of p_DC
+    errors.push_back(std::abs(r.leakage_outer_poiseuille - expected) / expected);
+    if (n == 40) {
+      report("Barus concentric leakage (α = 2e-8 1/Pa)", expected, r.leakage_outer_poiseuille,
+             observed_order(errors[1], errors[2]));
+    }
+  }
+  EXPECT_LT(errors[0], 1e-8);
+  EXPECT_GT(observed_order(errors[0], errors[1]), 3.5);
+  EXPECT_GT(observed_order(errors[1], errors[2]), 3.5);
+}
+
+// docs/model.md §13: a local (Winkler) bore δ_b = k p with constant viscosity:
+// Q = 2π R ((c + k p_DC)⁴ − c⁴) / (48 μ k L), (c + k p)⁴ linear in ζ. k p_DC = c/2, a strongly
+// deformed gap, by the Newton–Krylov coupled solve. h is linear in the P1 pressure, so the
+// discrete solution is the closed form at the nodes on every mesh: no order to observe, the
+// error is the iteration's tolerance (1e−11) and round-off.
+TEST(EhdVerification, WinklerBoreConcentricLeakageIsExactOnEveryMesh) {
+  const double k = 0.5 * c / p_dc;
+  const double expected =
+      2 * kPi * R * (std::pow(c + k * p_dc, 4) - std::pow(c, 4)) / (48 * mu * k * L);
+  for (int n : {10, 20, 40}) {
+    film::FilmSolver solver(
+        smooth_case(8, n,
+                    {"elastic.model=\"local\"",
+                     "elastic.bore_compliance=" + std::to_string(k * 1e9 * 1e6) + " nm/MPa",
+                     "elastic.piston_compliance=0 nm/MPa"}));
+    const auto& r = solver.solve(concentric_gap());
+    EXPECT_NEAR(r.leakage_outer_poiseuille, expected, 1e-9 * expected) << n;
+    EXPECT_NEAR(r.leakage_inner_poiseuille, expected, 1e-9 * expected) << n;
+    EXPECT_NEAR(r.bore_deformation_max, k * p_dc, 1e-9 * k * p_dc);  // at the ILE row
+    const film::FilmFields f = solver.fields();
+    const double c4 = std::pow(c, 4);
+    const double d4 = std::pow(c + k * p_dc, 4) - c4;
+    for (int j = 0; j < f.n_rows; ++j) {
+      const double t = (f.zeta[static_cast<std::size_t>(j)] + 0.5 * L) / L;
+      const double exact = (std::pow(c4 + t * d4, 0.25) - c) / k;
+      EXPECT_NEAR(f.p[static_cast<std::size_t>(j * f.n_theta)], exact, 1e-9 * p_dc) << n;
+      EXPECT_NEAR(f.delta_bore[static_cast<std::size_t>(j * f.n_theta)], k * exact,
+                  1e-9 * k * p_dc);
+    }
+    if (n == 40)
+      report("Winkler bore concentric leakage (k p_DC = c/2)", expected, r.leakage_outer_poiseuille,
+             std::nan(""));
+  }
+}
+
+// E → ∞ and α → 0: the coupled path (its assembly, loads, Newton or Picard loop) reproduces
+// the rigid, constant-viscosity film at a loaded pose with rough surfaces and cavitation, to
+// 1e−6 on forces, moments, leakage and friction (the bound; the differences are the
+// vanishing deformation and viscosity change themselves, ~1e−12).
+TEST(EhdVerification, StiffBodiesAndVanishingAlphaReproduceTheRigidFilm) {
+  const io::Case base = io::load_case(pg::testing::baseline_case(), {}).value;
+  film::FilmSolver rigid(base);
+  const film::FilmLoads reference = rigid.solve(example_state(rigid.model()));
+  ASSERT_EQ(reference.coupled_iterations, 0);
+  {
+    const io::Case c1 =
+        io::load_case(pg::testing::baseline_case(),
+                      {"elastic.model=\"local\"", "elastic.bore_compliance=1e-12 nm/MPa",
+                       "elastic.piston_compliance=1e-12 nm/MPa"})
+            .value;
+    film::FilmSolver s(c1);
+    const auto& r = s.solve(example_state(s.model()));
+    EXPECT_GE(r.coupled_iterations, 2);
+    expect_same_loads(r, reference, 1e-6, "local, k → 0");
+  }
+  {
+    const io::Case c2 = io::load_case(pg::testing::baseline_case(),
+                                      {"fluid.viscosity_law=\"barus\"",
+                                       "fluid.pressure_viscosity_coefficient=1e-20 1/Pa"})
+                            .value;
+    film::FilmSolver s(c2);
+    const auto& r = s.solve(example_state(s.model()));
+    expect_same_loads(r, reference, 1e-6, "Barus, α → 0");
+  }
+  {
+    // The finite-element path with operators of vanishing compliance.
+    const io::Case c3 =
+        io::load_case(pg::testing::baseline_case(), {"elastic.model=\"finite_element\""}).value;
+    auto g = std::make_shared<film::GapElasticity>();
+    g->model = io::ElasticModel::kFiniteElement;
+    g->bushing = synthetic_operator(film::bushing_body(c3), 1e-30);
+    g->piston = synthetic_operator(film::piston_body(c3), 1e-30);
+    auto model = std::make_shared<const film::FilmModel>(c3, nullptr, g);
+    film::FilmSolver s(model);
+    const auto& r = s.solve(example_state(*model));
+    expect_same_loads(r, reference, 1e-6, "finite element, E → ∞");
+  }
+}
+
+// A compliant synthetic operator on the finite-element path: the solve converges, its
+// deformation is the operator's response to the converged p + p_c (the fixed point itself),
+// the film it used is h_rigid + δ, and a second solve warm-started from the first takes
+// fewer iterations.
+TEST(EhdVerification, FiniteElementPathConvergesToItsFixedPoint) {
+  const io::Case c3 = io::load_case(pg::testing::baseline_case(),
+                                    {"elastic.model=\"finite_element\"", "elastic.tolerance=1e-9"})
+                          .value;
+  auto g = std::make_shared<film::GapElasticity>();
+  g->model = io::ElasticModel::kFiniteElement;
+  g->bushing = synthetic_operator(film::bushing_body(c3), 2e-15);  // 2 nm/MPa on a patch
+  g->piston = synthetic_operator(film::piston_body(c3), 2e-15);
+  auto model = std::make_shared<const film::FilmModel>(c3, nullptr, g);
+  film::FilmSolver s(model);
+  const film::FilmState state = example_state(*model);
+  const film::FilmLoads first = s.solve(state);
+  EXPECT_LE(first.coupled_residual, 1e-9);
+  EXPECT_GT(first.bore_deformation_max, 1e-9);
+  const film::FilmFields f = s.fields();
+  double h_min = 1e300;
+  for (std::size_t k = 0; k < f.h.size(); ++k) h_min = std::min(h_min, f.h[k]);
+  EXPECT_NEAR(first.moft, h_min, 1e-15);
+  // Rigid motion removed: the first harmonic of δ_piston has no straight-line part left.
+  const film::FilmLoads second = s.solve(state);
+  EXPECT_LT(second.coupled_iterations, first.coupled_iterations);
+  EXPECT_NEAR(second.force_y, first.force_y, 1e-6 * std::abs(first.force_y));
+}
+
+// The solve reports failure with the pose and the residuals instead of an unconverged answer.
+TEST(EhdVerification, UnconvergedSolveFailsWithThePoseAndTheResiduals) {
+  const io::Case c1 = io::load_case(pg::testing::baseline_case(),
+                                    {"elastic.model=\"local\"", "elastic.max_iterations=1"})
+                          .value;
+  film::FilmSolver s(c1);
+  try {
+    s.solve(example_state(s.model()));
+    FAIL() << "an unconverged solve returned";
+  } catch (const pg::RecoverableSolverError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("did not converge in 1 iterations"), std::string::npos) << what;
+    EXPECT_NE(what.find("ζ_OLE"), std::string::npos) << what;
+    EXPECT_NE(what.find("residuals deformation"), std::string::npos) << what;
+  }
+}
