@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "film/elastic_bodies.hpp"
 #include "elastic/influence_operator.hpp"
 #include "elastic/operator_cache.hpp"
 #include "elastic/solid_model.hpp"
 #include "elastic/surface_transfer.hpp"
+#include "film/elastic_bodies.hpp"
 
 namespace {
 

@@ -76,6 +76,39 @@ void BM_FilmSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_FilmSolve)->ArgsProduct({{20, 40, 80, 160}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
+// The coupled film at 40 × 40 (docs/theory.md, "Elastohydrodynamic gap"), warm-started as in
+// a time step: arg 0 local bodies (Winkler, the derived compliances), 1 Roelands oil with
+// rigid bodies, 2 both; the same two poses as BM_FilmSolve. The counter is the Reynolds
+// solves per coupled solve; the rigid solve of the same pose is BM_FilmSolve/40/…
+void BM_CoupledFilmSolve(benchmark::State& state) {
+  const int kind = static_cast<int>(state.range(0));
+  const bool cavitating = state.range(1) != 0;
+  std::vector<std::string> sets = {"film.elements_circumferential=40", "film.elements_axial=40"};
+  if (kind != 1) sets.emplace_back("elastic.model=\"local\"");
+  if (kind != 0) sets.emplace_back("fluid.viscosity_law=\"roelands\"");
+  pg::film::FilmSolver solver(
+      pg::io::load_case(PG_SOURCE_DIR "/cases/zhao2021_baseline.toml", sets).value);
+  const auto s = pose(solver, cavitating);
+  pg::film::FilmState other = s;
+  other.ecc_x += 1e-9;
+  solver.solve(s);
+  long iterations = 0;
+  bool flip = false;
+  for (auto _ : state) {
+    flip = !flip;
+    const auto& loads = solver.solve(flip ? other : s);
+    iterations += loads.coupled_iterations;
+    benchmark::DoNotOptimize(loads.force_y);
+  }
+  state.counters["reynolds_solves"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  state.SetLabel(std::string(kind == 0   ? "local"
+                             : kind == 1 ? "roelands"
+                                         : "local+roelands") +
+                 (cavitating ? ", cavitating" : ", full film"));
+}
+BENCHMARK(BM_CoupledFilmSolve)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
 void BM_BareFactorizeSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool cavitating = state.range(1) != 0;

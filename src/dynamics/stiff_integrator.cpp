@@ -219,8 +219,9 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
-    if (!m.recoverable_message.empty())
+    if (!m.recoverable_message.empty()) {
       reason += "; last failed evaluation: " + m.recoverable_message;
+    }
     // Creep restarts and failure restarts have a budget of max_restarts each, so that
     // creeping early in a run cannot use up the restarts a later failed step needs.
     const bool creeping = flag == CV_TOO_MUCH_WORK && m.creep_steps > 0;

@@ -22,6 +22,15 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kCavitationMaxIterations = 200;
 // Largest change of the deformation in one coupled iteration, in clearances.
 constexpr double kMaxCoupledStep = 0.25;
+// μ(p) is held below this multiple of μ0 (docs/theory.md): 1e4 is Barus at 460 MPa with
+// α = 2e−8 1/Pa and Roelands at 700 MPa for the baseline's oil; the Newton iterates of a
+// thin film pass through GPa pressures, whose viscosity would make the Reynolds matrix
+// singular in double precision.
+constexpr double kMaxViscosityRatio = 1e4;
+// Largest closing of the film at a node in one step, as a fraction of its thickness (taken
+// as at least kMinFilm σ).
+constexpr double kMaxClosing = 0.5;
+constexpr double kMinFilm = 0.25;
 // GMRES of the Newton step: Krylov dimension before a restart, and iterations at most.
 constexpr int kGmresRestart = 30;
 constexpr int kGmresMaxIterations = 90;
@@ -83,7 +92,6 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
     node_cos_.assign(static_cast<std::size_t>(nt), 0.0);
     rows_bore_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
     rows_piston_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
-    precondition_ = Eigen::VectorXd::Ones(n);
     for (auto* v : {&dax_q_, &day_q_, &dpsi_h_q_, &dpsi_g_q_}) v->assign(n_points, 0.0);
     for (Eigen::VectorXd* v : {&contact_slope_, &nk_v_, &nk_dr_, &nk_dp_, &nk_load_, &nk_bore_,
                                &nk_piston_, &nk_step_, &nk_w_, &nk_b_}) {
@@ -95,7 +103,6 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
     givens_s_ = Eigen::VectorXd::Zero(kGmresRestart);
     gmres_g_ = Eigen::VectorXd::Zero(kGmresRestart + 1);
     const GapElasticity* el = m.elasticity();
-    if (el != nullptr) self_compliance_ = el->bore_compliance + el->piston_compliance;
     if (el != nullptr && el->model == io::ElasticModel::kFiniteElement) {
       bushing_op_.emplace(*el->bushing);
       piston_op_.emplace(*el->piston);
@@ -110,20 +117,6 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
         ring_cos_.push_back(std::cos(g.theta_centre(k)));
         ring_sin_.push_back(std::sin(g.theta_centre(k)));
       }
-      // The self-compliance of a patch at mid-length, both bodies (the piston's without its
-      // rigid motion): the coupled solve's preconditioner.
-      const int lb = el->bushing->grid.n_axial / 2;
-      const int rb = el->bushing->grid.n_theta * lb;
-      self_compliance_ = el->bushing->at(rb, rb);
-      const int lp = g.n_axial / 2;
-      const auto rp = static_cast<std::size_t>(g.n_theta * lp);
-      std::fill(piston_patch_p_.begin(), piston_patch_p_.end(), 0.0);
-      piston_patch_p_[rp] = 1.0;
-      piston_op_->apply(piston_patch_p_, 0.0, piston_patch_d_);
-      if (el->remove_piston_rigid_motion) remove_rigid_motion(piston_patch_d_);
-      self_compliance_ += piston_patch_d_[rp];
-      std::fill(piston_patch_p_.begin(), piston_patch_p_.end(), 0.0);
-      std::fill(piston_patch_d_.begin(), piston_patch_d_.end(), 0.0);
     }
     const Eigen::Index nv = 2 * n;  // deformation and pressure parts at most
     const int depth = std::max(m.case_.elastic.anderson_depth, 1);
@@ -307,7 +300,9 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         if (!same_geometry) {
           double h = m.film_thickness(s, st, ct, zeta);
           if (deformed) h += df.at(bary);
-          const double mu = variable_mu ? m.viscosity_law_.at(pf.at(bary)) : m.viscosity_;
+          const double mu = variable_mu ? std::min(m.viscosity_law_.at(pf.at(bary)),
+                                                   kMaxViscosityRatio * m.viscosity_)
+                                        : m.viscosity_;
           const double inv12mu = 1.0 / (12.0 * mu);
           h_q_[pt.qi] = h;
           const double hf = std::max(h, m.h_floor_);
@@ -536,7 +531,8 @@ void FilmWorkspace::remove_rigid_motion(std::span<double> d) const {
     double a = 0.0;
     double b = 0.0;
     for (int k = 0; k < nt; ++k) {
-      const double v = d[static_cast<std::size_t>(k + nt * l)];
+      const double v = d[static_cast<std::size_t>(k) +
+                         static_cast<std::size_t>(nt) * static_cast<std::size_t>(l)];
       a += v * ring_cos_[static_cast<std::size_t>(k)];
       b += v * ring_sin_[static_cast<std::size_t>(k)];
     }
@@ -558,7 +554,7 @@ void FilmWorkspace::remove_rigid_motion(std::span<double> d) const {
     const double a = a0 + a1 * x;
     const double b = b0 + b1 * x;
     for (int k = 0; k < nt; ++k) {
-      d[static_cast<std::size_t>(k + nt * l)] -=
+      d[static_cast<std::size_t>(k) + static_cast<std::size_t>(nt) * static_cast<std::size_t>(l)] -=
           a * ring_cos_[static_cast<std::size_t>(k)] + b * ring_sin_[static_cast<std::size_t>(k)];
     }
   }
@@ -617,13 +613,14 @@ void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
       z.segment(n0, nb) - (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
 }
 
-// Restarted GMRES with Givens rotations (Saad, Iterative Methods, §6.5), right-preconditioned
-// by diag(precondition_), over the gap's nodes. Allocation-free.
+// Restarted GMRES with Givens rotations (Saad, Iterative Methods, §6.5), over the gap's nodes,
+// unpreconditioned: J = I − ∂G/∂δ is the identity plus a compact-ish operator (the bodies'
+// smooth response). A diagonal preconditioner from the local film stiffness was tried and
+// made the steps worse in thin-film contact (docs/results-ehd.md). Allocation-free.
 int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b,
                          Eigen::VectorXd& z, double relative_tolerance) {
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
-  const auto M = precondition_.segment(n0, nb);
   z.setZero();
   const double b_norm = b.segment(n0, nb).norm();
   if (b_norm == 0.0) return 0;
@@ -640,7 +637,7 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
     int k = 0;
     for (; k < kGmresRestart && total < kGmresMaxIterations; ++k, ++total) {
       nk_step_.setZero();
-      nk_step_.segment(n0, nb) = M.cwiseProduct(krylov_.col(k).segment(n0, nb));
+      nk_step_.segment(n0, nb) = krylov_.col(k).segment(n0, nb);
       newton_operator(m, s, nk_step_, nk_w_);
       for (int i = 0; i <= k; ++i) {
         hessenberg_(i, k) = nk_w_.segment(n0, nb).dot(krylov_.col(i).segment(n0, nb));
@@ -668,16 +665,17 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
         break;
       }
     }
-    // y = H⁻¹ g (upper triangular k × k), z += M V y.
+    // y = H⁻¹ g (upper triangular k × k), z += V y.
     for (int i = k - 1; i >= 0; --i) {
       double t = gmres_g_[i];
       for (int j = i + 1; j < k; ++j) t -= hessenberg_(i, j) * gmres_g_[j];
       gmres_g_[i] = t / hessenberg_(i, i);
     }
     nk_step_.setZero();
-    for (int i = 0; i < k; ++i)
+    for (int i = 0; i < k; ++i) {
       nk_step_.segment(n0, nb) += gmres_g_[i] * krylov_.col(i).segment(n0, nb);
-    z.segment(n0, nb) += M.cwiseProduct(nk_step_.segment(n0, nb));
+    }
+    z.segment(n0, nb) += nk_step_.segment(n0, nb);
     if (k < kGmresRestart) break;  // converged within this cycle
   }
   krylov_iterations_ += total;
@@ -688,8 +686,9 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
 // the gap's nodes (in clearances) and the pressure μ(p) is evaluated at (in p_ref). One
 // evaluation: Reynolds with cavitation at the iterate → p; δ̃ = C (p + p_c(h)) and p̃ = p make
 // G(x), the residual f = G(x) − x. Converged when max|f_δ| ≤ tol, max|f_p| ≤ tol and the
-// normal load (F_x, F_y, M_x/L, M_y/L) of p + p_c changed by at most tol F_ref from the last
-// evaluation, F_ref = max(|F|, |M|/L, p_ref 2 R L).
+// normal load (F_x, F_y, M_x/L, M_y/L) of p + p_c changed over the last step, times the
+// step's reduction |f_k|/|f_k−1| of the residual, by at most tol F_ref,
+// F_ref = max(|F|, |M|/L, p_ref 2 R L).
 // With deformable bodies the step is Newton's: J s = f with J = I − ∂G/∂δ applied matrix-free
 // (the pressure's derivative by one back-substitution with the Reynolds factorisation at the
 // fixed active set, the contact's analytically, the bodies' by their operators), solved by
@@ -736,6 +735,7 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   double best_norm = std::numeric_limits<double>::infinity();
   double accepted_norm = std::numeric_limits<double>::infinity();  // Newton
   double lambda = 1.0;                                             // Newton step length
+  double previous_norm = std::numeric_limits<double>::infinity();
   double r_h = 0, r_p = 0, r_f = 0;
   int iterations = 0;
   bool converged = false;
@@ -766,16 +766,12 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
         load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
         if (deformed) {
-          // −∂p_c/∂h by a central difference (Greenwood–Tripp is smooth), and the local
-          // stiffness s = −∂(p + p_c)/∂h ≈ −∂p_c/∂h + 2 p / h (p ∝ h⁻² at a fixed flow) of
-          // the diagonal preconditioner 1 / (1 + k_self s).
+          // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
           const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
           const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
                                 tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
                                (2.0 * eps);
           contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
-          const double stiffness = slope + 2.0 * std::max(p[n], 0.0) / std::max(h, m.h_floor_);
-          precondition_[n] = 1.0 / (1.0 + self_compliance_ * stiffness);
         }
       }
     }
@@ -789,12 +785,17 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     r_p = variable_mu ? f.segment(off_p, nb).cwiseAbs().maxCoeff() : 0.0;
     const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
                                    p_ref * 2.0 * m.radius_ * length});
+    const double norm = f.norm();
     r_f = std::numeric_limits<double>::infinity();
     if (have_prev) {
+      // The load's remaining error, estimated as its change over the last step scaled by
+      // the step's reduction of the residual (the next step changes the load by about as
+      // much less as the residual fell).
       r_f = 0.0;
       for (std::size_t a = 0; a < 4; ++a) r_f = std::max(r_f, std::abs(load[a] - load_prev[a]));
-      r_f /= f_ref;
+      r_f *= std::min(1.0, norm / previous_norm) / f_ref;
     }
+    previous_norm = norm;
     if (!std::isfinite(r_h) || !std::isfinite(r_p)) break;
     if (r_h <= tol && r_p <= tol && r_f <= tol) {
       converged = true;
@@ -802,10 +803,12 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     }
     load_prev = load;
     have_prev = true;
-    const double norm = f.norm();
 
     if (deformed) {
-      // Newton with backtracking from the last accepted iterate.
+      // Newton on the deformation, Picard on μ's pressure, the two halved together from the
+      // last accepted iterate while the residual does not fall. (Judging by the
+      // deformation's residual alone, with μ's pressure always taking the newest pressure,
+      // was tried: the EHD baseline then failed at 0.01° instead of 1.3°.)
       if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
         lambda *= 0.5;
         x = aa_x_prev_.head(nv) + lambda * aa_f_prev_.head(nv);
@@ -822,7 +825,18 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         step.head(nb) = nk_step_.segment(n0, nb);
         if (variable_mu) step.segment(off_p, nb) = f.segment(off_p, nb);
         const double largest = step.head(nb).cwiseAbs().maxCoeff();
-        if (largest > kMaxCoupledStep) step *= kMaxCoupledStep / largest;
+        double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
+        // A step closes no node's film by more than half of it (the pressure grows like
+        // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
+        for (Eigen::Index i = 0; i < nb; ++i) {
+          const double closing = -c * step[i];
+          if (closing <= 0) continue;
+          const int n = static_cast<int>(n0 + i);
+          const double room =
+              kMaxClosing * std::max(h_rigid_node_[n] + delta_[n], kMinFilm * m.sigma_ + 1e-3 * c);
+          if (closing * scale > room) scale = room / closing;
+        }
+        step *= scale;
         x += step;
       }
     } else {
@@ -844,12 +858,17 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1>;
         const auto dfm = aa_df_.leftCols(history).topRows(nv);
         const auto dxm = aa_dx_.leftCols(history).topRows(nv);
-        Small a = dfm.transpose() * dfm;
-        const SmallVec b = dfm.transpose() * f;
+        // Lazy products: no GEMM blocking buffers (allocation-free).
+        Small a(history, history);
+        a.noalias() = dfm.transpose().lazyProduct(dfm);
+        SmallVec b(history);
+        b.noalias() = dfm.transpose().lazyProduct(f);
         a.diagonal().array() += 1e-12 * a.diagonal().sum() + 1e-300;
         const SmallVec gamma = a.ldlt().solve(b);
         if (gamma.allFinite()) {
-          x += beta * f - dxm * gamma - beta * (dfm * gamma);
+          x += beta * f;
+          x.noalias() -= dxm.lazyProduct(gamma);
+          x.noalias() -= beta * dfm.lazyProduct(gamma);
         } else {
           history = 0;
           x += beta * f;
@@ -882,8 +901,10 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     loads_.piston_deformation_max = response_piston_.segment(n0, nb).maxCoeff();
     loads_.piston_deformation_min = response_piston_.segment(n0, nb).minCoeff();
   }
-  loads_.viscosity_max =
-      variable_mu ? m.viscosity_law_.at(std::max(loads_.pressure_max, 0.0)) : m.viscosity_;
+  loads_.viscosity_max = variable_mu
+                             ? std::min(m.viscosity_law_.at(std::max(loads_.pressure_max, 0.0)),
+                                        kMaxViscosityRatio * m.viscosity_)
+                             : m.viscosity_;
   coupled_warm_ = true;
   geometry_valid_ = true;
   return loads_;

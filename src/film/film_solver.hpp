@@ -90,7 +90,7 @@ class FilmWorkspace {
   // J z for the Newton step in clearance units (docs/theory.md): z − C(dp + p_c′ c z) / c.
   void newton_operator(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& z,
                        Eigen::VectorXd& out);
-  // GMRES(restart) for J z = b with the diagonal right preconditioner; returns iterations.
+  // GMRES(restart) for J z = b; returns its iterations.
   int gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b, Eigen::VectorXd& z,
             double relative_tolerance);
   void place_rows(const FilmModel& m, const FilmState& s);
@@ -153,7 +153,6 @@ class FilmWorkspace {
   Eigen::VectorXd response_bore_, response_piston_;  // δ of the last pressure [m]
   Eigen::VectorXd p_mu_;                             // the pressure of μ(p) [Pa]
   Eigen::VectorXd h_rigid_node_, node_load_, node_area_;
-  Eigen::VectorXd precondition_;  // 1 / (1 + k_self s) per node
   // Newton–Krylov: per-point derivatives (∂a_x/∂h, ∂a_y/∂h, ψ's c_h and c_g), the nodal
   // contact stiffness −∂p_c/∂h, and GMRES work.
   std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
@@ -163,7 +162,6 @@ class FilmWorkspace {
   Eigen::MatrixXd hessenberg_;  // (restart + 1) × restart
   Eigen::VectorXd givens_c_, givens_s_, gmres_g_;
   long krylov_iterations_ = 0;
-  double self_compliance_ = 0;               // k_self: a patch's own displacement per pascal [m/Pa]
   std::vector<double> node_sin_, node_cos_;  // per column
   std::vector<double> bore_patch_p_, bore_patch_d_, piston_patch_p_, piston_patch_d_;
   std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]

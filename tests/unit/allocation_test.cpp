@@ -13,6 +13,7 @@
 
 #include "dynamics/dynamic_model.hpp"
 #include "dynamics/quasistatic_model.hpp"
+#include "film/elastic_bodies.hpp"
 #include "film/film_solver.hpp"
 #include "io/loader.hpp"
 #include "test_support.hpp"
@@ -123,4 +124,53 @@ TEST(NoAllocation, MicroMotionModelsOverARevolution) {
     }
   });
   EXPECT_EQ(n, 0);
+}
+
+TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
+  // A Roelands oil with rigid bodies (the Anderson-accelerated Picard iteration) and with
+  // deformable ones (the finite-element path with a synthetic circulant operator, and the
+  // local bed: Newton–Krylov): the iterations, the transfers and the FFTs allocate nothing
+  // once the workspace is built.
+  for (const char* model : {"rigid", "local", "finite_element"}) {
+    const pg::io::Case c = pg::io::load_case(pg::testing::baseline_case(),
+                                             {std::string("elastic.model=\"") + model + "\"",
+                                              "fluid.viscosity_law=\"roelands\""})
+                               .value;
+    auto g = std::make_shared<pg::film::GapElasticity>();
+    g->model = c.elastic.model;
+    g->bore_compliance = c.elastic.bore_compliance.value_or(0.0);
+    g->piston_compliance = c.elastic.piston_compliance.value_or(0.0);
+    if (c.elastic.model == pg::io::ElasticModel::kFiniteElement) {
+      for (const auto& spec : {pg::film::bushing_body(c), pg::film::piston_body(c)}) {
+        auto d = std::make_shared<pg::elastic::OperatorData>();
+        d->form = pg::elastic::OperatorForm::kCirculant;
+        d->grid = spec.grid();
+        const int nt = d->grid.n_theta;
+        const int na = d->grid.n_axial;
+        d->coefficients.assign(static_cast<std::size_t>(nt) * na * na, 0.0);
+        for (int l = 0; l < na; ++l) {
+          d->coefficients[static_cast<std::size_t>((l * na + l) * nt)] = 1e-14;
+        }
+        d->chamber_response.assign(static_cast<std::size_t>(d->grid.size()), 0.0);
+        d->patch_area.assign(static_cast<std::size_t>(d->grid.size()), d->grid.patch_area());
+        (spec.kind == pg::elastic::BodyKind::kBushing ? g->bushing : g->piston) = d;
+      }
+    }
+    if (c.elastic.model == pg::io::ElasticModel::kRigid) g = nullptr;  // μ(p) alone: Picard
+    pg::film::FilmSolver solver(std::make_shared<const pg::film::FilmModel>(c, nullptr, g));
+    auto state = [&](int k) {
+      pg::film::FilmState s = solver.nominal_state(kTwoPi * k / kAngles);
+      s.ecc_y = 3e-6;
+      s.tilt_x = 2e-4;
+      return s;
+    };
+    solver.solve(state(0));  // first use of the bands
+    const long n = allocations_during([&] {
+      for (int k = 0; k < kAngles; ++k) {
+        const auto& r = solver.solve(state(k));
+        EXPECT_GE(r.coupled_iterations, 1);
+      }
+    });
+    EXPECT_EQ(n, 0) << model;
+  }
 }

@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "film/elastic_bodies.hpp"
 #include "core/error.hpp"
 #include "elastic/influence_operator.hpp"
 #include "elastic/operator_cache.hpp"
 #include "elastic/surface_transfer.hpp"
+#include "film/elastic_bodies.hpp"
 #include "io/loader.hpp"
 #include "test_support.hpp"
 
