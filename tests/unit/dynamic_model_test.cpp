@@ -66,6 +66,42 @@ TEST(DynamicModel, ConstraintJacobianMatchesFiniteDifferences) {
   EXPECT_NEAR(f[1], 0.0, 1e-15);  // rad
 }
 
+// The Jacobian at (t, y) against central differences (steps 1e−3 of the state scales) of
+// the right-hand side: per column, the largest difference relative to the column's largest
+// entry must stay within `tolerance`. Returns the worst such ratio.
+namespace {
+double check_jacobian(const dyn::DynamicModel& model, dyn::MotionWorkspace& ws, double t,
+                      const std::array<double, 12>& y, double tolerance) {
+  std::array<double, 144> jac{};
+  model.jacobian(t, y.data(), jac.data(), ws);
+  std::array<double, 12> scale{};
+  model.state_scales(scale.data());
+  double worst = 0.0;
+  for (int j = 0; j < 12; ++j) {
+    const double h = 1e-3 * scale[static_cast<std::size_t>(j)];
+    std::array<double, 12> yp = y;
+    std::array<double, 12> ym = y;
+    yp[static_cast<std::size_t>(j)] += h;
+    ym[static_cast<std::size_t>(j)] -= h;
+    std::array<double, 12> fp{};
+    std::array<double, 12> fm{};
+    model.rhs(t, yp.data(), fp.data(), ws);
+    model.rhs(t, ym.data(), fm.data(), ws);
+    double norm = 0.0;
+    double err = 0.0;
+    for (int i = 0; i < 12; ++i) {
+      const double fd =
+          (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * h);
+      norm = std::max(norm, std::abs(fd));
+      err = std::max(err, std::abs(fd - jac[static_cast<std::size_t>(i + 12 * j)]));
+    }
+    EXPECT_LE(err, tolerance * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
+    worst = std::max(worst, err / (norm + 1e-300));
+  }
+  return worst;
+}
+}  // namespace
+
 TEST(DynamicModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   // A full-film state in the pumping stroke (no cavitation, no contact), so that the loads
   // are smooth in the state: the Jacobian's velocity columns come from the film's
@@ -80,37 +116,11 @@ TEST(DynamicModel, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   const auto& base = model.evaluate(t, y.data(), *ws);
   ASSERT_EQ(base.loads.cavitated_area_fraction, 0.0);
   ASSERT_EQ(base.loads.contact_force, 0.0);
-  std::array<double, 144> jac{};
-  model.jacobian(t, y.data(), jac.data(), *ws);
-  std::array<double, 12> scale{};
-  model.state_scales(scale.data());
-  double worst = 0.0;
-  for (int j = 0; j < 12; ++j) {
-    const double h = 1e-3 * scale[static_cast<std::size_t>(j)];
-    std::array<double, 12> yp = y;
-    std::array<double, 12> ym = y;
-    yp[static_cast<std::size_t>(j)] += h;
-    ym[static_cast<std::size_t>(j)] -= h;
-    std::array<double, 12> fp{};
-    std::array<double, 12> fm{};
-    model.rhs(t, yp.data(), fp.data(), *ws);
-    model.rhs(t, ym.data(), fm.data(), *ws);
-    double norm = 0.0;
-    double err = 0.0;
-    for (int i = 0; i < 12; ++i) {
-      const double fd =
-          (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * h);
-      const double an = jac[static_cast<std::size_t>(i + 12 * j)];
-      norm = std::max(norm, std::abs(fd));
-      err = std::max(err, std::abs(fd - an));
-    }
-    // Relative to the column's largest entry. The velocity columns are exact at a fixed
-    // active set (affine loads); the position columns are forward differences with a step of
-    // 1e-4 of the scale against central ones with 1e-3, so they agree to the curvature of the
-    // loads over that step: 1e-3 of the column (measured 2.5e-4).
-    EXPECT_LE(err, 1e-3 * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
-    worst = std::max(worst, err / (norm + 1e-300));
-  }
+  // Relative to the column's largest entry. The velocity columns are exact at a fixed
+  // active set (affine loads); the position columns are forward differences with a step of
+  // 1e-4 of the scale against central ones with 1e-3, so they agree to the curvature of the
+  // loads over that step: 1e-3 of the column (measured 2.5e-4).
+  const double worst = check_jacobian(model, *ws, t, y, 1e-3);
   std::printf("worst column error, relative to the column: %.2e\n", worst);
 }
 
@@ -134,31 +144,8 @@ TEST(DynamicModel, CoupledFilmJacobianMatchesFiniteDifferencesOfTheRightHandSide
   const auto& base = model.evaluate(t, y.data(), *ws);
   ASSERT_EQ(base.loads.cavitated_area_fraction, 0.0);
   ASSERT_GT(base.loads.coupled_iterations, 1);
-  std::array<double, 144> jac{};
-  model.jacobian(t, y.data(), jac.data(), *ws);
-  std::array<double, 12> scale{};
-  model.state_scales(scale.data());
-  for (int j = 0; j < 12; ++j) {
-    const double h = 1e-3 * scale[static_cast<std::size_t>(j)];
-    std::array<double, 12> yp = y;
-    std::array<double, 12> ym = y;
-    yp[static_cast<std::size_t>(j)] += h;
-    ym[static_cast<std::size_t>(j)] -= h;
-    std::array<double, 12> fp{};
-    std::array<double, 12> fm{};
-    model.rhs(t, yp.data(), fp.data(), *ws);
-    model.rhs(t, ym.data(), fm.data(), *ws);
-    double norm = 0.0;
-    double err = 0.0;
-    for (int i = 0; i < 12; ++i) {
-      const double fd =
-          (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * h);
-      norm = std::max(norm, std::abs(fd));
-      err = std::max(err, std::abs(fd - jac[static_cast<std::size_t>(i + 12 * j)]));
-    }
-    // Forward differences (steps 1e−4 of the scale for positions, 1e−3 for rates) against
-    // central ones (1e−3): they agree to the loads' curvature over the step, 1e−3 of the
-    // column as in the rigid test (the rates' columns measured within 9e−4).
-    EXPECT_LE(err, 1e-3 * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
-  }
+  // Forward differences (steps 1e−4 of the scale for positions, 1e−3 for rates) against
+  // central ones (1e−3): they agree to the loads' curvature over the step, 1e−3 of the
+  // column as in the rigid test (the rates' columns measured within 9e−4).
+  check_jacobian(model, *ws, t, y, 1e-3);
 }
