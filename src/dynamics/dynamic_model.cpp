@@ -178,26 +178,28 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
   for (int i = 0; i < 6; ++i) jac[i + n * (6 + i)] = 1.0;  // d(δq)/dt = δq̇
   // Base evaluation and the film's velocity sensitivities at it.
   const PistonSnapshot base = evaluate(t, y, ws);
-  const auto& d = film::velocity_derivatives(film(), ws.film);
-  const double r = pump().pitch_radius();
-  const double sp = std::sin(base.q[5]);
-  const double cp = std::cos(base.q[5]);
   std::array<Vec6, 6> dq_dqdot{};
-  dq_dqdot[0] = generalised_force_derivative(d[film::kEccXRate]);
-  dq_dqdot[1] = generalised_force_derivative(d[film::kEccYRate]);
-  dq_dqdot[2] = generalised_force_derivative(d[film::kAxialVelocity]);
-  dq_dqdot[3] = generalised_force_derivative(d[film::kTiltXRate]);
-  dq_dqdot[4] = generalised_force_derivative(d[film::kTiltYRate]);
-  for (int i = 0; i < 6; ++i) {
-    const auto ii = static_cast<std::size_t>(i);
-    dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
+  if (!film().coupled()) {
+    const auto& d = film::velocity_derivatives(film(), ws.film);
+    const double r = pump().pitch_radius();
+    const double sp = std::sin(base.q[5]);
+    const double cp = std::cos(base.q[5]);
+    dq_dqdot[0] = generalised_force_derivative(d[film::kEccXRate]);
+    dq_dqdot[1] = generalised_force_derivative(d[film::kEccYRate]);
+    dq_dqdot[2] = generalised_force_derivative(d[film::kAxialVelocity]);
+    dq_dqdot[3] = generalised_force_derivative(d[film::kTiltXRate]);
+    dq_dqdot[4] = generalised_force_derivative(d[film::kTiltYRate]);
+    for (int i = 0; i < 6; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
+    }
   }
   const Vec6 Q0 = generalised_forces(base.loads, base.film.chamber_pressure);
   const double c = clearance_;
   if (film().coupled()) {
-    // A coupled film (deformation, μ(p)): the back-substitutions above hold the deformation
-    // and the viscosity fixed, so the velocity columns are forward differences of coupled
-    // solves instead, each started from the base solve (docs/theory.md, coupled solver).
+    // A coupled film (deformation, μ(p)): the film's back-substitutions would hold the
+    // deformation and the viscosity fixed, so the velocity columns are forward differences
+    // of coupled solves instead, each started from the base solve (docs/theory.md, coupled solver).
     // Steps of 1e−3 of the rates' scales: at 1e−4 the coupled solve's tolerance (1e−6 of the
     // deformation) shows in the differences (measured 0.5 % against central differences).
     double scales[12];

@@ -487,7 +487,7 @@ void FilmWorkspace::coupled_geometry(const FilmModel& m, const FilmState& s) {
       [](const TriangleView&, const PointView&) {});
 }
 
-void FilmWorkspace::coupled_warm_start(const FilmModel& m, const FilmState& s) {
+void FilmWorkspace::coupled_warm_start(const FilmModel& m) {
   if (!coupled_warm_) {
     delta_.setZero();
     p_mu_.setZero();
@@ -514,7 +514,6 @@ void FilmWorkspace::coupled_warm_start(const FilmModel& m, const FilmState& s) {
         response_bore_.segment(n0, static_cast<Eigen::Index>(nb)) +
         response_piston_.segment(n0, static_cast<Eigen::Index>(nb));
   }
-  (void)s;
 }
 
 // The rigid translation and tilt of the piston axis in a piston patch field: per ring, the
@@ -704,7 +703,7 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   if (m.graded_columns_) place_columns(m, s);
   place_rows(m, s);
   coupled_geometry(m, s);
-  coupled_warm_start(m, s);
+  coupled_warm_start(m);
 
   const bool deformed = m.elastic_ != nullptr;
   const bool variable_mu = m.variable_viscosity_;

@@ -76,7 +76,7 @@ class FilmWorkspace {
   // the nodes' lumped areas.
   void coupled_geometry(const FilmModel& m, const FilmState& s);
   // The first iterate: the last solve's deformation on the new mesh, or none.
-  void coupled_warm_start(const FilmModel& m, const FilmState& s);
+  void coupled_warm_start(const FilmModel& m);
   // node_load_ (p + p_c) → response_bore_, response_piston_ over the gap's nodes.
   void elastic_response(const FilmModel& m, const FilmState& s);
   void remove_rigid_motion(std::span<double> patch_delta) const;
