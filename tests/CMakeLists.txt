@@ -54,6 +54,8 @@ pg_test_suite(pg_verification_tests verification
   verification/film_verification_test.cpp
   verification/ehd_verification_test.cpp
   verification/stiff_integrator_test.cpp
+  verification/periodic_orbit_test.cpp
+  verification/pump_periodic_test.cpp
   verification/pump_simulation_test.cpp
 )
 target_link_libraries(pg_verification_tests PRIVATE pg_fem pg_film pg_dynamics pg_sim)

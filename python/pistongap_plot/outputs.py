@@ -15,6 +15,9 @@ EXIT_CODES = dict(_SCHEMA["exit_codes"])
 EXIT_INVALID_INPUT = EXIT_CODES["invalid_input"]
 RUN_STATUSES = tuple(_SCHEMA["run_statuses"])
 CONVERGED = "converged"
+PERIODIC_UNSTABLE = "periodic unstable"
+# The statuses of a run that ended on a periodic orbit (its figures are those of a revolution).
+PERIODIC = (CONVERGED, PERIODIC_UNSTABLE)
 if CONVERGED not in RUN_STATUSES:
     raise ImportError("outputs.json: no run status 'converged'")
 

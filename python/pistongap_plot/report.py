@@ -33,7 +33,7 @@ ROWS = (
 SOLVER_KEYS = ("integrator", "steps", "rhs_evaluations", "jacobian_evaluations",
                "rhs_for_jacobian", "linear_setups", "error_test_failures",
                "nonlinear_iterations", "nonlinear_failures", "film_solves",
-               "steps_per_revolution", "film_solves_per_revolution")
+               "steps_per_revolution", "film_solves_per_revolution", "sensitivity_jacobians")
 
 CAPTIONS = {
     "fig07_chamber_pressure": "Chamber pressure against shaft angle (paper Fig. 7).",
@@ -106,6 +106,29 @@ def _sections(run, figures):
     blocks.append((f"Periodic convergence (ε = {hist.get('tolerance', '?')}; {start_text})",
                    "table",
                    (("revolution", "max relative change", "wall time [s]"), rows)))
+    per = s.get("periodic", {})
+    if per:
+        info = [("method", per.get("method", "")),
+                ("revolutions", per.get("revolutions", "")),
+                ("of which with the variational equations", per.get("sensitivity_revolutions", 0)),
+                ("Newton iterations", per.get("newton_iterations", 0))]
+        st = per.get("stability")
+        if st:
+            info.append(("verdict", f"{st.get('verdict', '')} ({st.get('source', '')})"))
+            info.append(("finding", st.get("description", "")))
+        dg = per.get("diagnosis")
+        if dg:
+            info.append(("diagnosis", dg.get("text", "")))
+        for note in per.get("notes", []):
+            info.append(("note", note))
+        blocks.append(("Periodic orbit", "table", (("item", "value"), info)))
+        if st and st.get("multipliers"):
+            rows = [(i + 1, _fmt(m["re"]), _fmt(m["im"]), _fmt(m["modulus"]),
+                     f"{m['frequency_ratio']:.3f}")
+                    for i, m in enumerate(st["multipliers"][:8])]
+            blocks.append(("Floquet multipliers (largest first)", "table",
+                           (("#", "Re μ", "Im μ", "|μ|", "frequency / shaft speed (mod 1)"),
+                            rows)))
     solver = s.get("solver", {})
     blocks.append(("Solver statistics", "table",
                    (("counter", "value"), [(k, _fmt(solver[k])) for k in SOLVER_KEYS

@@ -4,12 +4,13 @@ of the revolution means against the swept parameter."""
 
 import os
 
+import matplotlib.colors
 import matplotlib.pyplot as plt
 import numpy as np
 
 from . import report, rundata, style
 from .errors import PlotInputError
-from .outputs import CONVERGED, index_key, q
+from .outputs import PERIODIC, index_key, q
 
 
 def _label(row, keys):
@@ -31,13 +32,73 @@ def load_sweep(folder):
     for i, row in enumerate(index["rows"]):
         if not isinstance(row, dict) or not isinstance(row.get("id"), str):
             raise PlotInputError(f"{path}: row {i + 1} has no case id")
-        if row.get("status") != CONVERGED:
+        if row.get("status") not in PERIODIC:
             continue
         run = rundata.load_run(os.path.join(folder, row.get("folder", "cases/" + row["id"])))
         cases.append((row, run))
-    if not cases:
+    if not cases and not _is_map(index, keys):
         raise PlotInputError(f"{path}: no converged case to plot")
     return index, keys, cases
+
+
+def _is_map(index, keys):
+    """A two-parameter grid whose rows carry a stability class: a stability map."""
+    return (len(keys) == 2 and index["sweep"].get("combine") == "grid"
+            and any(r.get("stability") for r in index["rows"] if isinstance(r, dict)))
+
+
+def _number(v):
+    """A sweep value as a number for an axis ("40 mm" → 40.0), or None."""
+    if isinstance(v, (int, float)):
+        return float(v)
+    try:
+        return float(str(v).split()[0])
+    except (ValueError, IndexError):
+        return None
+
+
+def _stability_map(index, keys, name, out):
+    """Stable / unstable / not periodic over the two swept parameters, coloured by the
+    largest Floquet multiplier (or, for a run that is not periodic, the estimated one)."""
+    rows = [r for r in index["rows"] if isinstance(r, dict)]
+    xs = [_number(r.get(keys[0])) for r in rows]
+    ys = [_number(r.get(keys[1])) for r in rows]
+    if any(v is None for v in xs + ys):
+        raise PlotInputError(f"{name}: the stability map needs numeric parameter values")
+    unit = lambda k: (str(rows[0].get(k)).split()[1:] or [""])[0]  # noqa: E731
+    fig, ax = plt.subplots(figsize=(7.2, 5.0), layout="constrained")
+    classes = {
+        "stable": ("o", "stable"), "marginal": ("s", "marginal"),
+        "unstable": ("X", "unstable periodic orbit"),
+    }
+    cmap = plt.cm.coolwarm
+    norm = matplotlib.colors.TwoSlopeNorm(vmin=0.0, vcenter=1.0, vmax=1.5)
+    seen = set()
+    for r, x, y in zip(rows, xs, ys):
+        st = r.get("stability") or ""
+        mu = r.get("largest_multiplier")
+        if r.get("status") in PERIODIC:
+            marker, label = classes.get(st, ("o", st or "periodic"))
+        elif r.get("status") == "not periodic":
+            marker, label = "^", f"not periodic: {st}" if st else "not periodic"
+        else:
+            marker, label = "x", r.get("status", "failed")
+        color = cmap(norm(min(mu, 1.5))) if isinstance(mu, (int, float)) else "0.5"
+        ax.scatter([x], [y], s=260, marker=marker, c=[color], edgecolors="k", linewidths=0.8,
+                   label=None if label in seen else label)
+        seen.add(label)
+        if isinstance(mu, (int, float)):
+            ax.annotate(f"{mu:.2f}", (x, y), textcoords="offset points", xytext=(0, 13),
+                        ha="center", fontsize=7)
+    sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    fig.colorbar(sm, ax=ax, label="largest multiplier |μ| (estimated where not periodic)")
+    ax.set_xlabel(f"{keys[0]} [{unit(keys[0])}]")
+    ax.set_ylabel(f"{keys[1]} [{unit(keys[1])}]")
+    ax.margins(0.1)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=4, fontsize=7,
+              frameon=False)
+    ax.set_title(f"Stability of the periodic motion — {name}")
+    return style.save(fig, out, "sweep_stability_map")
 
 
 def _overlay(cases, keys, panels, title, stem, out):
@@ -118,6 +179,10 @@ def plot_sweep(folder):
     name = index["sweep"].get("name", os.path.basename(os.path.normpath(folder)))
     out = os.path.join(folder, "figures")
     written = []
+    if _is_map(index, keys):
+        written += _stability_map(index, keys, name, out)
+    if not cases:
+        return written + _write_report(folder, index, keys, written)
     written += _overlay(cases, keys, [("gap length [mm]", lambda c: c[q("gap_length")] * 1e3)],
                         f"Gap length (paper Fig. 13b/c) — {name}", "sweep_gap_length", out)
     written += _overlay(
@@ -156,10 +221,12 @@ def _write_report(folder, index, keys, written):
             r["status"], fmt(s.get(index_key("moft", "min")), 1e6), fmt(r.get("mean_friction_power_W")),
             fmt(r.get("mean_leakage_m3_s"), 6e7),
             ", ".join(f"{a:g}°–{b:g}°" for a, b in r.get("mixed_lubrication_intervals_deg", [])),
+            r.get("stability", ""),
+            "" if r.get("largest_multiplier") is None else f"{r['largest_multiplier']:.3g}",
             f"{r.get('wall_time_s', 0):.1f}", r.get("reason", "")])
     header = ["case"] + keys + ["status", "min MOFT [µm]", "mean friction power [W]",
-                                "mean leakage [mL/min]", "mixed lubrication", "wall [s]",
-                                "reason"]
+                                "mean leakage [mL/min]", "mixed lubrication", "stability",
+                                "largest |μ|", "wall [s]", "reason"]
     blocks = [("Cases", "table", (header, rows))]
     for path in written:
         if path.endswith(".png"):

@@ -99,6 +99,22 @@ class ProgressPrinter {
 
 }  // namespace
 
+// The periodic-orbit method, its work and what it found, on one line.
+std::string periodic_line(const io::Case& c, const sim::RunResult& r) {
+  const sim::PeriodicOutcome& p = r.periodic;
+  std::string line = fmt::format(
+      "periodic: {}, {} revolutions ({} with sensitivities){}",
+      io::choice_name(c, "periodic.method"), r.revolutions, p.sensitivity_revolutions,
+      p.newton_iterations > 0 ? fmt::format(", {} Newton iterations", p.newton_iterations)
+                              : std::string());
+  if (p.stability) {
+    line += "; " + p.stability->description;
+  } else if (p.diagnosis) {
+    line += "; " + p.diagnosis->text;
+  }
+  return line;
+}
+
 int run_simulation(const RunOptions& options) {
   const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
   const io::Case& c = loaded.value;
@@ -156,17 +172,19 @@ int run_simulation(const RunOptions& options) {
   folder.commit();
   const auto& stats = summary["statistics"];
 
-  if (r.status == RunStatus::kConverged) {
+  if (is_periodic(r.status)) {
     if (!options.quiet) {
       fmt::print(
-          "converged after {} revolutions (change {:.3g} < ε = {}) in {:.1f} s; {} steps, {} film "
+          "{} after {} revolutions (change {:.3g} < ε = {}) in {:.1f} s; {} steps, {} film "
           "solves{}\n",
+          r.status == RunStatus::kConverged ? "converged" : "converged to an UNSTABLE orbit",
           r.revolutions, r.history.back().change, c.periodic.tolerance, r.wall_time_s,
           r.integrator.steps, r.film_solves,
           r.integrator.restarts.empty()
               ? std::string()
               : fmt::format(", {} integrator restart(s) (summary.json: solver.restarts)",
                             r.integrator.restarts.size()));
+      fmt::print("  {}\n", periodic_line(c, r));
       if (!r.samples.empty()) {
         fmt::print(
             "  MOFT min {:.3f} um, mean leakage {:.4g} m^3/s, mean friction power {:.4g} W\n",
@@ -180,6 +198,11 @@ int run_simulation(const RunOptions& options) {
   }
   fmt::print(stderr, "error: run {} after {} revolution(s): {}\n  partial results in {}\n",
              to_string(r.status), r.revolutions, r.failure, dir.string());
+  if (r.status == RunStatus::kNotPeriodic && !options.quiet) {
+    fmt::print(stderr, "  {}\n  the last {} revolutions: {}\n", periodic_line(c, r),
+               std::min<int>(r.revolutions, sim::kTailRevolutions),
+               (dir / "last_revolutions.csv").string());
+  }
   return r.status == RunStatus::kInterrupted ? interrupt_exit_code() : kExitFailure;
 }
 
@@ -200,6 +223,14 @@ int run_bench(const RunOptions& options) {
   fmt::print("  status                     {} after {} revolutions\n", to_string(r.status),
              r.revolutions);
   fmt::print("  wall time                  {:.2f} s\n", r.wall_time_s);
+  fmt::print(
+      "  periodic method            {} ({} revolutions with sensitivities, {} Newton "
+      "iterations)\n",
+      io::choice_name(c, "periodic.method"), r.periodic.sensitivity_revolutions,
+      r.periodic.newton_iterations);
+  if (r.periodic.stability) {
+    fmt::print("  stability                  {}\n", r.periodic.stability->description);
+  }
   if (cs.used) {
     fmt::print(
         "  coarse start               {:.2f} s ({} × {}, {} after {} revolutions, {} film "
@@ -226,7 +257,7 @@ int run_bench(const RunOptions& options) {
   fmt::print(
       "  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
       r.film_solves > 0 ? 1e3 * own_time / static_cast<double>(r.film_solves) : 0.0);
-  if (r.status != RunStatus::kConverged) {
+  if (!is_periodic(r.status)) {
     fmt::print(stderr, "error: {}\n", r.failure);
     return kExitFailure;
   }

@@ -10,14 +10,29 @@ namespace pg {
 
 /// kInvalid is a sweep case whose input was invalid (exit code 3); a run never writes it.
 /// kInterrupted is a run stopped by SIGINT or SIGTERM (exit code 130 or 143).
-enum class RunStatus { kConverged, kNotPeriodic, kFailed, kInvalid, kInterrupted };
+/// kPeriodicUnstable is a converged periodic orbit whose largest Floquet multiplier lies
+/// above 1 + 0.01 (docs/theory.md "Periodic orbits"): a result, exit code 0.
+enum class RunStatus {
+  kConverged,
+  kNotPeriodic,
+  kFailed,
+  kInvalid,
+  kInterrupted,
+  kPeriodicUnstable
+};
 
-inline constexpr std::array<RunStatus, 5> kAllRunStatuses = {
-    RunStatus::kConverged, RunStatus::kNotPeriodic, RunStatus::kFailed, RunStatus::kInvalid,
-    RunStatus::kInterrupted};
+inline constexpr std::array<RunStatus, 6> kAllRunStatuses = {
+    RunStatus::kConverged, RunStatus::kNotPeriodic, RunStatus::kFailed,
+    RunStatus::kInvalid,   RunStatus::kInterrupted, RunStatus::kPeriodicUnstable};
+
+/// Whether the run ended on a periodic orbit (stable, marginal or unstable): its results are
+/// those of a converged revolution.
+constexpr bool is_periodic(RunStatus s) {
+  return s == RunStatus::kConverged || s == RunStatus::kPeriodicUnstable;
+}
 
 /// The status's name in result files: "converged", "not periodic", "failed", "invalid",
-/// "interrupted".
+/// "interrupted", "periodic unstable".
 constexpr std::string_view to_string(RunStatus s) {
   switch (s) {
     case RunStatus::kConverged:
@@ -30,6 +45,8 @@ constexpr std::string_view to_string(RunStatus s) {
       return "invalid";
     case RunStatus::kInterrupted:
       return "interrupted";
+    case RunStatus::kPeriodicUnstable:
+      return "periodic unstable";
   }
   return "failed";
 }

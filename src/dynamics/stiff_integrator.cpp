@@ -1,6 +1,6 @@
 #include "dynamics/stiff_integrator.hpp"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -9,6 +9,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <limits>
+#include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -49,6 +52,82 @@ struct StiffIntegrator::Impl {
   // Counters up to the last reinitialisation (CVodeReInit zeroes CVODE's), and the restarts.
   IntegratorStats accumulated;
 
+  // Forward sensitivities to the initial state (reset_with_sensitivities).
+  N_Vector* ys = nullptr;     // n vectors: column j is ∂y/∂y0_j
+  N_Vector* atols = nullptr;  // their absolute tolerances
+  double relative_tolerance = 0.0;
+  bool sensitivity_error_control = true;
+  bool sens_initialised = false;
+  bool sens_on = false;
+  std::vector<double> scales;      // typical state sizes (difference steps, error weights)
+  std::vector<double> sens_jac;    // J at (sens_t, sens_y), column-major
+  std::vector<double> sens_y;      // the state J was evaluated at
+  std::vector<double> fd_y, fd_f;  // forward-difference scratch (no Jacobian callback)
+  double sens_t = 0.0;
+  bool sens_jac_valid = false;
+  long sensitivity_jacobians = 0;
+
+  // J(t, y) for the variational equations: the cached one where (t, y) is where it was last
+  // evaluated (the staggered corrector asks several times at one state).
+  void sensitivity_jacobian(double t, const double* state, const double* fy) {
+    if (sens_jac_valid && t == sens_t && std::equal(state, state + n, sens_y.begin())) return;
+    if (jacobian) {
+      jacobian(t, state, fy, sens_jac.data());
+    } else {
+      const double root_eps = std::sqrt(std::numeric_limits<double>::epsilon());
+      std::copy(state, state + n, fd_y.begin());
+      const auto un = static_cast<std::size_t>(n);
+      for (int j = 0; j < n; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        const double h = root_eps * std::max(std::abs(state[j]), scales[uj]);
+        fd_y[uj] = state[j] + h;
+        rhs(t, fd_y.data(), fd_f.data());
+        fd_y[uj] = state[j];
+        for (int i = 0; i < n; ++i) {
+          sens_jac[static_cast<std::size_t>(i) + un * uj] =
+              (fd_f[static_cast<std::size_t>(i)] - fy[i]) / h;
+        }
+      }
+    }
+    std::copy(state, state + n, sens_y.begin());
+    sens_t = t;
+    sens_jac_valid = true;
+    ++sensitivity_jacobians;
+  }
+
+  static int sensitivity_callback(int ns, sunrealtype t, N_Vector state, N_Vector ydot,
+                                  N_Vector* sens, N_Vector* ysdot, void* data, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(data);
+    try {
+      self->sensitivity_jacobian(t, N_VGetArrayPointer(state), N_VGetArrayPointer(ydot));
+      const int n = self->n;
+      for (int k = 0; k < ns; ++k) {
+        const double* s = N_VGetArrayPointer(sens[k]);
+        double* d = N_VGetArrayPointer(ysdot[k]);
+        for (int i = 0; i < n; ++i) d[i] = 0.0;
+        for (int j = 0; j < n; ++j) {
+          const double sj = s[j];
+          if (sj == 0.0) continue;
+          const double* col = self->sens_jac.data() + static_cast<std::ptrdiff_t>(n) * j;
+          for (int i = 0; i < n; ++i) d[i] += col[i] * sj;
+        }
+        for (int i = 0; i < n; ++i) {
+          if (!std::isfinite(d[i])) {
+            self->non_finite = true;
+            return 1;
+          }
+        }
+      }
+      return 0;
+    } catch (const RecoverableSolverError& e) {
+      self->recoverable_message = e.what();
+      return 1;
+    } catch (...) {
+      self->pending = std::current_exception();
+      return -1;
+    }
+  }
+
   // CVODE's counters since the last (re)initialisation.
   IntegratorStats counters() const {
     IntegratorStats s;
@@ -85,6 +164,8 @@ struct StiffIntegrator::Impl {
   }
 
   ~Impl() {
+    if (ys) N_VDestroyVectorArray(ys, n);
+    if (atols) N_VDestroyVectorArray(atols, n);
     if (cvode) CVodeFree(&cvode);
     if (ls) SUNLinSolFree(ls);
     if (a) SUNMatDestroy(a);
@@ -192,6 +273,8 @@ StiffIntegrator::StiffIntegrator(int size, Rhs rhs, Jacobian jacobian,
   if (options.min_step > 0) check(CVodeSetMinStep(m.cvode, options.min_step), "CVodeSetMinStep");
   if (options.max_step > 0) check(CVodeSetMaxStep(m.cvode, options.max_step), "CVodeSetMaxStep");
   m.max_restarts = options.max_restarts;
+  m.relative_tolerance = options.relative_tolerance;
+  m.sensitivity_error_control = options.sensitivity_error_control;
 }
 
 StiffIntegrator::~StiffIntegrator() = default;
@@ -201,7 +284,67 @@ void StiffIntegrator::reset(double t0, const double* y0) {
   for (int i = 0; i < m.n; ++i) N_VGetArrayPointer(m.y)[i] = y0[i];
   m.add_counters(m.accumulated);  // CVodeReInit zeroes CVODE's counters
   check(CVodeReInit(m.cvode, t0, m.y), "CVodeReInit");
+  if (m.sens_on) check(CVodeSensToggleOff(m.cvode), "CVodeSensToggleOff");
+  m.sens_on = false;
   t_ = t0;
+}
+
+void StiffIntegrator::reset_with_sensitivities(double t0, const double* y0, const double* scales) {
+  reset(t0, y0);
+  Impl& m = *impl_;
+  const int n = m.n;
+  const auto un = static_cast<std::size_t>(n);
+  if (!m.ys) {
+    m.ys = N_VCloneVectorArray(n, m.y);
+    m.atols = N_VCloneVectorArray(n, m.y);
+    if (!m.ys || !m.atols) throw SolverError("integrator set-up: cannot allocate sensitivities");
+    m.scales.assign(un, 1.0);
+    m.sens_jac.assign(un * un, 0.0);
+    m.sens_y.assign(un, 0.0);
+    m.fd_y.assign(un, 0.0);
+    m.fd_f.assign(un, 0.0);
+  }
+  for (int j = 0; j < n; ++j) {
+    if (!(scales[j] > 0.0) || !std::isfinite(scales[j])) {
+      throw SolverError(
+          fmt::format("integrator set-up: sensitivity scale {} of state {} is not "
+                      "positive",
+                      scales[j], j));
+    }
+    m.scales[static_cast<std::size_t>(j)] = scales[j];
+  }
+  const double* atol = N_VGetArrayPointer(m.atol);
+  for (int j = 0; j < n; ++j) {
+    double* s = N_VGetArrayPointer(m.ys[j]);
+    double* a = N_VGetArrayPointer(m.atols[j]);
+    for (int i = 0; i < n; ++i) {
+      s[i] = i == j ? 1.0 : 0.0;
+      a[i] = atol[i] / scales[j];
+    }
+  }
+  m.sens_jac_valid = false;
+  if (!m.sens_initialised) {
+    check(CVodeSensInit(m.cvode, n, CV_STAGGERED, &Impl::sensitivity_callback, m.ys),
+          "CVodeSensInit");
+    m.sens_initialised = true;
+  } else {
+    check(CVodeSensReInit(m.cvode, CV_STAGGERED, m.ys), "CVodeSensReInit");
+  }
+  check(CVodeSensSVtolerances(m.cvode, m.relative_tolerance, m.atols), "CVodeSensSVtolerances");
+  check(CVodeSetSensErrCon(m.cvode, m.sensitivity_error_control ? SUNTRUE : SUNFALSE),
+        "CVodeSetSensErrCon");
+  m.sens_on = true;
+}
+
+bool StiffIntegrator::sensitivities_on() const { return impl_->sens_on; }
+
+void StiffIntegrator::sensitivities(double* s) const {
+  const Impl& m = *impl_;
+  if (!m.sens_on) throw std::logic_error("StiffIntegrator::sensitivities: they are off");
+  for (int j = 0; j < m.n; ++j) {
+    const double* col = N_VGetArrayPointer(m.ys[j]);
+    std::copy(col, col + m.n, s + static_cast<std::ptrdiff_t>(m.n) * j);
+  }
 }
 
 void StiffIntegrator::advance_to(double t_out, double* y) {
@@ -243,8 +386,13 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     }
     // Restart from the last reached state: CVODE keeps y(t_cur) in its history array.
     check(CVodeGetDky(m.cvode, t_fail, 0, m.y), "CVodeGetDky");
+    if (m.sens_on) check(CVodeGetSensDky(m.cvode, t_fail, 0, m.ys), "CVodeGetSensDky");
     m.add_counters(m.accumulated);
     check(CVodeReInit(m.cvode, t_fail, m.y), "CVodeReInit");
+    if (m.sens_on) {
+      check(CVodeSensReInit(m.cvode, CV_STAGGERED, m.ys), "CVodeSensReInit");
+      m.sens_jac_valid = false;
+    }
     ++(creeping ? m.creep_restarts : m.failure_restarts);
     m.accumulated.restarts.push_back(
         {t_fail, creeping
@@ -255,6 +403,10 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   }
   t_ = t_reached;
   for (int i = 0; i < m.n; ++i) y[i] = N_VGetArrayPointer(m.y)[i];
+  if (m.sens_on) {
+    sunrealtype t_sens = t_reached;
+    check(CVodeGetSens(m.cvode, &t_sens, m.ys), "CVodeGetSens");
+  }
 }
 
 long StiffIntegrator::steps() const {
@@ -266,6 +418,7 @@ long StiffIntegrator::steps() const {
 IntegratorStats StiffIntegrator::stats() const {
   IntegratorStats s = impl_->accumulated;
   impl_->add_counters(s);
+  s.sensitivity_jacobians = impl_->sensitivity_jacobians;
   return s;
 }
 

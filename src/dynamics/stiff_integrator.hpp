@@ -1,6 +1,7 @@
-// The one wrapper around SUNDIALS CVODE (variable-order BDF, Newton with a dense direct
-// linear solver), docs/model.md §8. Every return flag is checked; failures become
-// pg::SolverError naming the time (or what the caller maps it to) and CVODE's reason.
+// The one wrapper around SUNDIALS CVODES (variable-order BDF, Newton with a dense direct
+// linear solver, optionally the forward sensitivities to the initial state), docs/model.md §8.
+// Every return flag is checked; failures become pg::SolverError naming the time (or what the caller
+// maps it to) and CVODE's reason.
 #pragma once
 
 #include <functional>
@@ -26,6 +27,9 @@ struct IntegratorOptions {
   // have their own budget of max_restarts; once it is used up the step limit is max_steps
   // again. 0: never.
   long creep_steps = 0;
+  // Whether the sensitivities (reset_with_sensitivities) take part in the local error test
+  // (CVodeSetSensErrCon): more accurate monodromy matrices, more steps.
+  bool sensitivity_error_control = true;
 };
 
 /// A restart after a failed step: when, and CVODE's flag (CV_CONV_FAILURE, CV_ERR_FAILURE).
@@ -44,6 +48,7 @@ struct IntegratorStats {
   long error_test_failures = 0;
   long nonlinear_iterations = 0;
   long nonlinear_failures = 0;
+  long sensitivity_jacobians = 0;  // Jacobians for the variational equations (one per state)
   int last_order = 0;
   double last_step = 0.0;
   std::vector<IntegratorRestart> restarts;
@@ -64,6 +69,18 @@ class StiffIntegrator {
 
   /// Sets the state at t0 and restarts the method (order 1, new step size).
   void reset(double t0, const double* y0);
+
+  /// As reset(), and integrates the sensitivities S(t) = ∂y(t)/∂y(t0) alongside, from
+  /// S(t0) = I: the variational equations Ṡ = J(t, y) S with J from the Jacobian callback (or
+  /// forward differences of the right-hand side where there is none), evaluated once per
+  /// state CVODES asks at. `scales` (n, > 0): the typical size of each state, which weighs
+  /// the sensitivities' error (∂y/∂y0_j to the state tolerances over scale_j). reset()
+  /// switches the sensitivities off again.
+  void reset_with_sensitivities(double t0, const double* y0, const double* scales);
+  bool sensitivities_on() const;
+  /// S at the time of the last advance_to: column-major n × n, S[i + n j] = ∂y_i/∂y0_j.
+  /// Throws std::logic_error when the sensitivities are off.
+  void sensitivities(double* s) const;
 
   /// Integrates to t_out (CV_NORMAL: interpolated at t_out) and writes y(t_out).
   /// Throws pg::SolverError with `describe(t)` of the failure time and CVODE's reason.

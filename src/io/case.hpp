@@ -117,10 +117,18 @@ struct DynamicsSpec {
 
 enum class PeriodicStart { kCoarse, kConcentric };
 
+/// How the revolution map is driven to its fixed point (docs/theory.md "Periodic orbits").
+enum class PeriodicMethod { kAnderson, kIterate, kShooting };
+/// How the converged orbit's Floquet multipliers are found: estimated from the solve's
+/// secant pairs, from the monodromy matrix of the variational equations, or not at all.
+enum class PeriodicStability { kEstimate, kFloquet, kNone };
+
 struct PeriodicSpec {
   double tolerance = 0;  // ε
   int max_revolutions = 0;
   PeriodicStart start = PeriodicStart::kConcentric;
+  PeriodicMethod method = PeriodicMethod::kAnderson;
+  PeriodicStability stability = PeriodicStability::kEstimate;
 };
 
 struct OutputSpec {

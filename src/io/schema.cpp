@@ -559,6 +559,27 @@ std::vector<Field> build_schema() {
            "coarse run fails, starts concentric. Periodicity is judged on the case's own "
            "mesh either way."},
       {"coarse", "concentric"}, [](auto& c) -> auto& { return c.periodic.start; }));
+  f.push_back(choice(
+      Spec{"periodic.method", P::kDefaulted, "\"anderson\"",
+           "How the revolution map y(kT) → y((k+1)T) is driven to its fixed point "
+           "(docs/theory.md \"Periodic orbits\"). \"iterate\": revolution after revolution. "
+           "\"anderson\": Anderson acceleration of that iteration (depth 3; the default: "
+           "fewest revolutions on the measured cases, docs/performance.md). \"shooting\": "
+           "Newton's method on y(T; y0) − y0 = 0 with the monodromy matrix from the "
+           "variational equations, step limited and backtracked, falling back to one plain "
+           "revolution where the Newton step does not reduce the residual."},
+      {"anderson", "iterate", "shooting"}, [](auto& c) -> auto& { return c.periodic.method; }));
+  f.push_back(choice(
+      Spec{"periodic.stability", P::kDefaulted, "\"estimate\"",
+           "How the Floquet multipliers of the converged orbit are found (docs/theory.md "
+           "\"Periodic orbits\"). \"estimate\": from the revolutions the solve made (the Ritz "
+           "values of its secant pairs: the modes it excited, at no cost; the default). "
+           "\"floquet\": the converged revolution carries the variational equations and its "
+           "monodromy matrix gives every multiplier (one such revolution costs about 2.3 "
+           "plain ones, docs/performance.md; \"shooting\" has it anyway). \"none\". The "
+           "verdict: stable, marginal (largest |μ| within 1 ± 0.01) or unstable (status "
+           "\"periodic unstable\")."},
+      {"estimate", "floquet", "none"}, [](auto& c) -> auto& { return c.periodic.stability; }));
 
   // [output]
   f.push_back(quantity(

@@ -3,6 +3,7 @@
 add_library(pg_sim STATIC
   simulation.cpp
   revolution_map.cpp
+  periodic_report.cpp
   outputs.cpp
   recorder.cpp
 )

@@ -88,6 +88,64 @@ std::vector<std::pair<double, double>> mixed_intervals(
   return runs;
 }
 
+namespace {
+ordered_json multipliers_json(const std::vector<dynamics::FloquetMultiplier>& ms) {
+  ordered_json out = ordered_json::array();
+  for (const auto& m : ms) {
+    out.push_back({{"re", m.value.real()},
+                   {"im", m.value.imag()},
+                   {"modulus", m.modulus},
+                   {"frequency_ratio", m.frequency_ratio}});
+  }
+  return out;
+}
+}  // namespace
+
+ordered_json periodic_json(const io::Case& c, const PeriodicOutcome& p, int revolutions) {
+  ordered_json j;
+  j["method"] = io::choice_name(c, "periodic.method");
+  j["revolutions"] = revolutions;
+  j["sensitivity_revolutions"] = p.sensitivity_revolutions;
+  j["newton_iterations"] = p.newton_iterations;
+  j["notes"] = p.notes;
+  if (p.stability) {
+    const Stability& s = *p.stability;
+    j["stability"] = {
+        {"source", s.source},
+        {"verdict", dynamics::to_string(s.verdict)},
+        {"largest_modulus", s.multipliers.empty() ? 0.0 : s.multipliers.front().modulus},
+        {"largest_frequency_ratio",
+         s.multipliers.empty() ? 0.0 : s.multipliers.front().frequency_ratio},
+        {"marginal_band", dynamics::kMarginalBand},
+        {"multipliers", multipliers_json(s.multipliers)},
+        {"mode",
+         {{"eccentricity_x", s.mode[0]},
+          {"eccentricity_y", s.mode[1]},
+          {"tilt_x", s.mode[2]},
+          {"tilt_y", s.mode[3]},
+          {"outer_edge", s.mode_edges[0]},
+          {"inner_edge", s.mode_edges[1]}}},
+        {"description", s.description}};
+  }
+  if (p.diagnosis) {
+    const Diagnosis& d = *p.diagnosis;
+    j["diagnosis"] = {
+        {"kind", d.kind},
+        {"contraction", d.contraction},
+        {"revolutions_needed", d.revolutions_needed},
+        {"frequency_ratio", d.frequency_ratio},
+        {"amplitude_m", d.amplitude},
+        {"end", d.end},
+        {"growth_per_revolution", d.growth},
+        {"estimated_largest_modulus", d.estimated.empty() ? 0.0 : d.estimated.front().modulus},
+        {"estimated_multipliers", multipliers_json(d.estimated)},
+        {"text", d.text}};
+  }
+  j["estimated_multipliers"] = multipliers_json(p.estimated);
+  j["last_revolutions_file"] = p.tail.empty() ? "" : "last_revolutions.csv";
+  return j;
+}
+
 ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& info) {
   ordered_json summary;
   summary["pistongap"] = {{"version", kVersion}, {"commit", kGitCommit}};
@@ -114,8 +172,12 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
   summary["samples"] = r.samples.size();
   ordered_json history = ordered_json::array();
   for (const auto& h : r.history) {
-    history.push_back(
-        {{"revolution", h.revolution}, {"change", h.change}, {"wall_time_s", h.wall_time_s}});
+    history.push_back({{"revolution", h.revolution},
+                       {"change", h.change},
+                       {"step", h.step},
+                       {"sensitivities", h.sensitivities},
+                       {"accepted", h.accepted},
+                       {"wall_time_s", h.wall_time_s}});
   }
   const sim::CoarseStart& cs = r.coarse_start;
   ordered_json start = {{"kind", c.periodic.start == io::PeriodicStart::kCoarse && cs.used
@@ -134,6 +196,7 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
   }
   summary["periodic_convergence"] = {
       {"tolerance", c.periodic.tolerance}, {"start", start}, {"history", history}};
+  summary["periodic"] = periodic_json(c, r.periodic, r.revolutions);
   const ordered_json stats = statistics(r.samples);
   summary["statistics"] = stats;
   if (!r.samples.empty()) {
@@ -149,7 +212,7 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
   }
   summary["mixed_lubrication_intervals_deg"] = mixed;
   const double revs = std::max(r.revolutions, 1);
-  summary["solver"] = {{"integrator", "SUNDIALS CVODE BDF, dense Newton"},
+  summary["solver"] = {{"integrator", "SUNDIALS CVODES BDF, dense Newton"},
                        {"steps", r.integrator.steps},
                        {"rhs_evaluations", r.integrator.rhs_evaluations},
                        {"jacobian_evaluations", r.integrator.jacobian_evaluations},
@@ -161,7 +224,8 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
                        {"film_solves", r.film_solves},
                        {"steps_per_revolution", static_cast<double>(r.integrator.steps) / revs},
                        {"film_solves_per_revolution", static_cast<double>(r.film_solves) / revs},
-                       {"film_factorizations", r.film_factorizations}};
+                       {"film_factorizations", r.film_factorizations},
+                       {"sensitivity_jacobians", r.integrator.sensitivity_jacobians}};
   ordered_json restarts = ordered_json::array();
   for (const auto& restart : r.integrator.restarts) {
     const double t = restart.time;
@@ -196,10 +260,13 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
                               const RunInfo& info) {
   std::filesystem::create_directories(dir);
   io::write_text_atomically(dir / "timeseries.csv", timeseries_csv(r.samples));
+  if (!r.periodic.tail.empty()) {
+    io::write_text_atomically(dir / "last_revolutions.csv", tail_csv(r.periodic.tail));
+  }
   ordered_json summary = run_summary(c, r, info);
   // Field snapshots at the requested angles and at the minimum MOFT (paper Fig. 10, 12).
   ordered_json snaps = ordered_json::array();
-  if (!r.samples.empty() && r.status != RunStatus::kFailed) {
+  if (!r.samples.empty() && r.status != RunStatus::kFailed) {  // snapshots
     std::filesystem::create_directories(dir / "snapshots");
     std::vector<std::pair<std::string, std::size_t>> wanted;
     for (double a : c.output.snapshot_angles) {

@@ -34,6 +34,9 @@ std::vector<std::pair<double, double>> mixed_intervals(
     const std::vector<dynamics::PistonSnapshot>& samples, double step_deg);
 
 /// summary.json of a run (without the snapshot list, which write_run_folder adds).
+/// The summary's "periodic" object: method, work, multipliers and verdict or diagnosis.
+nlohmann::ordered_json periodic_json(const io::Case& c, const PeriodicOutcome& p, int revolutions);
+
 nlohmann::ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& info);
 
 /// What the result folder of the case takes on disk, roughly: time series rows, snapshot

@@ -25,6 +25,11 @@ dynamics::IntegratorOptions integrator_options(const io::Case& c,
   // Samples come from CVODE's interpolation (CV_NORMAL), so the step is bounded only by
   // dynamics.max_step (shaft angle), which keeps it from stepping over a pressure ramp.
   opts.max_step = c.dynamics.max_step / model.omega();
+  // The monodromy's columns follow the steps the state's error test chooses: with the
+  // sensitivities in the error test the baseline took 15× the steps (the film's active
+  // set switches make ∂f/∂y jump), and the columns agree with differences of whole
+  // revolutions to the accuracy docs/verification.md states without it.
+  opts.sensitivity_error_control = false;
   return opts;
 }
 }  // namespace
@@ -48,7 +53,9 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
                                : dynamics::StiffIntegrator::Jacobian(),
           integrator_options(c, model)),
       states_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(samples_)),
-      interval_steps_(static_cast<std::size_t>(samples_), 0) {
+      interval_steps_(static_cast<std::size_t>(samples_), 0),
+      scales_(static_cast<std::size_t>(n_)) {
+  model.state_scales(scales_.data());
   const double omega = model.omega();
   integrator_.describe_time = [omega](double t) {
     const double deg = std::fmod(omega * t, kTwoPi) * 180.0 / std::numbers::pi;
@@ -58,6 +65,10 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
 }
 
 void RevolutionMap::restart(double t, const double* y) { integrator_.reset(t, y); }
+
+void RevolutionMap::restart_with_sensitivities(double t, const double* y) {
+  integrator_.reset_with_sensitivities(t, y, scales_.data());
+}
 
 void RevolutionMap::advance(int rev, std::vector<double>& y,
                             const std::function<void(int k)>& on_sample) {

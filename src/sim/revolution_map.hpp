@@ -28,6 +28,17 @@ class RevolutionMap {
 
   /// Sets the state at time t and restarts the integrator (order 1, new step size).
   void restart(double t, const double* y);
+  /// As restart(), with the variational equations integrated alongside from the identity
+  /// (the sensitivities weighed by the model's state scales); the next advance() then gives
+  /// the revolution's monodromy matrix. restart() switches them off.
+  void restart_with_sensitivities(double t, const double* y);
+  /// ∂y(rev T)/∂y((rev − 1) T) after an advance() from restart_with_sensitivities()
+  /// (column-major n × n).
+  void monodromy(double* m) const { integrator_.sensitivities(m); }
+
+  /// The states at the samples stored by the last advance() ([stored × n]).
+  const std::vector<double>& sample_states() const { return states_; }
+  int stored_samples() const { return stored_; }
 
   /// Integrates revolution `rev` (1-based, from (rev − 1) T to rev T) from the integrator's
   /// current state, which `y` holds on entry; writes y(rev T). Keeps the states at the
@@ -56,6 +67,7 @@ class RevolutionMap {
   dynamics::StiffIntegrator integrator_;
   std::vector<double> states_;        // [samples × n] of the last revolution
   std::vector<long> interval_steps_;  // BDF steps in the interval ending at each sample
+  std::vector<double> scales_;        // the model's state scales
   long steps_so_far_ = 0;
   int stored_ = 0;
   std::array<double, 4> rate_max_{};

@@ -15,6 +15,7 @@
 #include "dynamics/stiff_integrator.hpp"
 #include "film/film_solver.hpp"
 #include "io/case.hpp"
+#include "sim/periodic_report.hpp"
 
 namespace pg::sim {
 
@@ -32,6 +33,23 @@ struct ConvergenceEntry {
   int revolution = 0;
   double change = 0;  // max relative change of the state over the revolution (docs/model.md §8)
   double wall_time_s = 0;
+  std::string step = "iterate";  // how its start was chosen (periodic.method)
+  bool sensitivities = false;    // the variational equations rode along
+  bool accepted = true;          // false: a rejected Newton or Anderson trial
+};
+
+/// What the periodic-orbit method did and found (docs/theory.md "Periodic orbits").
+struct PeriodicOutcome {
+  io::PeriodicMethod method = io::PeriodicMethod::kAnderson;
+  int sensitivity_revolutions = 0;  // revolutions with the variational equations
+  int newton_iterations = 0;
+  std::vector<std::string> notes;      // fallbacks taken
+  std::optional<Stability> stability;  // of the converged orbit (periodic.stability)
+  std::optional<Diagnosis> diagnosis;  // of a run that is not periodic
+  // Multipliers estimated from the last run of plain iterations (Ritz values; empty when
+  // fewer than three revolutions iterated in a row).
+  std::vector<dynamics::FloquetMultiplier> estimated;
+  std::vector<TailSample> tail;  // the last kTailRevolutions revolutions
 };
 
 /// The coarse-mesh run that gives the first revolution its initial state (periodic.start).
@@ -57,6 +75,7 @@ struct RunResult {
   std::vector<dynamics::PistonSnapshot> samples;  // of the last (converged) revolution
   std::vector<ConvergenceEntry> history;
   CoarseStart coarse_start;
+  PeriodicOutcome periodic;
   std::vector<double> final_state;  // at the end of the last completed revolution
   dynamics::IntegratorStats integrator;
   long film_solves = 0;

@@ -323,6 +323,7 @@ CaseFolder inspect_case_folder(const fs::path& dir, const std::string& expected_
       return folder;
     case RunStatus::kConverged:
     case RunStatus::kNotPeriodic:
+    case RunStatus::kPeriodicUnstable:
       break;
   }
   if (!summary) {
@@ -481,8 +482,8 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
     write_case_record(it->tmp, s, *it->c, it->overrides, status, reason, code, wall);
     finish_case(it->tmp, case_dir(o.out_dir, *it->c));
     ++tally.done;
-    if (status != RunStatus::kConverged) ++tally.failed;
-    if (!o.quiet && status != RunStatus::kConverged) {
+    if (!is_periodic(status)) ++tally.failed;
+    if (!o.quiet && !is_periodic(status)) {
       fmt::print(stderr, "{}case {} {}: {}\n", who, it->c->id, to_string(status), reason);
     }
     running.erase(it);
@@ -497,8 +498,9 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
   ordered_json rows = ordered_json::array();
   std::vector<std::string> header = {"id"};
   for (const auto& p : s.parameters) header.push_back(p.key);
-  for (const char* h : {"status", "reason", "revolutions", "mean_leakage [m^3/s]",
-                        "mean_friction_power [W]", "mixed_lubrication_deg"}) {
+  for (const char* h :
+       {"status", "reason", "revolutions", "mean_leakage [m^3/s]", "mean_friction_power [W]",
+        "mixed_lubrication_deg", "stability", "largest_multiplier", "whirl_frequency_ratio"}) {
     header.emplace_back(h);
   }
   for (const auto& [col, stat] : index_statistics()) header.push_back(statistic_key(col, stat));
@@ -527,15 +529,15 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
         check.status.empty() ? std::string(to_string(RunStatus::kFailed)) : check.status;
     std::string reason =
         rec.contains("reason") && rec["reason"].is_string() ? rec["reason"].get<std::string>() : "";
-    const bool ended =
-        status == to_string(RunStatus::kConverged) || status == to_string(RunStatus::kNotPeriodic);
+    const auto parsed = parse_run_status(status);
+    const bool ended = parsed && (is_periodic(*parsed) || *parsed == RunStatus::kNotPeriodic);
     if (check.status.empty() || (ended && !check.finished)) {
       status = to_string(RunStatus::kFailed);
       reason = "the case folder is damaged: " + check.problem;
       sum = ordered_json::object();
     }
     ++tally.done;
-    if (parse_run_status(status) != RunStatus::kConverged) ++tally.failed;
+    if (const auto st = parse_run_status(status); !st || !is_periodic(*st)) ++tally.failed;
     auto number_or_null = [](const ordered_json& j, const char* key) {
       if (j.contains(key) && j[key].is_object() && j[key].contains("value") &&
           j[key]["value"].is_number()) {
@@ -564,6 +566,34 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
       }
     }
     row["mixed_lubrication_intervals_deg"] = mixed_rows;
+    // The periodic orbit's stability (Floquet) or, for a run that is not periodic, its
+    // diagnosis: the stability map's colour and class.
+    row["stability"] = "";
+    row["largest_multiplier"] = ordered_json();
+    row["whirl_frequency_ratio"] = ordered_json();
+    if (sum.contains("periodic") && sum["periodic"].is_object()) {
+      const auto& per = sum["periodic"];
+      if (per.contains("stability") && per["stability"].is_object()) {
+        const auto& st = per["stability"];
+        row["stability"] = st.value("verdict", "");
+        if (st.contains("largest_modulus") && st["largest_modulus"].is_number()) {
+          row["largest_multiplier"] = st["largest_modulus"];
+        }
+        if (st.contains("largest_frequency_ratio") && st["largest_frequency_ratio"].is_number()) {
+          row["whirl_frequency_ratio"] = st["largest_frequency_ratio"];
+        }
+      } else if (per.contains("diagnosis") && per["diagnosis"].is_object()) {
+        const auto& dg = per["diagnosis"];
+        row["stability"] = dg.value("kind", "");
+        if (dg.contains("estimated_largest_modulus") &&
+            dg["estimated_largest_modulus"].is_number()) {
+          row["largest_multiplier"] = dg["estimated_largest_modulus"];
+        }
+        if (dg.contains("frequency_ratio") && dg["frequency_ratio"].is_number()) {
+          row["whirl_frequency_ratio"] = dg["frequency_ratio"];
+        }
+      }
+    }
     ordered_json stats = ordered_json::object();
     if (sum.contains("statistics") && sum["statistics"].is_object()) {
       for (const auto& [col, stat] : index_statistics()) {
@@ -596,6 +626,9 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
                fmt::format("{:g}..{:g}", iv[0].get<double>(), iv[1].get<double>());
     }
     cells.push_back(mixed);
+    cells.push_back(row["stability"].get<std::string>());
+    cells.push_back(num(row["largest_multiplier"]));
+    cells.push_back(num(row["whirl_frequency_ratio"]));
     for (const auto& [col, stat] : index_statistics()) {
       const std::string k = statistic_key(col, stat);
       cells.push_back(stats.contains(k) ? num(stats[k]) : std::string());

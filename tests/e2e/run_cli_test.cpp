@@ -107,6 +107,40 @@ TEST(RunCli, NotPeriodicKeepsResultsAndExitsNonZero) {
   EXPECT_EQ(s["status"], "not periodic");
   EXPECT_NE(s["failure"].get<std::string>().find("within 1 revolutions"), std::string::npos);
   EXPECT_EQ(count_lines(read_file(out / "timeseries.csv")), 1 + 720);
+  // The diagnosis names what it saw, and the last revolutions are kept.
+  EXPECT_TRUE(s["periodic"]["diagnosis"]["kind"].is_string());
+  EXPECT_FALSE(s["periodic"]["diagnosis"]["text"].get<std::string>().empty());
+  EXPECT_EQ(count_lines(read_file(out / "last_revolutions.csv")), 1 + 720);
+}
+
+TEST(RunCli, ShootingPrintsAndWritesMethodWorkMultipliersAndVerdict) {
+  const auto dir = scratch_dir("run-shooting");
+  const auto out = dir / "o";
+  const std::string coarse = " --set film.elements_circumferential=12 --set film.elements_axial=8";
+  const auto r = run_cli("run " + quoted(baseline_case()) + coarse +
+                             " --set 'periodic.method=\"shooting\"' --out " + quoted(out),
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("periodic: shooting"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Newton iterations"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Floquet multipliers of the monodromy matrix"), std::string::npos) << r.out;
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  const auto& p = s["periodic"];
+  EXPECT_EQ(p["method"], "shooting");
+  EXPECT_GE(p["newton_iterations"].get<int>(), 1);
+  EXPECT_EQ(p["sensitivity_revolutions"].get<int>(), s["revolutions"].get<int>());
+  EXPECT_EQ(p["stability"]["source"], "monodromy");
+  EXPECT_EQ(p["stability"]["multipliers"].size(), 12u);  // the dynamic model's 12 states
+  // Sorted by modulus, and the verdict follows the largest (docs/theory.md).
+  const auto& m = p["stability"]["multipliers"];
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    EXPECT_LE(m[i]["modulus"].get<double>(), m[i - 1]["modulus"].get<double>());
+  }
+  const double top = m[0]["modulus"].get<double>();
+  EXPECT_EQ(p["stability"]["verdict"], top < 0.99   ? "stable"
+                                       : top > 1.01 ? "unstable"
+                                                    : "marginal");
+  EXPECT_EQ(s["status"], top > 1.01 ? "periodic unstable" : "converged");
 }
 
 TEST(RunCli, FailureMidwayKeepsWhatWasComputedAndSaysWhere) {

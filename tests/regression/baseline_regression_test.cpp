@@ -18,11 +18,15 @@ namespace {
 // (a 0.1 % physics change is 1000 times larger).
 constexpr double kGoldenRelTol = 1e-6;
 
+// Plain iteration, the method the golden values were made with: Anderson (the default since
+// issue 18) lands on another revolution within ε of the same orbit, which is a different
+// number at 1e-6; PumpPeriodic.BaselineMethodsAgree* checks the methods against each other.
 nlohmann::ordered_json measure(const std::string& model) {
-  const auto c = pg::io::load_case(pg::testing::baseline_case(),
-                                   {"film.elements_circumferential=16", "film.elements_axial=10",
-                                    "dynamics.model=\"" + model + "\""})
-                     .value;
+  const auto c =
+      pg::io::load_case(pg::testing::baseline_case(),
+                        {"film.elements_circumferential=16", "film.elements_axial=10",
+                         "dynamics.model=\"" + model + "\"", "periodic.method=\"iterate\""})
+          .value;
   pg::sim::Simulation sim(c);
   const auto r = sim.run();
   nlohmann::ordered_json j;
