@@ -36,6 +36,7 @@ pg_test_suite(pg_unit_tests unit
   unit/outputs_test.cpp
   unit/shipped_files_test.cpp
   unit/input_files_test.cpp
+  unit/periodic_report_test.cpp
 )
 # Every layer from core/ to study/ has unit tests here; study/ and sim/ bring the layers below.
 target_link_libraries(pg_unit_tests PRIVATE pg_app pg_study pg_sim nlohmann_json::nlohmann_json)

@@ -93,14 +93,18 @@ Stability analyse_stability(const io::Case& c, const dynamics::MicroMotionModel&
     return s;
   }
   const double ratio = e[0] > 0 && e[1] > 0 ? std::min(e[0], e[1]) / std::max(e[0], e[1]) : 0.0;
-  s.description = fmt::format(
-      "{} ({}): largest multiplier {}; its mode moves mostly {}, {} at the {} edge{}",
-      dynamics::to_string(a.verdict),
-      source == "monodromy" ? "Floquet multipliers of the monodromy matrix"
-                            : "multipliers estimated from the revolutions",
-      multiplier_text(a.multipliers.front()), coords, ratio > 0.8 ? "about equally" : "most",
-      e[0] >= e[1] ? "outer (case-side)" : "inner (chamber-side)",
-      ratio > 0.8 ? " as at the other" : "");
+  s.description =
+      fmt::format("{} ({}): largest multiplier {}{}; its mode moves mostly {}, {} at the {} edge{}",
+                  dynamics::to_string(a.verdict),
+                  source == "monodromy" ? "Floquet multipliers of the monodromy matrix"
+                                        : "multipliers estimated from the revolutions",
+                  multiplier_text(a.multipliers.front()),
+                  a.verdict == dynamics::FloquetVerdict::kUnstable
+                      ? fmt::format(", growing ×{:.3f} a revolution", a.multipliers.front().modulus)
+                      : std::string(),
+                  coords, ratio > 0.8 ? "about equally" : "most",
+                  e[0] >= e[1] ? "outer (case-side)" : "inner (chamber-side)",
+                  ratio > 0.8 ? " as at the other" : "");
   return s;
 }
 
@@ -136,6 +140,7 @@ Diagnosis diagnose(const io::Case& c, const std::vector<double>& changes,
     if (v.size() == samples) full.push_back(v);
   }
   const std::size_t nk = full.size();
+  bool doubling = false;
   if (nk >= 3 && samples > 0) {
     std::array<std::vector<std::complex<double>>, 2> mean;
     for (int e = 0; e < 2; ++e) mean[static_cast<std::size_t>(e)].assign(samples, 0.0);
@@ -162,9 +167,12 @@ Diagnosis diagnose(const io::Case& c, const std::vector<double>& changes,
     const std::size_t end = amp[1].back() > amp[0].back() ? 1 : 0;
     d.end = end == 0 ? "outer" : "inner";
     d.amplitude = amp[end].back();
-    d.growth = amp[end].front() > 0
-                   ? std::pow(amp[end].back() / amp[end].front(), 1.0 / static_cast<double>(nk - 1))
-                   : 1.0;
+    // Growth over the last (up to) four kept revolutions: a transient that passes near an
+    // unstable orbit first decays and then grows, and the recent trend is what matters.
+    const std::size_t first = nk > 4 ? nk - 4 : 0;
+    d.growth = amp[end][first] > 0 ? std::pow(amp[end].back() / amp[end][first],
+                                              1.0 / static_cast<double>(nk - 1 - first))
+                                   : 1.0;
     // Its frequency: the largest peak of the DFT of the deviation over all kept samples,
     // scanned in shaft orders in [−2, 2] (a precession +x → +y is positive).
     double best = -1, best_f = 0;
@@ -192,28 +200,43 @@ Diagnosis diagnose(const io::Case& c, const std::vector<double>& changes,
         one = std::max(one, std::abs(dev(nk - 1, j, end) - dev(nk - 2, j, end)));
         two = std::max(two, std::abs(dev(nk - 1, j, end) - dev(nk - 3, j, end)));
       }
-      if (one > 0 && two < kDoublingRatio * one) d.kind = "period doubling";
+      doubling = one > 0 && two < kDoublingRatio * one;
     }
   }
   const double frac = std::abs(d.frequency_ratio - std::round(d.frequency_ratio));
-  const bool whirl = nk >= 3 && frac > kHarmonicBand;
-  if (d.kind.empty()) {
-    if (monotone && d.contraction < 1 && d.contraction > 0) {
-      d.kind = whirl ? "decaying whirl" : "slow convergence";
-    } else if (nk >= 3 && d.growth > 1 + kGrowthBand) {
-      d.kind = "growing whirl";
-    } else if (nk >= 3 && d.growth < 1 - kGrowthBand) {
-      d.kind = "decaying whirl";
-    } else if (whirl) {
-      d.kind = "sustained whirl";
-    } else {
-      d.kind = "irregular";
+  // Removing the mean over the kept revolutions at each sample takes out the whole orders
+  // exactly, so a non-periodic motion without a frequency of its own (a slow drift) peaks
+  // at about one window bin, 1/nk, from a whole order: a whirl must lie farther than that.
+  const bool whirl = nk >= 3 && frac > std::max(kHarmonicBand, 1.5 / static_cast<double>(nk));
+  // Decaying: the change (geometric mean of its last four ratios) or the non-periodic
+  // amplitude falls by more than the band a revolution.
+  const bool change_decays = d.contraction > 0 && d.contraction < 1 - kGrowthBand;
+  const bool decaying = change_decays || (nk >= 3 && d.growth < 1 - kGrowthBand);
+  const bool converging = monotone && d.contraction < 1 && d.contraction > 0;
+  // A decaying motion is a slow approach to the orbit (alternating from revolution to
+  // revolution where the multiplier is real and negative), whatever its shape; period
+  // doubling is a two-revolution motion that does not decay.
+  if (converging || decaying) {
+    d.kind = whirl ? "decaying whirl" : "slow convergence";
+    const double rho = change_decays || converging ? d.contraction : d.growth;
+    if (!changes.empty() && rho > 0 && rho < 1) {
+      d.contraction = rho;
+      d.revolutions_needed = static_cast<int>(
+          std::ceil(std::log(c.periodic.tolerance / changes.back()) / std::log(rho)));
     }
+  } else if (doubling) {
+    d.kind = "period doubling";
+  } else if (nk >= 3 && d.growth > 1 + kGrowthBand) {
+    d.kind = "growing whirl";
+  } else if (whirl) {
+    d.kind = "sustained whirl";
+  } else {
+    d.kind = "irregular";
   }
   std::string t = fmt::format("{}: ", d.kind);
   if (d.kind == "slow convergence" || (d.kind == "decaying whirl" && d.revolutions_needed > 0)) {
     t += fmt::format(
-        "the change falls by {:.3f} per revolution; about {} more revolutions to "
+        "the motion decays by {:.3f} per revolution; about {} more revolutions to "
         "ε = {}",
         d.contraction, std::max(d.revolutions_needed, 1), c.periodic.tolerance);
   } else if (d.kind == "period doubling") {
