@@ -371,7 +371,9 @@ FloquetAnalysis analyse_monodromy(int n, const std::vector<double>& monodromy) {
   std::stable_sort(order.begin(), order.end(),
                    [&](int x, int y) { return std::abs(ev(x)) > std::abs(ev(y)); });
   for (const int i : order) a.multipliers.push_back(make_multiplier(ev(i)));
-  const auto v = es.eigenvectors().col(order.front());
+  // eigenvectors() returns its matrix by value: keep it before taking a column.
+  const Eigen::MatrixXcd vectors = es.eigenvectors();
+  const auto v = vectors.col(order.front());
   for (int i = 0; i < n; ++i) a.dominant_mode.push_back(v(i));
   const double top = a.multipliers.front().modulus;
   a.verdict = top > 1.0 + kMarginalBand   ? FloquetVerdict::kUnstable
@@ -409,7 +411,8 @@ FloquetAnalysis estimate_floquet(const std::vector<std::vector<double>>& starts,
     if (std::abs(es.eigenvalues()(i)) > std::abs(es.eigenvalues()(top))) top = i;
   }
   sort_by_modulus(out.multipliers);
-  const Eigen::VectorXcd mode = dx.cast<std::complex<double>>() * es.eigenvectors().col(top);
+  const Eigen::MatrixXcd vectors = es.eigenvectors();  // by value (see analyse_monodromy)
+  const Eigen::VectorXcd mode = dx.cast<std::complex<double>>() * vectors.col(top);
   for (Eigen::Index r = 0; r < n; ++r) {
     out.dominant_mode.push_back(mode(r) * scales[static_cast<std::size_t>(r)]);
   }
