@@ -294,11 +294,7 @@ class Solver {
           fmt::format("period {}: no residual decrease along the Newton step; one plain iteration",
                       s_.periods));
       const std::vector<double> xs = s_.end;
-      try {
-        change = period(xs, g, true, true, "iterate (fallback)");
-      } catch (const SolverError&) {
-        throw;
-      }
+      change = period(xs, g, true, true, "iterate (fallback)");
       x = xs;
       accept(x, g, true);
     }
@@ -348,6 +344,13 @@ FloquetMultiplier make_multiplier(std::complex<double> mu) {
 }
 
 namespace {
+// The verdict of the largest modulus (kMarginalBand).
+FloquetVerdict verdict_of(double largest) {
+  if (largest > 1.0 + kMarginalBand) return FloquetVerdict::kUnstable;
+  if (largest < 1.0 - kMarginalBand) return FloquetVerdict::kStable;
+  return FloquetVerdict::kMarginal;
+}
+
 void sort_by_modulus(std::vector<FloquetMultiplier>& m) {
   std::stable_sort(m.begin(), m.end(), [](const FloquetMultiplier& a, const FloquetMultiplier& b) {
     return a.modulus > b.modulus;
@@ -376,9 +379,7 @@ FloquetAnalysis analyse_monodromy(int n, const std::vector<double>& monodromy) {
   const auto v = vectors.col(order.front());
   for (int i = 0; i < n; ++i) a.dominant_mode.push_back(v(i));
   const double top = a.multipliers.front().modulus;
-  a.verdict = top > 1.0 + kMarginalBand   ? FloquetVerdict::kUnstable
-              : top < 1.0 - kMarginalBand ? FloquetVerdict::kStable
-                                          : FloquetVerdict::kMarginal;
+  a.verdict = verdict_of(top);
   return a;
 }
 
@@ -417,9 +418,7 @@ FloquetAnalysis estimate_floquet(const std::vector<std::vector<double>>& starts,
     out.dominant_mode.push_back(mode(r) * scales[static_cast<std::size_t>(r)]);
   }
   const double topm = out.multipliers.front().modulus;
-  out.verdict = topm > 1.0 + kMarginalBand   ? FloquetVerdict::kUnstable
-                : topm < 1.0 - kMarginalBand ? FloquetVerdict::kStable
-                                             : FloquetVerdict::kMarginal;
+  out.verdict = verdict_of(topm);
   return out;
 }
 
