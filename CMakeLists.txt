@@ -67,12 +67,47 @@ execute_process(COMMAND git describe --always --dirty --abbrev=12
 if(NOT PISTONGAP_GIT_COMMIT)
   set(PISTONGAP_GIT_COMMIT "unknown")
 endif()
-# The plotting package (python/pistongap_plot): found in the source tree by a build, in
-# share/pistongap/python after `cmake --install`.
+# The Python package (python/pistongap: the API, and pistongap.plot, which `pistongap plot`
+# runs): its compiled module pistongap._core (pybind11, src/python) for Debian's
+# /usr/bin/python3, not in the sanitizer build (the interpreter is not instrumented).
+# In the build tree: build/<preset>/python (PYTHONPATH); installed into the interpreter's
+# dist-packages under the prefix. `pistongap plot` finds the package in the build tree, the
+# source tree or the installed one (version.hpp).
 include(GNUInstallDirs)
+set(PISTONGAP_PYTHON "AUTO" CACHE STRING "The Python module pistongap._core: ON, OFF or AUTO")
+set(PISTONGAP_WITH_PYTHON OFF)
+if(NOT PISTONGAP_PYTHON STREQUAL "OFF" AND NOT PISTONGAP_SANITIZE)
+  # The python3 first on PATH may be another interpreter, without numpy (docs/python.md).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the module is for")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  if(PISTONGAP_PYTHON STREQUAL "ON")
+    find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 2.10 CONFIG REQUIRED)
+  else()
+    find_package(Python 3 COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 2.10 CONFIG)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(PISTONGAP_WITH_PYTHON ON)
+    # The static layers are linked into the module (a shared object).
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  endif()
+endif()
+message(STATUS "pistongap: Python module ${PISTONGAP_WITH_PYTHON}")
+if(PISTONGAP_WITH_PYTHON)
+  set(PISTONGAP_PYTHON_SITE
+      ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages
+      CACHE STRING "Where cmake --install puts the package, under the prefix")
+else()
+  set(PISTONGAP_PYTHON_SITE ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages
+      CACHE STRING "Where cmake --install puts the package, under the prefix")
+endif()
 set(PISTONGAP_PYTHON_DIR ${CMAKE_SOURCE_DIR}/python)
-set(PISTONGAP_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_FULL_DATADIR}/pistongap/python)
-install(DIRECTORY python/pistongap_plot DESTINATION ${CMAKE_INSTALL_DATADIR}/pistongap/python
+set(PISTONGAP_PYTHON_BUILD_DIR ${CMAKE_BINARY_DIR}/python)
+set(PISTONGAP_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_PREFIX}/${PISTONGAP_PYTHON_SITE})
+install(DIRECTORY python/pistongap DESTINATION ${PISTONGAP_PYTHON_SITE}
         PATTERN "__pycache__" EXCLUDE)
 configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/pistongap/version.hpp @ONLY)
 
@@ -87,6 +122,9 @@ add_subdirectory(src/study)
 add_subdirectory(src/tribology)
 add_subdirectory(src/elastic)
 add_subdirectory(src/app)
+if(PISTONGAP_WITH_PYTHON)
+  add_subdirectory(src/python)
+endif()
 add_subdirectory(fuzz)
 
 if(PISTONGAP_BUILD_TESTS)

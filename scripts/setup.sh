@@ -8,7 +8,8 @@ packages=(
   cmake ninja-build g++ git
   libeigen3-dev libsundials-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-matplotlib python3-numpy
+  python3-matplotlib python3-numpy python3-scipy python3-pandas
+  pybind11-dev python3-pybind11 python3-pytest
   libopenmpi-dev openmpi-bin
   clang-format clang-tidy clang libclang-rt-dev
   libdeal.ii-dev libfftw3-dev libgmsh-dev libsuitesparse-dev pkg-config

@@ -7,7 +7,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "python"))
-from pistongap_plot import rundata  # noqa: E402
+from pistongap.plot import rundata  # noqa: E402
 import numpy as np  # noqa: E402
 
 

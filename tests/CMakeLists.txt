@@ -113,3 +113,19 @@ if(NOT PISTONGAP_SANITIZE)
   add_dependencies(pg_elastic_cli_tests pistongap pistongap-solid)
   target_link_libraries(pg_elastic_cli_tests PRIVATE pg_core nlohmann_json::nlohmann_json)
 endif()
+
+# The Python API (python/pistongap, docs/python.md): pytest through /usr/bin/python3, one
+# CTest test per file of tests/python, label `python`, against the build tree's package and
+# binary.
+if(PISTONGAP_WITH_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file IN LISTS python_tests)
+    get_filename_component(stem ${file} NAME_WE)
+    add_test(NAME python.${stem}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${stem} PROPERTIES
+      LABELS python
+      ENVIRONMENT "PYTHONPATH=${PISTONGAP_PYTHON_BUILD_DIR};PISTONGAP_BINARY=$<TARGET_FILE:pistongap>;PG_SOURCE_DIR=${PROJECT_SOURCE_DIR};PISTONGAP_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -3,10 +3,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "app/api.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "film/film_model.hpp"
@@ -51,10 +55,7 @@ std::string command_line(int argc, char** argv) {
   return line;
 }
 
-io::LoadedCase load_checked_case(const std::string& path,
-                                 const std::vector<std::string>& overrides) {
-  io::LoadedCase loaded = io::load_case(path, overrides);
-  const io::Case& c = loaded.value;
+void check_case(const io::Case& c) {
   pump::validate_geometry(c);
   // A mesh beyond the machine is bad input, found before anything is computed.
   const film::FilmModel film(c);
@@ -68,6 +69,12 @@ io::LoadedCase load_checked_case(const std::string& path,
         c.source_path, c.film.elements_circumferential, c.film.elements_axial, need / 1e9,
         film.estimated_solve_seconds(), have / 1e9));
   }
+}
+
+io::LoadedCase load_checked_case(const std::string& path,
+                                 const std::vector<std::string>& overrides) {
+  io::LoadedCase loaded = io::load_case(path, overrides);
+  check_case(loaded.value);
   return loaded;
 }
 
@@ -116,28 +123,8 @@ std::string display(const io::Field& f, const io::Value& v) {
 
 }  // namespace
 
-int run_check(const CheckOptions& options) {
-  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
-  const io::Case& c = loaded.value;
+std::vector<DerivedQuantity> derived_quantities(const io::Case& c) {
   const pump::Kinematics k(c);
-
-  fmt::print("pistongap {} ({}): case {} is valid.\n", kVersion, kGitCommit, options.case_path);
-  fmt::print("\nResolved case (display units; values not in the file are marked):\n");
-  for (const auto& section : io::case_sections()) {
-    bool header = false;
-    for (const auto& f : io::case_schema()) {
-      if (f.key.substr(0, f.key.find('.')) != section.name) continue;
-      const auto v = f.get(c);
-      if (!v) continue;
-      if (!header) {
-        fmt::print("[{}]\n", section.name);
-        header = true;
-      }
-      fmt::print("  {:<26} {}{}\n", f.key.substr(f.key.find('.') + 1), display(f, *v),
-                 origin_tag(loaded, f.key));
-    }
-  }
-
   const double sigma =
       tribology::composite_roughness(c.surfaces.piston_roughness, c.surfaces.bore_roughness);
   const double area = std::numbers::pi * c.piston.radius * c.piston.radius;
@@ -169,37 +156,86 @@ int run_check(const CheckOptions& options) {
     p_max = std::max(p_max, p_dc(phi));
   }
 
-  auto row = [](const char* name, const std::string& value) {
-    fmt::print("  {:<34} {}\n", name, value);
+  std::vector<DerivedQuantity> rows;
+  auto row = [&rows](const char* label, const std::string& text,
+                     std::vector<std::pair<std::string, std::pair<double, std::string>>> values) {
+    rows.push_back({label, text, std::move(values)});
   };
-  fmt::print("\nDerived quantities:\n");
-  row("stroke L_stroke", fmt::format("{:.2f} mm", k.stroke() * 1e3));
-  row("minimum overlap L_min (at ODC)", fmt::format("{:.2f} mm", k.min_overlap() * 1e3));
-  row("block position z_case", fmt::format("{:.3f} mm", k.block_position() * 1e3));
-  row("cylinder-length ratio α_L", fmt::format("{:.3f}{}", alpha, alpha >= 1.0 ? " (≥ 1)" : ""));
-  row("interface", interface);
-  row("gap length min / max", fmt::format("{:.2f} mm / {:.2f} mm", gap_min * 1e3, gap_max * 1e3));
-  row("composite roughness σ", fmt::format("{:.4g} um", sigma * 1e6));
-  row("c/σ", sigma > 0 ? fmt::format("{:.4g}", c.bore.clearance / sigma) : "∞ (smooth surfaces)");
-  row("variance ratio V_r1 − V_r2",
-      fmt::format("{:.4f}", tribology::variance_ratio_difference(c.surfaces.piston_roughness,
-                                                                 c.surfaces.bore_roughness)));
+  row("stroke L_stroke", fmt::format("{:.2f} mm", k.stroke() * 1e3),
+      {{"stroke", {k.stroke(), "m"}}});
+  row("minimum overlap L_min (at ODC)", fmt::format("{:.2f} mm", k.min_overlap() * 1e3),
+      {{"min_overlap", {k.min_overlap(), "m"}}});
+  row("block position z_case", fmt::format("{:.3f} mm", k.block_position() * 1e3),
+      {{"block_position", {k.block_position(), "m"}}});
+  row("cylinder-length ratio α_L", fmt::format("{:.3f}{}", alpha, alpha >= 1.0 ? " (≥ 1)" : ""),
+      {{"cylinder_length_ratio", {alpha, "1"}}});
+  row("interface", interface, {});
+  row("gap length min / max", fmt::format("{:.2f} mm / {:.2f} mm", gap_min * 1e3, gap_max * 1e3),
+      {{"gap_length_min", {gap_min, "m"}}, {"gap_length_max", {gap_max, "m"}}});
+  row("composite roughness σ", fmt::format("{:.4g} um", sigma * 1e6),
+      {{"composite_roughness", {sigma, "m"}}});
+  row("c/σ", sigma > 0 ? fmt::format("{:.4g}", c.bore.clearance / sigma) : "∞ (smooth surfaces)",
+      {{"clearance_over_roughness",
+        {sigma > 0 ? c.bore.clearance / sigma : std::numeric_limits<double>::infinity(), "1"}}});
+  const double vr =
+      tribology::variance_ratio_difference(c.surfaces.piston_roughness, c.surfaces.bore_roughness);
+  row("variance ratio V_r1 − V_r2", fmt::format("{:.4f}", vr),
+      {{"variance_ratio_difference", {vr, "1"}}});
   if (!c.surfaces.contact_modulus_given) {
-    row("composite modulus E'", fmt::format("{:.4g} GPa", e_prime * 1e-9));
+    row("composite modulus E'", fmt::format("{:.4g} GPa", e_prime * 1e-9),
+        {{"composite_modulus", {e_prime, "Pa"}}});
   }
-  row("contact modulus K·E'", fmt::format("{:.4g} MPa{}", c.surfaces.contact_modulus * 1e-6,
-                                          c.surfaces.contact_modulus_given ? " (given)" : ""));
+  row("contact modulus K·E'",
+      fmt::format("{:.4g} MPa{}", c.surfaces.contact_modulus * 1e-6,
+                  c.surfaces.contact_modulus_given ? " (given)" : ""),
+      {{"contact_modulus", {c.surfaces.contact_modulus, "Pa"}}});
   row("inertia J_px / J_py",
-      fmt::format("{:.4g} / {:.4g} kg m^2", c.piston.inertia_x, c.piston.inertia_y));
-  row("piston area A_p", fmt::format("{:.4g} mm^2", area * 1e6));
-  row("peak axial velocity ω R_pitch tanγ", fmt::format("{:.4f} m/s", k.peak_axial_velocity()));
-  row("sliding velocity u = ω R_p", fmt::format("{:.4f} m/s", k.sliding_velocity()));
-  row("peak chamber force p_max A_p", fmt::format("{:.1f} N", p_max * area));
-  row("swash side load p_max A_p tanγ", fmt::format("{:.1f} N", p_max * area * k.tan_tilt()));
+      fmt::format("{:.4g} / {:.4g} kg m^2", c.piston.inertia_x, c.piston.inertia_y),
+      {{"inertia_x", {c.piston.inertia_x, "kg m^2"}},
+       {"inertia_y", {c.piston.inertia_y, "kg m^2"}}});
+  row("piston area A_p", fmt::format("{:.4g} mm^2", area * 1e6), {{"piston_area", {area, "m^2"}}});
+  row("peak axial velocity ω R_pitch tanγ", fmt::format("{:.4f} m/s", k.peak_axial_velocity()),
+      {{"peak_axial_velocity", {k.peak_axial_velocity(), "m/s"}}});
+  row("sliding velocity u = ω R_p", fmt::format("{:.4f} m/s", k.sliding_velocity()),
+      {{"sliding_velocity", {k.sliding_velocity(), "m/s"}}});
+  row("peak chamber force p_max A_p", fmt::format("{:.1f} N", p_max * area),
+      {{"peak_chamber_force", {p_max * area, "N"}}});
+  row("swash side load p_max A_p tanγ", fmt::format("{:.1f} N", p_max * area * k.tan_tilt()),
+      {{"swash_side_load", {p_max * area * k.tan_tilt(), "N"}}});
   const film::FilmModel film(c);
-  row("memory of a run (estimate)",
-      fmt::format("{:.0f} MB", film.estimated_workspace_bytes() * workspaces_of_a_run(c) / 1e6));
-  row("film solve time (estimate)", fmt::format("{:.2g} ms", film.estimated_solve_seconds() * 1e3));
+  const double memory = film.estimated_workspace_bytes() * workspaces_of_a_run(c);
+  row("memory of a run (estimate)", fmt::format("{:.0f} MB", memory / 1e6),
+      {{"run_memory_estimate", {memory, "B"}}});
+  row("film solve time (estimate)", fmt::format("{:.2g} ms", film.estimated_solve_seconds() * 1e3),
+      {{"film_solve_time_estimate", {film.estimated_solve_seconds(), "s"}}});
+  return rows;
+}
+
+int run_check(const CheckOptions& options) {
+  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
+  const io::Case& c = loaded.value;
+
+  fmt::print("pistongap {} ({}): case {} is valid.\n", kVersion, kGitCommit, options.case_path);
+  fmt::print("\nResolved case (display units; values not in the file are marked):\n");
+  for (const auto& section : io::case_sections()) {
+    bool header = false;
+    for (const auto& f : io::case_schema()) {
+      if (f.key.substr(0, f.key.find('.')) != section.name) continue;
+      const auto v = f.get(c);
+      if (!v) continue;
+      if (!header) {
+        fmt::print("[{}]\n", section.name);
+        header = true;
+      }
+      fmt::print("  {:<26} {}{}\n", f.key.substr(f.key.find('.') + 1), display(f, *v),
+                 origin_tag(loaded, f.key));
+    }
+  }
+
+  fmt::print("\nDerived quantities:\n");
+  for (const DerivedQuantity& d : derived_quantities(c)) {
+    fmt::print("  {:<34} {}\n", d.label, d.text);
+  }
 
   if (!options.resolved_out.empty()) {
     const std::string text =

@@ -114,7 +114,7 @@ int run_sweep(const SweepOptions& options);
 int run_case_reference();
 
 /// `pistongap output-reference [--json]`: print docs/outputs.md (or
-/// python/pistongap_plot/outputs.json).
+/// python/pistongap/outputs.json).
 int run_output_reference(bool json);
 
 }  // namespace pg::app

@@ -44,6 +44,12 @@ fs::path solid_helper() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw SolverError("elastic: cannot locate the pistongap executable (/proc/self/exe)");
+  // Beside this program (the pistongap binary); from the Python module (the interpreter is
+  // this program), the build tree's or the installed helper.
+  for (const fs::path& dir :
+       {self.parent_path(), fs::path(kBuildBinaryDir), fs::path(kInstallBinaryDir)}) {
+    if (::access((dir / "pistongap-solid").c_str(), X_OK) == 0) return dir / "pistongap-solid";
+  }
   return self.parent_path() / "pistongap-solid";
 }
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/api.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
 #include "film/film_output.hpp"
@@ -77,29 +78,18 @@ void check_pose_fits(const film::FilmModel& m, const film::FilmState& s, const s
 
 }  // namespace
 
-int run_film(const FilmOptions& options) {
-  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
-  const io::Case& c = loaded.value;
-  const io::Pose pose = io::read_pose(options.pose_path);
-
-  film::FilmSolver solver(c);
+film::FilmState film_state_for_pose(const film::FilmSolver& solver, const io::Pose& pose,
+                                    const std::string& pose_name) {
   const film::FilmState state = state_for(solver, pose);
-  check_pose_fits(solver.model(), state, options.pose_path);
-  // The result folder is checked and locked before the solve (docs/user-guide.md).
-  std::optional<io::ResultFolder> folder;
-  if (!options.out_dir.empty()) {
-    folder.emplace(options.out_dir,
-                   io::ResultFolderOptions{"--out", options.overwrite, "results.json",
-                                           sim::estimated_field_bytes(c)});
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  const film::FilmLoads loads = solver.solve(state);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  check_pose_fits(solver.model(), state, pose_name);
+  return state;
+}
 
+ordered_json film_results_json(const film::FilmSolver& solver, const film::FilmState& state,
+                               const film::FilmLoads& loads, double wall_time_s) {
+  const io::Case& c = solver.model().case_description();
   ordered_json j;
   j["pistongap"] = {{"version", kVersion}, {"commit", kGitCommit}};
-  j["case"] = options.case_path;
-  j["pose_file"] = options.pose_path;
   // The state, results and their units from the output table (sim/outputs.hpp).
   const dynamics::PistonSnapshot snap = sim::film_snapshot(state, loads);
   ordered_json state_json;
@@ -129,7 +119,7 @@ int run_film(const FilmOptions& options) {
                  {"active_set_iterations", loads.active_set_iterations},
                  {"coupled_iterations", loads.coupled_iterations},
                  {"coupled_residual", loads.coupled_residual},
-                 {"wall_time_s", wall}};
+                 {"wall_time_s", wall_time_s}};
   // No result file holds NaN or inf: a non-finite load is a failed solve (exit 1).
   for (const auto& [name, value] : results.items()) {
     if (!std::isfinite(value.get<double>())) {
@@ -137,6 +127,37 @@ int run_film(const FilmOptions& options) {
                                     name, value.get<double>()));
     }
   }
+  return j;
+}
+
+int run_film(const FilmOptions& options) {
+  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
+  const io::Case& c = loaded.value;
+  const io::Pose pose = io::read_pose(options.pose_path);
+
+  film::FilmSolver solver(c);
+  const film::FilmState state = film_state_for_pose(solver, pose, options.pose_path);
+  // The result folder is checked and locked before the solve (docs/user-guide.md).
+  std::optional<io::ResultFolder> folder;
+  if (!options.out_dir.empty()) {
+    folder.emplace(options.out_dir,
+                   io::ResultFolderOptions{"--out", options.overwrite, "results.json",
+                                           sim::estimated_field_bytes(c)});
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const film::FilmLoads loads = solver.solve(state);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  ordered_json j = film_results_json(solver, state, loads, wall);
+  // The case and pose files first, as before the shared part.
+  ordered_json head;
+  head["pistongap"] = j["pistongap"];
+  head["case"] = options.case_path;
+  head["pose_file"] = options.pose_path;
+  for (const auto& [k, v] : j.items()) {
+    if (k != "pistongap") head[k] = v;
+  }
+  j = std::move(head);
   const std::string json_text = j.dump(2) + "\n";
 
   fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",

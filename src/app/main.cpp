@@ -106,7 +106,7 @@ int run(int argc, char** argv) {
   auto* outputs_cmd = app.add_subcommand(
       "output-reference", "Print the output quantities, run statuses and exit codes (Markdown)");
   outputs_cmd->add_flag("--json", outputs_json,
-                        "Print them as JSON (python/pistongap_plot/outputs.json)");
+                        "Print them as JSON (python/pistongap/outputs.json)");
 
   try {
     app.parse(argc, argv);

@@ -21,14 +21,16 @@ std::string python_package_dir() {
   if (const char* env = std::getenv("PISTONGAP_PYTHONPATH"); env != nullptr && *env != '\0') {
     return env;
   }
-  for (const char* dir : {kPythonSourceDir, kPythonInstallDir}) {
-    if (std::filesystem::exists(std::filesystem::path(dir) / "pistongap_plot" / "__main__.py")) {
+  for (const char* dir : {kPythonBuildDir, kPythonSourceDir, kPythonInstallDir}) {
+    if (std::filesystem::exists(std::filesystem::path(dir) / "pistongap" / "plot" /
+                                "__main__.py")) {
       return dir;
     }
   }
-  throw SolverError(fmt::format(
-      "the plotting package pistongap_plot is in neither {} nor {}; set PISTONGAP_PYTHONPATH",
-      kPythonSourceDir, kPythonInstallDir));
+  throw SolverError(
+      fmt::format("the plotting package pistongap.plot is in none of {}, {} and {}; set "
+                  "PISTONGAP_PYTHONPATH",
+                  kPythonBuildDir, kPythonSourceDir, kPythonInstallDir));
 }
 
 }  // namespace
@@ -53,7 +55,7 @@ int run_plot(const PlotOptions& options) {
   }
   ::setenv("PYTHONPATH", path.c_str(), 1);
   ::setenv("MPLBACKEND", "Agg", 1);
-  std::vector<std::string> args = {python, "-m", "pistongap_plot", options.folder};
+  std::vector<std::string> args = {python, "-m", "pistongap.plot", options.folder};
   if (options.quiet) args.emplace_back("--quiet");
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);

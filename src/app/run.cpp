@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/api.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
@@ -115,6 +116,39 @@ std::string periodic_line(const io::Case& c, const sim::RunResult& r) {
   return line;
 }
 
+nlohmann::ordered_json commit_run_folder(io::ResultFolder& folder, const io::Case& c,
+                                         const sim::RunResult& r,
+                                         const std::shared_ptr<const film::FilmModel>& film_model,
+                                         const sim::RunInfo& info) {
+  nlohmann::ordered_json summary;
+  try {
+    summary = sim::write_run_folder(folder.staging(), c, r, film_model, info);
+  } catch (const std::exception& e) {
+    // Writing failed (a full disk, an I/O error): the folder becomes a failure record alone,
+    // if even that can be written; otherwise the target stays as it was.
+    const std::string why = e.what();
+    folder.clear_staging();
+    sim::RunResult record = r;
+    record.status = RunStatus::kFailed;
+    record.failure = fmt::format(
+        "writing the results failed: {} (the computation ended {} after "
+        "{} revolution(s); its results are lost)",
+        why, to_string(r.status), r.revolutions);
+    record.samples.clear();
+    try {
+      (void)sim::write_run_folder(folder.staging(), c, record, film_model, info);
+      folder.commit();
+    } catch (const std::exception& e2) {
+      throw SolverError(fmt::format("{}\n  nothing was written ({}); {} is unchanged",
+                                    record.failure, e2.what(), folder.target().string()));
+    }
+    throw SolverError(fmt::format("{}\n  the failure is recorded in {}", record.failure,
+                                  (folder.target() / "summary.json").string()));
+  }
+  folder.commit();
+  return summary;
+}
+
 int run_simulation(const RunOptions& options) {
   const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
   const io::Case& c = loaded.value;
@@ -144,32 +178,11 @@ int run_simulation(const RunOptions& options) {
   const sim::RunInfo info{options.case_path, options.command_line};
   nlohmann::ordered_json summary;
   try {
-    summary = sim::write_run_folder(folder.staging(), c, r, simulation.film_model(), info);
-  } catch (const std::exception& e) {
-    // Writing failed (a full disk, an I/O error): the folder becomes a failure record alone,
-    // if even that can be written; otherwise the target stays as it was.
-    const std::string why = e.what();
-    folder.clear_staging();
-    sim::RunResult record = r;
-    record.status = RunStatus::kFailed;
-    record.failure = fmt::format(
-        "writing the results failed: {} (the computation ended {} after "
-        "{} revolution(s); its results are lost)",
-        why, to_string(r.status), r.revolutions);
-    record.samples.clear();
-    try {
-      (void)sim::write_run_folder(folder.staging(), c, record, simulation.film_model(), info);
-      folder.commit();
-    } catch (const std::exception& e2) {
-      fmt::print(stderr, "error: {}\n  nothing was written ({}); {} is unchanged\n", record.failure,
-                 e2.what(), dir.string());
-      return kExitFailure;
-    }
-    fmt::print(stderr, "error: {}\n  the failure is recorded in {}\n", record.failure,
-               (dir / "summary.json").string());
+    summary = commit_run_folder(folder, c, r, simulation.film_model(), info);
+  } catch (const SolverError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
     return kExitFailure;
   }
-  folder.commit();
   const auto& stats = summary["statistics"];
 
   if (is_periodic(r.status)) {

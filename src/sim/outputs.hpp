@@ -1,6 +1,6 @@
 // The one table of output quantities: name, SI unit, description, accessor, and where each
 // appears (the time series, summary.json statistics, `film` results and state, the sweep
-// index). Every writer and the generated docs/outputs.md and python/pistongap_plot/outputs.json
+// index). Every writer and the generated docs/outputs.md and python/pistongap/outputs.json
 // (which the Python package reads instead of spelling names itself) come from it.
 #pragma once
 
@@ -42,7 +42,7 @@ dynamics::PistonSnapshot film_snapshot(const film::FilmState& state, const film:
 /// docs/outputs.md: every quantity, run status and exit code (`pistongap output-reference`).
 std::string outputs_markdown();
 
-/// python/pistongap_plot/outputs.json: the same as machine-readable JSON
+/// python/pistongap/outputs.json: the same as machine-readable JSON
 /// (`pistongap output-reference --json`).
 std::string outputs_json();
 

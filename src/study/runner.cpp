@@ -493,6 +493,71 @@ SweepTally run_cases(const Sweep& s, const RunnerOptions& o) {
   return tally;
 }
 
+ordered_json index_row_from_summary(const ordered_json& sum) {
+  ordered_json row = ordered_json::object();
+  auto number_or_null = [](const ordered_json& j, const char* key) {
+    if (j.contains(key) && j[key].is_object() && j[key].contains("value") &&
+        j[key]["value"].is_number()) {
+      return j[key]["value"];
+    }
+    return ordered_json();
+  };
+  row["revolutions"] = sum.contains("revolutions") && sum["revolutions"].is_number_integer()
+                           ? sum["revolutions"].get<int>()
+                           : 0;
+  row["mean_leakage_m3_s"] = number_or_null(sum, "mean_leakage");
+  row["mean_friction_power_W"] = number_or_null(sum, "mean_friction_power");
+  ordered_json mixed_rows = ordered_json::array();
+  if (sum.contains("mixed_lubrication_intervals_deg") &&
+      sum["mixed_lubrication_intervals_deg"].is_array()) {
+    for (const auto& iv : sum["mixed_lubrication_intervals_deg"]) {
+      if (iv.is_array() && iv.size() == 2 && iv[0].is_number() && iv[1].is_number()) {
+        mixed_rows.push_back(iv);
+      }
+    }
+  }
+  row["mixed_lubrication_intervals_deg"] = mixed_rows;
+  // The periodic orbit's stability (Floquet) or, for a run that is not periodic, its
+  // diagnosis: the stability map's colour and class.
+  row["stability"] = "";
+  row["largest_multiplier"] = ordered_json();
+  row["whirl_frequency_ratio"] = ordered_json();
+  if (sum.contains("periodic") && sum["periodic"].is_object()) {
+    const auto& per = sum["periodic"];
+    if (per.contains("stability") && per["stability"].is_object()) {
+      const auto& st = per["stability"];
+      row["stability"] = st.value("verdict", "");
+      if (st.contains("largest_modulus") && st["largest_modulus"].is_number()) {
+        row["largest_multiplier"] = st["largest_modulus"];
+      }
+      if (st.contains("largest_frequency_ratio") && st["largest_frequency_ratio"].is_number()) {
+        row["whirl_frequency_ratio"] = st["largest_frequency_ratio"];
+      }
+    } else if (per.contains("diagnosis") && per["diagnosis"].is_object()) {
+      const auto& dg = per["diagnosis"];
+      row["stability"] = dg.value("kind", "");
+      if (dg.contains("estimated_largest_modulus") && dg["estimated_largest_modulus"].is_number()) {
+        row["largest_multiplier"] = dg["estimated_largest_modulus"];
+      }
+      if (dg.contains("frequency_ratio") && dg["frequency_ratio"].is_number()) {
+        row["whirl_frequency_ratio"] = dg["frequency_ratio"];
+      }
+    }
+  }
+  ordered_json stats = ordered_json::object();
+  if (sum.contains("statistics") && sum["statistics"].is_object()) {
+    for (const auto& [col, stat] : index_statistics()) {
+      const auto& st = sum["statistics"];
+      if (st.contains(col) && st[col].is_object() && st[col].contains(stat) &&
+          st[col][stat].is_number()) {
+        stats[statistic_key(col, stat)] = st[col][stat];
+      }
+    }
+  }
+  row["statistics"] = stats;
+  return row;
+}
+
 SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
   SweepTally tally;
   ordered_json rows = ordered_json::array();
@@ -538,73 +603,15 @@ SweepTally write_index(const Sweep& s, const fs::path& out_dir) {
     }
     ++tally.done;
     if (const auto st = parse_run_status(status); !st || !is_periodic(*st)) ++tally.failed;
-    auto number_or_null = [](const ordered_json& j, const char* key) {
-      if (j.contains(key) && j[key].is_object() && j[key].contains("value") &&
-          j[key]["value"].is_number()) {
-        return j[key]["value"];
-      }
-      return ordered_json();
-    };
     ordered_json row;
     row["id"] = c.id;
     for (const auto& [k, d] : c.values) row[k] = d;
     row["status"] = status;
     row["reason"] = reason;
     row["folder"] = "cases/" + c.id;
-    row["revolutions"] = sum.contains("revolutions") && sum["revolutions"].is_number_integer()
-                             ? sum["revolutions"].get<int>()
-                             : 0;
-    row["mean_leakage_m3_s"] = number_or_null(sum, "mean_leakage");
-    row["mean_friction_power_W"] = number_or_null(sum, "mean_friction_power");
-    ordered_json mixed_rows = ordered_json::array();
-    if (sum.contains("mixed_lubrication_intervals_deg") &&
-        sum["mixed_lubrication_intervals_deg"].is_array()) {
-      for (const auto& iv : sum["mixed_lubrication_intervals_deg"]) {
-        if (iv.is_array() && iv.size() == 2 && iv[0].is_number() && iv[1].is_number()) {
-          mixed_rows.push_back(iv);
-        }
-      }
-    }
-    row["mixed_lubrication_intervals_deg"] = mixed_rows;
-    // The periodic orbit's stability (Floquet) or, for a run that is not periodic, its
-    // diagnosis: the stability map's colour and class.
-    row["stability"] = "";
-    row["largest_multiplier"] = ordered_json();
-    row["whirl_frequency_ratio"] = ordered_json();
-    if (sum.contains("periodic") && sum["periodic"].is_object()) {
-      const auto& per = sum["periodic"];
-      if (per.contains("stability") && per["stability"].is_object()) {
-        const auto& st = per["stability"];
-        row["stability"] = st.value("verdict", "");
-        if (st.contains("largest_modulus") && st["largest_modulus"].is_number()) {
-          row["largest_multiplier"] = st["largest_modulus"];
-        }
-        if (st.contains("largest_frequency_ratio") && st["largest_frequency_ratio"].is_number()) {
-          row["whirl_frequency_ratio"] = st["largest_frequency_ratio"];
-        }
-      } else if (per.contains("diagnosis") && per["diagnosis"].is_object()) {
-        const auto& dg = per["diagnosis"];
-        row["stability"] = dg.value("kind", "");
-        if (dg.contains("estimated_largest_modulus") &&
-            dg["estimated_largest_modulus"].is_number()) {
-          row["largest_multiplier"] = dg["estimated_largest_modulus"];
-        }
-        if (dg.contains("frequency_ratio") && dg["frequency_ratio"].is_number()) {
-          row["whirl_frequency_ratio"] = dg["frequency_ratio"];
-        }
-      }
-    }
-    ordered_json stats = ordered_json::object();
-    if (sum.contains("statistics") && sum["statistics"].is_object()) {
-      for (const auto& [col, stat] : index_statistics()) {
-        const auto& st = sum["statistics"];
-        if (st.contains(col) && st[col].is_object() && st[col].contains(stat) &&
-            st[col][stat].is_number()) {
-          stats[statistic_key(col, stat)] = st[col][stat];
-        }
-      }
-    }
-    row["statistics"] = stats;
+    const ordered_json from_summary = index_row_from_summary(sum);
+    for (const auto& [k, v] : from_summary.items()) row[k] = v;
+    const ordered_json stats = row["statistics"];  // a copy: row grows below
     row["wall_time_s"] = rec.contains("wall_time_s") && rec["wall_time_s"].is_number()
                              ? rec["wall_time_s"].get<double>()
                              : 0.0;

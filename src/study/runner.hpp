@@ -7,6 +7,8 @@
 #include <functional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "study/sweep.hpp"
 
 namespace pg::study {
@@ -57,6 +59,12 @@ void prepare_sweep_folder(const Sweep& s, const RunnerOptions& o);
 /// the cases whose folders pass check_case_folder (a folder that does not is removed and
 /// its case run again); rewrites the index after every case when o.ranks == 1.
 SweepTally run_cases(const Sweep& s, const RunnerOptions& o);
+
+/// The columns of a sweep's index row that come from a run's summary.json (revolutions,
+/// mean leakage and friction power, mixed-lubrication intervals, stability, the output
+/// table's index statistics under "statistics"); missing values are null. The Python
+/// module's sweeps build their rows with it too.
+nlohmann::ordered_json index_row_from_summary(const nlohmann::ordered_json& summary);
 
 /// Writes DIR/index.csv and DIR/index.json from the case folders present (atomic files).
 /// Returns the tally over all cases.

@@ -19,11 +19,11 @@ TEST(Outputs, DocsAndPythonSchemaAreGeneratedFromTheTable) {
   EXPECT_EQ(pg::testing::read_file(pg::testing::source_dir() / "docs" / "outputs.md"),
             sim::outputs_markdown())
       << "run: ./build/release/pistongap output-reference > docs/outputs.md";
-  EXPECT_EQ(pg::testing::read_file(pg::testing::source_dir() / "python" / "pistongap_plot" /
-                                   "outputs.json"),
-            sim::outputs_json())
+  EXPECT_EQ(
+      pg::testing::read_file(pg::testing::source_dir() / "python" / "pistongap" / "outputs.json"),
+      sim::outputs_json())
       << "run: ./build/release/pistongap output-reference --json > "
-         "python/pistongap_plot/outputs.json";
+         "python/pistongap/outputs.json";
 }
 
 TEST(Outputs, NamesAreUniqueAndEveryQuantityAppearsSomewhere) {

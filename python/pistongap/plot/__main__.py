@@ -1,4 +1,4 @@
-"""``python3 -m pistongap_plot DIR``: figures and report of a run folder (exit 3 on bad input)."""
+"""``python3 -m pistongap.plot DIR``: figures and report of a run folder (exit 3 on bad input)."""
 
 import argparse
 import os

@@ -6,7 +6,8 @@ table does not have, so that a renamed quantity cannot go unnoticed."""
 import json
 import os
 
-with open(os.path.join(os.path.dirname(__file__), "outputs.json"), encoding="utf-8") as _f:
+_TABLE = os.path.join(os.path.dirname(os.path.dirname(__file__)), "outputs.json")
+with open(_TABLE, encoding="utf-8") as _f:
     _SCHEMA = json.load(_f)
 
 QUANTITIES = {entry["name"]: entry for entry in _SCHEMA["quantities"]}
