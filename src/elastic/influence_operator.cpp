@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <utility>
 
 #include <fmt/format.h>
@@ -11,6 +12,25 @@
 #include "core/error.hpp"
 
 namespace pg::elastic {
+
+namespace {
+
+// FFTW's planner (plan creation and destruction) is not thread-safe; its execution is. Runs
+// in threads of one process (the Python module's sweeps) each plan their own operators.
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+void destroy_plans(void*& forward, void*& backward) {
+  const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+  if (forward != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(forward));
+  if (backward != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(backward));
+  forward = nullptr;
+  backward = nullptr;
+}
+
+}  // namespace
 
 double OperatorData::at(int row, int col) const {
   const int n = grid.size();
@@ -73,10 +93,12 @@ InfluenceOperator::InfluenceOperator(OperatorData data) : data_(std::move(data))
   modes_out_.assign(static_cast<std::size_t>(n_modes_) * na, {});
   // na transforms of length nt: input block j at j nt (stride 1), output block j at j n_modes.
   int len = nt;
+  std::unique_lock<std::mutex> planning(fftw_planner_mutex());
   forward_ = fftw_plan_many_dft_r2c(1, &len, na, real_in_.data(), nullptr, 1, nt,
                                     as_fftw(modes_in_), nullptr, 1, n_modes_, FFTW_ESTIMATE);
   backward_ = fftw_plan_many_dft_c2r(1, &len, na, as_fftw(modes_out_), nullptr, 1, n_modes_,
                                      real_in_.data(), nullptr, 1, nt, FFTW_ESTIMATE);
+  planning.unlock();
   if (forward_ == nullptr || backward_ == nullptr) {
     throw SolverError("elastic operator: FFTW could not plan the circumferential transforms");
   }
@@ -96,10 +118,7 @@ InfluenceOperator::InfluenceOperator(OperatorData data) : data_(std::move(data))
   }
 }
 
-InfluenceOperator::~InfluenceOperator() {
-  if (forward_ != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(forward_));
-  if (backward_ != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(backward_));
-}
+InfluenceOperator::~InfluenceOperator() { destroy_plans(forward_, backward_); }
 
 InfluenceOperator::InfluenceOperator(InfluenceOperator&& o) noexcept
     : data_(std::move(o.data_)),
@@ -113,8 +132,7 @@ InfluenceOperator::InfluenceOperator(InfluenceOperator&& o) noexcept
 
 InfluenceOperator& InfluenceOperator::operator=(InfluenceOperator&& o) noexcept {
   if (this != &o) {
-    if (forward_ != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(forward_));
-    if (backward_ != nullptr) fftw_destroy_plan(static_cast<fftw_plan>(backward_));
+    destroy_plans(forward_, backward_);
     data_ = std::move(o.data_);
     n_modes_ = o.n_modes_;
     spectrum_ = std::move(o.spectrum_);
