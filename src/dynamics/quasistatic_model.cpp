@@ -1,6 +1,7 @@
 #include "dynamics/quasistatic_model.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -95,6 +96,12 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
                            Q[1] - lambda1 * tan_tilt - mass_ * n.qddot[1],
                            Q[3] - lambda1 * l_hc * tan_tilt, Q[4]);
   };
+  // A coupled film's loads are known to elastic.tolerance of their scale only (the coupled
+  // solve stops there, docs/theory.md): the balance cannot be closed below that.
+  const double balance_tolerance =
+      film().coupled()
+          ? std::max(kQuasistaticTolerance, film().case_description().elastic.tolerance)
+          : kQuasistaticTolerance;
   double lambda1 = 0.0;
   Eigen::Vector4d r;
   // The residual is affine in v only while the cavitated set stays the same; across a
@@ -139,7 +146,7 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
     const double r_norm = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2]) / length_scale,
                                     std::abs(r[3]) / length_scale});
     ws.snapshot.loads = loads;
-    if (r_norm < kQuasistaticTolerance * force_scale && iter > 0) break;
+    if (r_norm < balance_tolerance * force_scale && iter > 0) break;
     if (iter > 0 && r_norm >= r_accepted && damping > 1.0 / 64) {
       damping *= 0.5;
       v = v_accepted - damping * step_accepted;

@@ -180,3 +180,25 @@ TEST(BenchCli, PrintsPerRevolutionCounts) {
     EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
   }
 }
+
+// The quasistatic model with a coupled film (local bodies): its force balance is closed to
+// elastic.tolerance, the accuracy of the coupled film's loads, not to the rigid film's 1e-8
+// (with that, the balance stalled at 1.4e-7 of the load scale and the run failed at 0°).
+// The run does not complete a revolution yet (issue 17: the coupled film solve itself
+// fails near 56° at 40 × 40, 67° at 12 × 8); it must get past the first 30°.
+TEST(RunCli, QuasistaticCoupledFilmClosesItsBalanceToTheCoupledTolerance) {
+  const auto dir = scratch_dir("run-qs-coupled");
+  const auto out = dir / "o";
+  const auto r = run_cli("run " + quoted(baseline_case()) + kCoarse +
+                             " --set 'dynamics.model=\"quasistatic\"' --set "
+                             "'elastic.model=\"local\"' --set periodic.max_revolutions=1 --out " +
+                             quoted(out),
+                         dir);
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  const int rows = count_lines(read_file(out / "timeseries.csv")) - 1;
+  EXPECT_GE(rows, 61) << s.dump(2);  // 0° to 30° at 0.5°
+  if (r.exit_code != 0) {
+    EXPECT_EQ(s["status"], "failed");
+    EXPECT_NE(s["failure"].get<std::string>().find("deg"), std::string::npos);
+  }
+}
