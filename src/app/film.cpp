@@ -148,16 +148,13 @@ int run_film(const FilmOptions& options) {
   const film::FilmLoads loads = solver.solve(state);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  ordered_json j = film_results_json(solver, state, loads, wall);
-  // The case and pose files first, as before the shared part.
-  ordered_json head;
-  head["pistongap"] = j["pistongap"];
-  head["case"] = options.case_path;
-  head["pose_file"] = options.pose_path;
-  for (const auto& [k, v] : j.items()) {
-    if (k != "pistongap") head[k] = v;
-  }
-  j = std::move(head);
+  // The case and pose files after the version, then the shared part (update keeps the
+  // version where it is).
+  ordered_json j;
+  j["pistongap"] = nullptr;
+  j["case"] = options.case_path;
+  j["pose_file"] = options.pose_path;
+  j.update(film_results_json(solver, state, loads, wall));
   const std::string json_text = j.dump(2) + "\n";
 
   fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",

@@ -96,12 +96,9 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
                            Q[1] - lambda1 * tan_tilt - mass_ * n.qddot[1],
                            Q[3] - lambda1 * l_hc * tan_tilt, Q[4]);
   };
-  // A coupled film's loads are known to elastic.tolerance of their scale only (the coupled
-  // solve stops there, docs/theory.md): the balance cannot be closed below that.
-  const double balance_tolerance =
-      film().coupled()
-          ? std::max(kQuasistaticTolerance, film().case_description().elastic.tolerance)
-          : kQuasistaticTolerance;
+  // The balance cannot be closed below what the film's loads are known to (a coupled
+  // solve's elastic.tolerance, FilmModel::load_tolerance).
+  const double balance_tolerance = std::max(kQuasistaticTolerance, film().load_tolerance());
   double lambda1 = 0.0;
   Eigen::Vector4d r;
   // The residual is affine in v only while the cavitated set stays the same; across a

@@ -48,6 +48,9 @@ class FilmModel {
   /// Whether every film solve is a coupled, nonlinear one: deformable bodies or a
   /// pressure-dependent viscosity (docs/theory.md, coupled solver).
   bool coupled() const { return elastic_ != nullptr || variable_viscosity_; }
+  /// How well a film solve knows its loads, relative to their scale: elastic.tolerance for a
+  /// coupled solve (it stops there), 0 for a rigid one (a direct solve: to round-off).
+  double load_tolerance() const { return coupled() ? case_.elastic.tolerance : 0.0; }
   /// The elastic part (nullptr: rigid bodies).
   const GapElasticity* elasticity() const { return elastic_.get(); }
   const tribology::Viscosity& viscosity_law() const { return viscosity_law_; }
