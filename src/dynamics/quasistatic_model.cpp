@@ -129,13 +129,40 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
   };
   Eigen::Matrix4d jr = Eigen::Matrix4d::Zero();
   long jacobian_factorization = -1;  // the factorisation jr was computed with
+  const auto set_rates = [&](const Eigen::Vector4d& rates, film::FilmState& state) {
+    state.ecc_x_rate = rates[0];
+    state.ecc_y_rate = rates[1];
+    state.tilt_x_rate = rates[2];
+    state.tilt_y_rate = rates[3];
+    const double ydot = n.qdot[1] + rates[1];
+    state.axial_velocity = -(ydot + l_hc * rates[2]) * tan_tilt;
+  };
+  // A coupled film (deformation, μ(p)): its back-substitutions hold the deformation and
+  // the viscosity fixed, so ∂r/∂v is taken by forward differences of coupled solves, each
+  // started from the base solve (as in the dynamic model's Jacobian), at steps of 1e−3 of
+  // the rates' scales c ω and c ω / L.
+  const bool coupled = film().coupled();
+  bool refresh_jacobian = true;
+  auto coupled_jacobian = [&](const Eigen::Vector4d& r0) {
+    Eigen::Matrix4d j;
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Vector4d vk = v;
+      const double h = 1e-3 * clearance_ * omega / (k < 2 ? 1.0 : piston_length_);
+      vk[k] += h;
+      film::FilmState sk = s;
+      set_rates(vk, sk);
+      ws.probe.warm_start_from(ws.film);
+      double lambda_k = 0.0;
+      j.col(k) = (residual(generalised_forces(film::solve(film(), ws.probe, sk),
+                                              sk.chamber_pressure),
+                           lambda_k) -
+                  r0) /
+                 h;
+    }
+    return j;
+  };
   for (int iter = 0; iter < kQuasistaticMaxIterations; ++iter) {
-    s.ecc_x_rate = v[0];
-    s.ecc_y_rate = v[1];
-    s.tilt_x_rate = v[2];
-    s.tilt_y_rate = v[3];
-    const double ydot = n.qdot[1] + v[1];
-    s.axial_velocity = -(ydot + l_hc * v[2]) * tan_tilt;
+    set_rates(v, s);
     const film::FilmLoads& loads = film::solve(film(), ws.film, s);
     const Vec6 Q = generalised_forces(loads, s.chamber_pressure);
     r = residual(Q, lambda1);
@@ -147,12 +174,19 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
     if (iter > 0 && r_norm >= r_accepted && damping > 1.0 / 64) {
       damping *= 0.5;
       v = v_accepted - damping * step_accepted;
+      refresh_jacobian = true;  // coupled: the chord matrix is stale
       continue;
     }
     // Chord Newton: the Jacobian is recomputed only when the active set (and so the
     // factorisation) changed; at a fixed set the residual is affine in v and the Jacobian
-    // exact up to the contact-friction direction's dependence on v_p.
-    if (ws.film.fem().total_factorizations() != jacobian_factorization) {
+    // exact up to the contact-friction direction's dependence on v_p. A coupled film's
+    // differenced Jacobian is recomputed after a rejected step.
+    if (coupled) {
+      if (refresh_jacobian) {
+        jr = coupled_jacobian(r);
+        refresh_jacobian = false;
+      }
+    } else if (ws.film.fem().total_factorizations() != jacobian_factorization) {
       jr = velocity_jacobian();
       jacobian_factorization = ws.film.fem().total_factorizations();
     }

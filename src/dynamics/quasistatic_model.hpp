@@ -11,7 +11,13 @@ namespace pg::dynamics {
 /// The quasistatic model's scratch: the film workspace and the warm start of the force
 /// balance (the last two converged balances, for a linear predictor).
 struct QuasistaticWorkspace : MotionWorkspace {
-  explicit QuasistaticWorkspace(const film::FilmModel& m) : MotionWorkspace(m) {}
+  explicit QuasistaticWorkspace(const film::FilmModel& m) : MotionWorkspace(m), probe(m) {}
+  long film_solves() const override { return film.solve_count() + probe.solve_count(); }
+  long film_factorizations() const override {
+    return film.fem().total_factorizations() + probe.fem().total_factorizations();
+  }
+  // The coupled film's differenced velocity Jacobian (unused with a rigid film).
+  film::FilmWorkspace probe;
   std::array<double, 4> velocity{};  // the last balance's squeeze velocities
   std::array<double, 4> previous_velocity{};
   double time = -1.0;

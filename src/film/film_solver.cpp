@@ -85,7 +85,7 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
   if (m.coupled()) {
     const Eigen::Index n = fem_.num_nodes();
     for (Eigen::VectorXd* v : {&delta_, &response_bore_, &response_piston_, &p_mu_, &h_rigid_node_,
-                               &node_load_, &node_area_}) {
+                               &node_load_, &node_area_, &delta_converged_, &p_mu_converged_}) {
       *v = Eigen::VectorXd::Zero(n);
     }
     node_sin_.assign(static_cast<std::size_t>(nt), 0.0);
@@ -94,7 +94,7 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
     rows_piston_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
     for (auto* v : {&dax_q_, &day_q_, &dpsi_h_q_, &dpsi_g_q_}) v->assign(n_points, 0.0);
     for (Eigen::VectorXd* v : {&contact_slope_, &nk_v_, &nk_dr_, &nk_dp_, &nk_load_, &nk_bore_,
-                               &nk_piston_, &nk_step_, &nk_w_, &nk_b_}) {
+                               &nk_piston_, &nk_step_, &nk_w_, &nk_b_, &nk_u_}) {
       *v = Eigen::VectorXd::Zero(n);
     }
     krylov_ = Eigen::MatrixXd::Zero(n, kGmresRestart + 1);
@@ -112,6 +112,8 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       bore_patch_d_.assign(bore_patch_p_.size(), 0.0);
       piston_patch_p_.assign(static_cast<std::size_t>(el->piston->grid.size()), 0.0);
       piston_patch_d_.assign(piston_patch_p_.size(), 0.0);
+      bore_patch_converged_.assign(bore_patch_d_.size(), 0.0);
+      piston_patch_converged_.assign(piston_patch_d_.size(), 0.0);
       const auto& g = el->piston->grid;
       for (int k = 0; k < g.n_theta; ++k) {
         ring_cos_.push_back(std::cos(g.theta_centre(k)));
@@ -138,6 +140,22 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   bore_patch_d_ = other.bore_patch_d_;
   piston_patch_d_ = other.piston_patch_d_;
   coupled_warm_ = true;
+  save_converged();
+}
+
+void FilmWorkspace::save_converged() {
+  delta_converged_ = delta_;
+  p_mu_converged_ = p_mu_;
+  bore_patch_converged_ = bore_patch_d_;
+  piston_patch_converged_ = piston_patch_d_;
+}
+
+void FilmWorkspace::restore_converged() {
+  if (!coupled_warm_) return;  // nothing converged yet: the next solve starts from δ = 0
+  delta_ = delta_converged_;
+  p_mu_ = p_mu_converged_;
+  bore_patch_d_ = bore_patch_converged_;
+  piston_patch_d_ = piston_patch_converged_;
 }
 
 void FilmWorkspace::check_model(const FilmModel& m) const {
@@ -615,7 +633,12 @@ void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
 // Restarted GMRES with Givens rotations (Saad, Iterative Methods, §6.5), over the gap's nodes,
 // unpreconditioned: J = I − ∂G/∂δ is the identity plus a compact-ish operator (the bodies'
 // smooth response). A diagonal preconditioner from the local film stiffness was tried and
-// made the steps worse in thin-film contact (docs/results-ehd.md). Allocation-free.
+// made the steps worse in thin-film contact (docs/results-ehd.md); so did the local bed's
+// exact step as a preconditioner of the finite-element step (2026-12-17: 0.15 relative
+// residual after 90 iterations where the plain iteration reaches 7e−3 in 14). z must not be
+// one of the workspace's nk_ buffers: the basis products use nk_u_ and nk_w_ (until
+// 2026-12-17 z aliased the product buffer, which doubled the step and lost the iterate at a
+// restart). Allocation-free.
 int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b,
                          Eigen::VectorXd& z, double relative_tolerance) {
   const int n0 = fem_.node(0, fem_.row_lo());
@@ -635,9 +658,9 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
     gmres_g_[0] = beta;
     int k = 0;
     for (; k < kGmresRestart && total < kGmresMaxIterations; ++k, ++total) {
-      nk_step_.setZero();
-      nk_step_.segment(n0, nb) = krylov_.col(k).segment(n0, nb);
-      newton_operator(m, s, nk_step_, nk_w_);
+      nk_u_.setZero();
+      nk_u_.segment(n0, nb) = krylov_.col(k).segment(n0, nb);
+      newton_operator(m, s, nk_u_, nk_w_);
       for (int i = 0; i <= k; ++i) {
         hessenberg_(i, k) = nk_w_.segment(n0, nb).dot(krylov_.col(i).segment(n0, nb));
         nk_w_.segment(n0, nb) -= hessenberg_(i, k) * krylov_.col(i).segment(n0, nb);
@@ -670,11 +693,9 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
       for (int j = i + 1; j < k; ++j) t -= hessenberg_(i, j) * gmres_g_[j];
       gmres_g_[i] = t / hessenberg_(i, i);
     }
-    nk_step_.setZero();
     for (int i = 0; i < k; ++i) {
-      nk_step_.segment(n0, nb) += gmres_g_[i] * krylov_.col(i).segment(n0, nb);
+      z.segment(n0, nb) += gmres_g_[i] * krylov_.col(i).segment(n0, nb);
     }
-    z.segment(n0, nb) += nk_step_.segment(n0, nb);
     if (k < kGmresRestart) break;  // converged within this cycle
   }
   krylov_iterations_ += total;
@@ -724,172 +745,189 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
 
   auto x = aa_x_.head(nv);
   auto f = aa_f_.head(nv);
-  if (deformed) x.head(nb) = delta_.segment(n0, nb) / c;
-  if (variable_mu) x.segment(off_p, nb) = p_mu_.segment(n0, nb) / p_ref;
-
-  std::array<double, 4> load_prev{};
-  bool have_prev = false;
-  int history = 0;  // Anderson: columns of aa_dx_/aa_df_ in use
-  int next = 0;     // Anderson: the ring buffer's next column
-  double best_norm = std::numeric_limits<double>::infinity();
-  double accepted_norm = std::numeric_limits<double>::infinity();  // Newton
-  double lambda = 1.0;                                             // Newton step length
-  double previous_norm = std::numeric_limits<double>::infinity();
   double r_h = 0, r_p = 0, r_f = 0;
-  int iterations = 0;
+  int iterations = 0;  // over both attempts
   bool converged = false;
-  while (iterations < opt.max_iterations) {
-    ++iterations;
-    try {
-      assemble_inputs(m, s, false);
-      fem_.assemble();
-      solve_reynolds(m);
-    } catch (const SolverError& e) {
-      coupled_warm_ = false;
-      throw RecoverableSolverError(
-          fmt::format("coupled film solve, iteration {}: {}", iterations, e.what()));
+  // A warm-started solve that does not converge is retried once from the rigid film with a
+  // budget of its own: at edge contact the warm start can sit where the Newton steps are
+  // poor (docs/results-ehd.md) while the start from the rigid film's high pressures is not.
+  const bool cold_retry = coupled_warm_;
+  for (int attempt = 0; attempt < (cold_retry ? 2 : 1) && !converged; ++attempt) {
+    if (attempt == 1) {
+      delta_.setZero();
+      p_mu_.setZero();
     }
-    const auto& p = fem_.pressure();
-    // G(x): the bodies' response to this pressure, and the pressure itself.
-    std::array<double, 4> load{};
-    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
-      const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
-      for (int i = 0; i < nt; ++i) {
-        const int n = fem_.node(i, j);
-        const double h = h_rigid_node_[n] + (deformed ? delta_[n] : 0.0);
-        const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
-        node_load_[n] = total;
-        const double w = node_area_[n] * total;
-        load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
-        load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
-        load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
-        load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
-        if (deformed) {
-          // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
-          const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
-          const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
-                                tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
-                               (2.0 * eps);
-          contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
-        }
-      }
-    }
-    if (deformed) {
-      elastic_response(m, s);
-      f.head(nb) =
-          (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x.head(nb);
-    }
-    if (variable_mu) f.segment(off_p, nb) = p.segment(n0, nb) / p_ref - x.segment(off_p, nb);
-    r_h = deformed ? f.head(nb).cwiseAbs().maxCoeff() : 0.0;
-    r_p = variable_mu ? f.segment(off_p, nb).cwiseAbs().maxCoeff() : 0.0;
-    const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
-                                   p_ref * 2.0 * m.radius_ * length});
-    const double norm = f.norm();
-    r_f = std::numeric_limits<double>::infinity();
-    if (have_prev) {
-      // The load's remaining error, estimated as its change over the last step scaled by
-      // the step's reduction of the residual (the next step changes the load by about as
-      // much less as the residual fell).
-      r_f = 0.0;
-      for (std::size_t a = 0; a < 4; ++a) r_f = std::max(r_f, std::abs(load[a] - load_prev[a]));
-      r_f *= std::min(1.0, norm / previous_norm) / f_ref;
-    }
-    previous_norm = norm;
-    if (!std::isfinite(r_h) || !std::isfinite(r_p)) break;
-    if (r_h <= tol && r_p <= tol && r_f <= tol) {
-      converged = true;
-      break;
-    }
-    load_prev = load;
-    have_prev = true;
+    if (deformed) x.head(nb) = delta_.segment(n0, nb) / c;
+    if (variable_mu) x.segment(off_p, nb) = p_mu_.segment(n0, nb) / p_ref;
 
-    if (deformed) {
-      // Newton on the deformation, Picard on μ's pressure, the two halved together from the
-      // last accepted iterate while the residual does not fall. (Judging by the
-      // deformation's residual alone, with μ's pressure always taking the newest pressure,
-      // was tried: the EHD baseline then failed at 0.01° instead of 1.3°.)
-      if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
-        lambda *= 0.5;
-        x = aa_x_prev_.head(nv) + lambda * aa_f_prev_.head(nv);
-      } else {
-        accepted_norm = norm;
-        lambda = 1.0;
-        aa_x_prev_.head(nv) = x;
-        // The Newton step on the deformation; μ's pressure takes the new pressure.
-        nk_b_.setZero();
-        nk_b_.segment(n0, nb) = f.head(nb);
-        // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
-        gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
-        auto step = aa_f_prev_.head(nv);
-        step.head(nb) = nk_step_.segment(n0, nb);
-        if (variable_mu) step.segment(off_p, nb) = f.segment(off_p, nb);
-        const double largest = step.head(nb).cwiseAbs().maxCoeff();
-        double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
-        // A step closes no node's film by more than half of it (the pressure grows like
-        // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
-        for (Eigen::Index i = 0; i < nb; ++i) {
-          const double closing = -c * step[i];
-          if (closing <= 0) continue;
-          const int n = static_cast<int>(n0 + i);
-          const double room =
-              kMaxClosing * std::max(h_rigid_node_[n] + delta_[n], kMinFilm * m.sigma_ + 1e-3 * c);
-          if (closing * scale > room) scale = room / closing;
+    std::array<double, 4> load_prev{};
+    bool have_prev = false;
+    int history = 0;  // Anderson: columns of aa_dx_/aa_df_ in use
+    int next = 0;     // Anderson: the ring buffer's next column
+    double best_norm = std::numeric_limits<double>::infinity();
+    double accepted_norm = std::numeric_limits<double>::infinity();  // Newton
+    double lambda = 1.0;                                             // Newton step length
+    double previous_norm = std::numeric_limits<double>::infinity();
+    const int budget = iterations + opt.max_iterations;
+    while (iterations < budget) {
+      ++iterations;
+      try {
+        assemble_inputs(m, s, false);
+        fem_.assemble();
+        solve_reynolds(m);
+      } catch (const SolverError& e) {
+        if (attempt + 1 < (cold_retry ? 2 : 1)) break;  // on to the start from the rigid film
+        restore_converged();
+        throw RecoverableSolverError(
+            fmt::format("coupled film solve, iteration {}: {}", iterations, e.what()));
+      }
+      const auto& p = fem_.pressure();
+      // G(x): the bodies' response to this pressure, and the pressure itself.
+      std::array<double, 4> load{};
+      for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+        const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+        for (int i = 0; i < nt; ++i) {
+          const int n = fem_.node(i, j);
+          const double h = h_rigid_node_[n] + (deformed ? delta_[n] : 0.0);
+          const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
+          node_load_[n] = total;
+          const double w = node_area_[n] * total;
+          load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
+          load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
+          load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
+          load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
+          if (deformed) {
+            // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
+            const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
+            const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                                  tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                                 (2.0 * eps);
+            contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
+          }
         }
-        step *= scale;
-        x += step;
       }
-    } else {
-      // Anderson-accelerated damped Picard on μ's pressure.
-      if (norm > 10.0 * best_norm) history = 0;  // diverging: restart the history
-      best_norm = std::min(best_norm, norm);
-      if (depth > 0 && iterations > 1) {
-        aa_dx_.col(next).head(nv) = x - aa_x_prev_.head(nv);
-        aa_df_.col(next).head(nv) = f - aa_f_prev_.head(nv);
-        next = (next + 1) % depth;
-        history = std::min(history + 1, depth);
+      if (deformed) {
+        elastic_response(m, s);
+        f.head(nb) =
+            (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x.head(nb);
       }
-      aa_x_prev_.head(nv) = x;
-      aa_f_prev_.head(nv) = f;
-      if (history == 0) {
-        x += beta * f;
-      } else {
-        using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
-        using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1>;
-        const auto dfm = aa_df_.leftCols(history).topRows(nv);
-        const auto dxm = aa_dx_.leftCols(history).topRows(nv);
-        // Lazy products: no GEMM blocking buffers (allocation-free).
-        Small a(history, history);
-        a.noalias() = dfm.transpose().lazyProduct(dfm);
-        SmallVec b(history);
-        b.noalias() = dfm.transpose().lazyProduct(f);
-        a.diagonal().array() += 1e-12 * a.diagonal().sum() + 1e-300;
-        const SmallVec gamma = a.ldlt().solve(b);
-        if (gamma.allFinite()) {
-          x += beta * f;
-          x.noalias() -= dxm.lazyProduct(gamma);
-          x.noalias() -= beta * dfm.lazyProduct(gamma);
+      if (variable_mu) f.segment(off_p, nb) = p.segment(n0, nb) / p_ref - x.segment(off_p, nb);
+      r_h = deformed ? f.head(nb).cwiseAbs().maxCoeff() : 0.0;
+      r_p = variable_mu ? f.segment(off_p, nb).cwiseAbs().maxCoeff() : 0.0;
+      const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
+                                     p_ref * 2.0 * m.radius_ * length});
+      const double norm = f.norm();
+      r_f = std::numeric_limits<double>::infinity();
+      if (have_prev) {
+        // The load's remaining error, estimated as its change over the last step scaled by
+        // the step's reduction of the residual (the next step changes the load by about as
+        // much less as the residual fell).
+        r_f = 0.0;
+        for (std::size_t a = 0; a < 4; ++a) r_f = std::max(r_f, std::abs(load[a] - load_prev[a]));
+        r_f *= std::min(1.0, norm / previous_norm) / f_ref;
+      }
+      previous_norm = norm;
+      if (!std::isfinite(r_h) || !std::isfinite(r_p)) break;
+      if (r_h <= tol && r_p <= tol && r_f <= tol) {
+        converged = true;
+        break;
+      }
+      load_prev = load;
+      have_prev = true;
+
+      if (deformed) {
+        // Newton on the deformation, Picard on μ's pressure, the two halved together from the
+        // last accepted iterate while the residual does not fall. (Judging by the
+        // deformation's residual alone, with μ's pressure always taking the newest pressure,
+        // was tried: the EHD baseline then failed at 0.01° instead of 1.3°.)
+        if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
+          lambda *= 0.5;
+          x = aa_x_prev_.head(nv) + lambda * aa_f_prev_.head(nv);
         } else {
-          history = 0;
+          accepted_norm = norm;
+          lambda = 1.0;
+          aa_x_prev_.head(nv) = x;
+          // The Newton step on the deformation; μ's pressure takes the new pressure.
+          nk_b_.setZero();
+          nk_b_.segment(n0, nb) = f.head(nb);
+          // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
+          gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
+          auto step = aa_f_prev_.head(nv);
+          step.head(nb) = nk_step_.segment(n0, nb);
+          if (variable_mu) step.segment(off_p, nb) = f.segment(off_p, nb);
+          const double largest = step.head(nb).cwiseAbs().maxCoeff();
+          double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
+          // A step closes no node's film by more than half of it (the pressure grows like
+          // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
+          for (Eigen::Index i = 0; i < nb; ++i) {
+            const double closing = -c * step[i];
+            if (closing <= 0) continue;
+            const int n = static_cast<int>(n0 + i);
+            const double room = kMaxClosing * std::max(h_rigid_node_[n] + delta_[n],
+                                                       kMinFilm * m.sigma_ + 1e-3 * c);
+            if (closing * scale > room) scale = room / closing;
+          }
+          step *= scale;
+          x += step;
+        }
+      } else {
+        // Anderson-accelerated damped Picard on μ's pressure.
+        if (norm > 10.0 * best_norm) history = 0;  // diverging: restart the history
+        best_norm = std::min(best_norm, norm);
+        if (depth > 0 && iterations > 1) {
+          aa_dx_.col(next).head(nv) = x - aa_x_prev_.head(nv);
+          aa_df_.col(next).head(nv) = f - aa_f_prev_.head(nv);
+          next = (next + 1) % depth;
+          history = std::min(history + 1, depth);
+        }
+        aa_x_prev_.head(nv) = x;
+        aa_f_prev_.head(nv) = f;
+        if (history == 0) {
           x += beta * f;
+        } else {
+          using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
+          using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1>;
+          const auto dfm = aa_df_.leftCols(history).topRows(nv);
+          const auto dxm = aa_dx_.leftCols(history).topRows(nv);
+          // Lazy products: no GEMM blocking buffers (allocation-free).
+          Small a(history, history);
+          a.noalias() = dfm.transpose().lazyProduct(dfm);
+          SmallVec b(history);
+          b.noalias() = dfm.transpose().lazyProduct(f);
+          a.diagonal().array() += 1e-12 * a.diagonal().sum() + 1e-300;
+          const SmallVec gamma = a.ldlt().solve(b);
+          if (gamma.allFinite()) {
+            x += beta * f;
+            x.noalias() -= dxm.lazyProduct(gamma);
+            x.noalias() -= beta * dfm.lazyProduct(gamma);
+          } else {
+            history = 0;
+            x += beta * f;
+          }
         }
       }
+      if (deformed) delta_.segment(n0, nb) = c * x.head(nb);
+      if (variable_mu) p_mu_.segment(n0, nb) = p_ref * x.segment(off_p, nb);
     }
-    if (deformed) delta_.segment(n0, nb) = c * x.head(nb);
-    if (variable_mu) p_mu_.segment(n0, nb) = p_ref * x.segment(off_p, nb);
   }
   coupled_iterations_ += iterations;
   if (!converged) {
-    coupled_warm_ = false;  // the next solve starts afresh
+    restore_converged();  // the next solve starts from the last converged one
     throw RecoverableSolverError(fmt::format(
         "coupled film solve (elastic.model, fluid.viscosity_law) did not converge in {} "
-        "iterations at ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, "
-        "tilt = ({:.4g}, {:.4g}) mrad, p_DC = {:.3f} MPa: residuals deformation {:.3g} c, "
+        "iterations{} at ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, "
+        "tilt = ({:.6g}, {:.6g}) mrad, rates ė = ({:.6g}, {:.6g}) m/s, θ̇ = ({:.6g}, {:.6g}) rad/s, "
+        "v_p = {:.6g} m/s, p_DC = {:.3f} MPa: residuals deformation {:.3g} c, "
         "pressure {:.3g} p_ref, load {:.3g} F_ref (elastic.tolerance = {:g}); a larger "
         "elastic.max_iterations may help",
-        iterations, s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6,
-        s.tilt_x * 1e3, s.tilt_y * 1e3, s.chamber_pressure * 1e-6, r_h, r_p, r_f, tol));
+        iterations,
+        cold_retry ? " (from the last solve's deformation, then from the rigid film)" : "",
+        s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6, s.tilt_x * 1e3,
+        s.tilt_y * 1e3, s.ecc_x_rate, s.ecc_y_rate, s.tilt_x_rate, s.tilt_y_rate, s.axial_velocity,
+        s.chamber_pressure * 1e-6, r_h, r_p, r_f, tol));
   }
   if (variable_mu) p_mu_.segment(n0, nb) = fem_.pressure().segment(n0, nb);
+  save_converged();
   last_state_ = s;
   compute_loads(m, s, false);
   loads_.coupled_iterations = iterations;

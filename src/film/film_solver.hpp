@@ -80,6 +80,8 @@ class FilmWorkspace {
   // node_load_ (p + p_c) → response_bore_, response_piston_ over the gap's nodes.
   void elastic_response(const FilmModel& m, const FilmState& s);
   void remove_rigid_motion(std::span<double> patch_delta) const;
+  void save_converged();
+  void restore_converged();
   // ∂(K p − F)/∂δ · v (v nodal [m]) at the last assembly.
   void residual_derivative(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& v,
                            Eigen::VectorXd& out) const;
@@ -157,7 +159,7 @@ class FilmWorkspace {
   // contact stiffness −∂p_c/∂h, and GMRES work.
   std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
   Eigen::VectorXd contact_slope_;
-  Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_;
+  Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_, nk_u_;
   Eigen::MatrixXd krylov_;      // basis, num_nodes × (restart + 1)
   Eigen::MatrixXd hessenberg_;  // (restart + 1) × restart
   Eigen::VectorXd givens_c_, givens_s_, gmres_g_;
@@ -167,6 +169,11 @@ class FilmWorkspace {
   std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]
   std::vector<double> ring_cos_, ring_sin_;      // piston grid's patch columns
   bool coupled_warm_ = false;                    // the coupled fields hold a converged solve
+  // The last converged solve's deformation and μ's pressure: a failed solve restores them,
+  // so that the next one (the integrator's retry) starts from there, not from the failed
+  // iterate or from δ = 0.
+  Eigen::VectorXd delta_converged_, p_mu_converged_;
+  std::vector<double> bore_patch_converged_, piston_patch_converged_;
   // Anderson acceleration: the iterate, its residual, and the history of differences.
   Eigen::VectorXd aa_x_, aa_f_, aa_x_prev_, aa_f_prev_;
   Eigen::MatrixXd aa_dx_, aa_df_;

@@ -272,3 +272,25 @@ TEST(EhdVerification, UnconvergedSolveFailsWithThePoseAndTheResiduals) {
     EXPECT_NE(what.find("residuals deformation"), std::string::npos) << what;
   }
 }
+
+// docs/theory.md (coupled solver): from the rigid solution at the rigid baseline's deepest
+// contact (φ = 103.5°, MOFT −2.8 µm, docs/results-baseline.md; the pose of its converged
+// revolution, rates 0) the local bed's Newton iteration converges, to a film that no longer
+// penetrates as deeply. Measured 23 Reynolds solves; the bound 40 leaves room for another
+// machine's rounding and fails if the Newton step degrades (the step GMRES returned was
+// doubled before 2026-12-17 and this solve took 100).
+TEST(EhdVerification, LocalBedConvergesFromTheRigidDeepestContactPose) {
+  const io::Case c1 =
+      io::load_case(pg::testing::baseline_case(), {"elastic.model=\"local\""}).value;
+  film::FilmSolver s(c1);
+  film::FilmState state = s.model().nominal_state(103.5 * kPi / 180.0);
+  state.ecc_x = 4.244772322e-06;
+  state.ecc_y = 8.582749349e-06;
+  state.tilt_x = 7.135131927e-04;
+  state.tilt_y = -4.210927782e-04;
+  const film::FilmLoads& r = s.solve(state);
+  EXPECT_LE(r.coupled_iterations, 40);
+  EXPECT_LE(r.coupled_residual, c1.elastic.tolerance);
+  EXPECT_GT(r.moft, -1.0e-6);  // rigid: −2.8 µm
+  EXPECT_GT(r.bore_deformation_max, 0.5e-6);
+}
