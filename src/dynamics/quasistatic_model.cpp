@@ -153,11 +153,11 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
       set_rates(vk, sk);
       ws.probe.warm_start_from(ws.film);
       double lambda_k = 0.0;
-      j.col(k) = (residual(generalised_forces(film::solve(film(), ws.probe, sk),
-                                              sk.chamber_pressure),
-                           lambda_k) -
-                  r0) /
-                 h;
+      j.col(k) =
+          (residual(generalised_forces(film::solve(film(), ws.probe, sk), sk.chamber_pressure),
+                    lambda_k) -
+           r0) /
+          h;
     }
     return j;
   };

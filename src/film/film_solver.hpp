@@ -159,7 +159,8 @@ class FilmWorkspace {
   // contact stiffness −∂p_c/∂h, and GMRES work.
   std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
   Eigen::VectorXd contact_slope_;
-  Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_, nk_u_;
+  Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_,
+      nk_u_;
   Eigen::MatrixXd krylov_;      // basis, num_nodes × (restart + 1)
   Eigen::MatrixXd hessenberg_;  // (restart + 1) × restart
   Eigen::VectorXd givens_c_, givens_s_, gmres_g_;
