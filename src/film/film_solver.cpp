@@ -31,6 +31,9 @@ constexpr double kMaxViscosityRatio = 1e4;
 // as at least kMinFilm σ).
 constexpr double kMaxClosing = 0.5;
 constexpr double kMinFilm = 0.25;
+// Consecutive stalled Newton steps (no descent at 1/64 of the step) that end a warm-started
+// coupled attempt early (docs/theory.md, coupled solver).
+constexpr int kMaxStalls = 3;
 // GMRES of the Newton step: Krylov dimension before a restart, and iterations at most.
 constexpr int kGmresRestart = 30;
 constexpr int kGmresMaxIterations = 90;
@@ -767,6 +770,7 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     double best_norm = std::numeric_limits<double>::infinity();
     double accepted_norm = std::numeric_limits<double>::infinity();  // Newton
     double lambda = 1.0;                                             // Newton step length
+    int stalls = 0;  // Newton: consecutive steps accepted at the shortest length without descent
     double previous_norm = std::numeric_limits<double>::infinity();
     const int budget = iterations + opt.max_iterations;
     while (iterations < budget) {
@@ -844,6 +848,10 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
           lambda *= 0.5;
           x = aa_x_prev_.head(nv) + lambda * aa_f_prev_.head(nv);
         } else {
+          // A stall: the shortest step did not reduce the residual either. Three in a row
+          // end a warm-started attempt early, for the start from the rigid film.
+          stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
+          if (stalls >= kMaxStalls && attempt + 1 < (cold_retry ? 2 : 1)) break;
           accepted_norm = norm;
           lambda = 1.0;
           aa_x_prev_.head(nv) = x;
