@@ -755,7 +755,8 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   // budget of its own: at edge contact the warm start can sit where the Newton steps are
   // poor (docs/results-ehd.md) while the start from the rigid film's high pressures is not.
   const bool cold_retry = coupled_warm_;
-  for (int attempt = 0; attempt < (cold_retry ? 2 : 1) && !converged; ++attempt) {
+  const int attempts = cold_retry ? 2 : 1;
+  for (int attempt = 0; attempt < attempts && !converged; ++attempt) {
     if (attempt == 1) {
       delta_.setZero();
       p_mu_.setZero();
@@ -780,7 +781,7 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         fem_.assemble();
         solve_reynolds(m);
       } catch (const SolverError& e) {
-        if (attempt + 1 < (cold_retry ? 2 : 1)) break;  // on to the start from the rigid film
+        if (attempt + 1 < attempts) break;  // on to the start from the rigid film
         restore_converged();
         throw RecoverableSolverError(
             fmt::format("coupled film solve, iteration {}: {}", iterations, e.what()));
@@ -851,7 +852,7 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
           // A stall: the shortest step did not reduce the residual either. Three in a row
           // end a warm-started attempt early, for the start from the rigid film.
           stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
-          if (stalls >= kMaxStalls && attempt + 1 < (cold_retry ? 2 : 1)) break;
+          if (stalls >= kMaxStalls && attempt + 1 < attempts) break;
           accepted_norm = norm;
           lambda = 1.0;
           aa_x_prev_.head(nv) = x;

@@ -185,7 +185,7 @@ TEST(BenchCli, PrintsPerRevolutionCounts) {
 // elastic.tolerance, the accuracy of the coupled film's loads, not to the rigid film's 1e-8
 // (with that, the balance stalled at 1.4e-7 of the load scale and the run failed at 0°).
 // The run does not complete a revolution yet (issue 17: the coupled film solve itself
-// fails near 56° at 40 × 40, 67° at 12 × 8); it must get past the first 30°.
+// fails near 100° at 40 × 40, docs/results-ehd.md); it must get past the first 30°.
 TEST(RunCli, QuasistaticCoupledFilmClosesItsBalanceToTheCoupledTolerance) {
   const auto dir = scratch_dir("run-qs-coupled");
   const auto out = dir / "o";
