@@ -185,10 +185,13 @@ int run_film(const FilmOptions& options) {
   if (solver.model().coupled()) {
     fmt::print(
         "  coupled          {} Reynolds solve(s), residual {:.2e} (elastic.tolerance); δ_bore "
-        "{:.3f} … {:.3f} um, δ_piston {:.3f} … {:.3f} um, μ_max {:.4g} Pa s\n",
+        "{:.3f} … {:.3f} um, δ_piston {:.3f} … {:.3f} um\n",
         loads.coupled_iterations, loads.coupled_residual, loads.bore_deformation_min * 1e6,
         loads.bore_deformation_max * 1e6, loads.piston_deformation_min * 1e6,
-        loads.piston_deformation_max * 1e6, loads.viscosity_max);
+        loads.piston_deformation_max * 1e6);
+  }
+  if (solver.model().variable_viscosity()) {
+    fmt::print("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);
   }
 
   if (!options.json_path.empty()) io::write_text_atomically(options.json_path, json_text);

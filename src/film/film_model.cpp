@@ -99,6 +99,7 @@ FilmModel::FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> p
       break;
   }
   variable_viscosity_ = viscosity_law_.law != tribology::ViscosityLaw::kConstant;
+  reduced_ = tribology::ReducedPressure(viscosity_law_, kMaxViscosityRatio);
   elastic_ = elastic ? std::move(elastic) : make_gap_elasticity(c, elastic::default_cache_dir());
 }
 

@@ -3,6 +3,7 @@
 // (std::shared_ptr) by every workspace that solves it; nothing in it changes during a run.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <complex>
 #include <memory>
@@ -45,9 +46,24 @@ class FilmModel {
   explicit FilmModel(const io::Case& c, std::shared_ptr<const pump::PumpModel> pump = nullptr,
                      std::shared_ptr<const GapElasticity> elastic = nullptr);
 
-  /// Whether every film solve is a coupled, nonlinear one: deformable bodies or a
-  /// pressure-dependent viscosity (docs/theory.md, coupled solver).
-  bool coupled() const { return elastic_ != nullptr || variable_viscosity_; }
+  /// μ(p) is held below this multiple of μ0 (docs/theory.md, reduced pressure): 1e4 is Barus
+  /// at 460 MPa with α = 2e−8 1/Pa and Roelands at 700 MPa for the baseline's oil. Above it
+  /// the reduced pressure grows by 1e−4 of the pressure, so p = P(q) is defined for every q.
+  static constexpr double kMaxViscosityRatio = 1e4;
+
+  /// Whether every film solve is a coupled, nonlinear one: deformable bodies
+  /// (docs/theory.md, coupled solver). A pressure-dependent viscosity alone is not: the
+  /// Reynolds equation in the reduced pressure is linear (docs/theory.md, reduced pressure).
+  bool coupled() const { return elastic_ != nullptr; }
+  /// Whether μ depends on the pressure (fluid.viscosity_law other than constant).
+  bool variable_viscosity() const { return variable_viscosity_; }
+  /// q(p) and its inverse for the case's viscosity law (the identity for a constant one).
+  const tribology::ReducedPressure& reduced_pressure() const { return reduced_; }
+  /// μ̂(p) = min(μ(p), kMaxViscosityRatio μ0) [Pa s].
+  double viscosity_at(double p) const {
+    return variable_viscosity_ ? std::min(viscosity_law_.at(p), kMaxViscosityRatio * viscosity_)
+                               : viscosity_;
+  }
   /// How well a film solve knows its loads, relative to their scale: elastic.tolerance for a
   /// coupled solve (it stops there), 0 for a rigid one (a direct solve: to round-off).
   double load_tolerance() const { return coupled() ? case_.elastic.tolerance : 0.0; }
@@ -115,6 +131,7 @@ class FilmModel {
   std::vector<int> band_heights_;
   tribology::Viscosity viscosity_law_;
   bool variable_viscosity_ = false;
+  tribology::ReducedPressure reduced_;
   std::shared_ptr<const GapElasticity> elastic_;
 };
 

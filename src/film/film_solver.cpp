@@ -22,11 +22,6 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kCavitationMaxIterations = 200;
 // Largest change of the deformation in one coupled iteration, in clearances.
 constexpr double kMaxCoupledStep = 0.25;
-// μ(p) is held below this multiple of μ0 (docs/theory.md): 1e4 is Barus at 460 MPa with
-// α = 2e−8 1/Pa and Roelands at 700 MPa for the baseline's oil; the Newton iterates of a
-// thin film pass through GPa pressures, whose viscosity would make the Reynolds matrix
-// singular in double precision.
-constexpr double kMaxViscosityRatio = 1e4;
 // Largest closing of the film at a node in one step, as a fraction of its thickness (taken
 // as at least kMinFilm σ).
 constexpr double kMaxClosing = 0.5;
@@ -84,11 +79,15 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
   for (auto& d : dpressure_) d = Eigen::VectorXd::Zero(fem_.num_nodes());
   for (auto& g : load_weight_) g = Eigen::VectorXd::Zero(fem_.num_nodes());
   clipped_.assign(static_cast<std::size_t>(fem_.num_nodes()), 0);
+  if (m.variable_viscosity()) {
+    p_ = Eigen::VectorXd::Zero(fem_.num_nodes());
+    q_slope_ = Eigen::VectorXd::Ones(fem_.num_nodes());
+  }
   for (const int h : m.expected_band_heights()) fem_.prepare_band(h);
   if (m.coupled()) {
     const Eigen::Index n = fem_.num_nodes();
-    for (Eigen::VectorXd* v : {&delta_, &response_bore_, &response_piston_, &p_mu_, &h_rigid_node_,
-                               &node_load_, &node_area_, &delta_converged_, &p_mu_converged_}) {
+    for (Eigen::VectorXd* v : {&delta_, &response_bore_, &response_piston_, &h_rigid_node_,
+                               &node_load_, &node_area_, &delta_converged_}) {
       *v = Eigen::VectorXd::Zero(n);
     }
     node_sin_.assign(static_cast<std::size_t>(nt), 0.0);
@@ -123,13 +122,7 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
         ring_sin_.push_back(std::sin(g.theta_centre(k)));
       }
     }
-    const Eigen::Index nv = 2 * n;  // deformation and pressure parts at most
-    const int depth = std::max(m.case_.elastic.anderson_depth, 1);
-    for (Eigen::VectorXd* v : {&aa_x_, &aa_f_, &aa_x_prev_, &aa_f_prev_}) {
-      *v = Eigen::VectorXd::Zero(nv);
-    }
-    aa_dx_ = Eigen::MatrixXd::Zero(nv, depth);
-    aa_df_ = Eigen::MatrixXd::Zero(nv, depth);
+    for (Eigen::VectorXd* v : {&x_, &f_, &x_accepted_, &step_}) *v = Eigen::VectorXd::Zero(n);
   }
 }
 
@@ -139,7 +132,6 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   delta_ = other.delta_;
   response_bore_ = other.response_bore_;
   response_piston_ = other.response_piston_;
-  p_mu_ = other.p_mu_;
   bore_patch_d_ = other.bore_patch_d_;
   piston_patch_d_ = other.piston_patch_d_;
   coupled_warm_ = true;
@@ -148,7 +140,6 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
 
 void FilmWorkspace::save_converged() {
   delta_converged_ = delta_;
-  p_mu_converged_ = p_mu_;
   bore_patch_converged_ = bore_patch_d_;
   piston_patch_converged_ = piston_patch_d_;
 }
@@ -156,7 +147,6 @@ void FilmWorkspace::save_converged() {
 void FilmWorkspace::restore_converged() {
   if (!coupled_warm_) return;  // nothing converged yet: the next solve starts from δ = 0
   delta_ = delta_converged_;
-  p_mu_ = p_mu_converged_;
   bore_patch_d_ = bore_patch_converged_;
   piston_patch_d_ = piston_patch_converged_;
 }
@@ -241,7 +231,9 @@ void FilmWorkspace::place_rows(const FilmModel& m, const FilmState& s) {
     }
     y[static_cast<std::size_t>(n_rows - 1)] = s.inner_edge;
   }
-  fem_.set_band(lo, hi, s.case_pressure, s.chamber_pressure);
+  // The Dirichlet values in the reduced pressure (the pressures themselves for a constant μ).
+  const auto& rp = m.reduced_;
+  fem_.set_band(lo, hi, rp.reduced(s.case_pressure), rp.reduced(s.chamber_pressure));
 }
 
 template <class OnTriangle, class OnPoint>
@@ -279,16 +271,15 @@ void FilmWorkspace::for_each_point(const FilmModel& m, OnTriangle&& on_triangle,
 // docs/model.md §3, §9: per triangle ∫a_x, ∫a_y and −∫N_a ψ with
 //   a = φ h³/12μ,  ψ = Ū·φc∇h + ((U_1−U_2)/2)·σ∇φs + φc ∂h/∂t,
 //   Ū = (u/2, −v_p/2), U_1 − U_2 = (−u, v_p), σ∇φs = (V_r1 − V_r2) Φs'(H) ∇h.
-// Coupled film (docs/theory.md): h += δ (nodal, P1) with its gradient in the wedge terms, and
-// μ = μ(p) at every point from the pressure iterate p_mu_.
+// μ is μ0 = fluid.viscosity: with a pressure-dependent law the unknown is the reduced
+// pressure q, whose equation is this one (docs/theory.md, reduced pressure).
+// Coupled film (docs/theory.md): h += δ (nodal, P1) with its gradient in the wedge terms.
 void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool same_geometry) {
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
   const bool deformed = m.elastic_ != nullptr;
-  const bool variable_mu = m.variable_viscosity_;
   auto& inputs = fem_.inputs();
   TriangleField df;  // δ on the triangle
-  TriangleField pf;  // the pressure μ is evaluated at
   // same_geometry: only the velocities changed, so h, the flow factors and the element
   // stiffness are those of the last solve (cached per point); only the loads are rebuilt.
   for_each_point(
@@ -301,7 +292,6 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
           in = {};
         }
         if (deformed) df.gather(delta_, tri);
-        if (variable_mu) pf.gather(p_mu_, tri);
       },
       [&](const TriangleView& tri, const PointView& pt) {
         fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
@@ -321,9 +311,7 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         if (!same_geometry) {
           double h = m.film_thickness(s, st, ct, zeta);
           if (deformed) h += df.at(bary);
-          const double mu = variable_mu ? std::min(m.viscosity_law_.at(pf.at(bary)),
-                                                   kMaxViscosityRatio * m.viscosity_)
-                                        : m.viscosity_;
+          const double mu = m.viscosity_;
           const double inv12mu = 1.0 / (12.0 * mu);
           h_q_[pt.qi] = h;
           const double hf = std::max(h, m.h_floor_);
@@ -379,7 +367,7 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
           phi_c_q_[pt.qi] = phi_c;
           dphis_q_[pt.qi] = dphis;
           shear_p_q_[pt.qi] = fp * 0.5 * hf;             // Φfp h_f / 2
-          shear_v_q_[pt.qi] = mu * couette / h_couette;  // μ (Φf − φfs)/h_c
+          shear_v_q_[pt.qi] = mu * couette / h_couette;  // μ0 (Φf − φfs)/h_c
           const double h3 = hf * hf * hf * inv12mu;
           in.kx += tri.w * phi_x * h3;
           in.ky += tri.w * phi_y * h3;
@@ -439,8 +427,11 @@ void FilmWorkspace::residual_derivative(const FilmModel& m, const FilmState& s,
       });
 }
 
+// The FEM's unknown is the reduced pressure q (the pressure itself for a constant μ): the
+// cavitation condition p ≥ p_cav is q ≥ Q(p_cav) (Q increasing), and p = P(q) node by node
+// afterwards (docs/theory.md, reduced pressure).
 void FilmWorkspace::solve_reynolds(const FilmModel& m) {
-  const double p_cav = m.case_.film.cavitation_pressure;
+  const double p_cav = m.reduced_.reduced(m.case_.film.cavitation_pressure);
   switch (m.case_.film.cavitation) {
     case io::Cavitation::kNone:
       fem_.solve_linear();
@@ -458,6 +449,12 @@ void FilmWorkspace::solve_reynolds(const FilmModel& m) {
     case io::Cavitation::kReynolds:
       fem_.solve_complementarity(p_cav, kCavitationMaxIterations);
       break;
+  }
+  if (!m.variable_viscosity_) return;
+  const auto& q = fem_.pressure();
+  for (int n = 0; n < fem_.num_nodes(); ++n) {
+    p_[n] = m.reduced_.pressure(q[n]);
+    q_slope_[n] = m.reduced_.slope(q[n]);
   }
 }
 
@@ -511,11 +508,10 @@ void FilmWorkspace::coupled_geometry(const FilmModel& m, const FilmState& s) {
 void FilmWorkspace::coupled_warm_start(const FilmModel& m) {
   if (!coupled_warm_) {
     delta_.setZero();
-    p_mu_.setZero();
     return;
   }
   // The deformation is carried in the bodies' own coordinates: the last solve's patch
-  // displacements, transferred to the moved mesh. The local bed and μ's pressure are nodal.
+  // displacements, transferred to the moved mesh. The local bed's is nodal.
   const GapElasticity* el = m.elasticity();
   if (el != nullptr && el->model == io::ElasticModel::kFiniteElement) {
     const int nt = fem_.n_theta();
@@ -625,6 +621,10 @@ void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
   nk_dr_ = -nk_dr_;
   fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dp = −K⁻¹ ∂R/∂δ v at the fixed active set
   nk_load_.setZero();
+  // dp = P'(q) dq with μ(p) (the FEM's unknown is q).
+  if (m.variable_viscosity_) {
+    nk_dp_.segment(n0, nb).array() *= q_slope_.segment(n0, nb).array();
+  }
   nk_load_.segment(n0, nb) =
       nk_dp_.segment(n0, nb) + contact_slope_.segment(n0, nb).cwiseProduct(nk_v_.segment(n0, nb));
   compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_);
@@ -705,21 +705,19 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
   return total;
 }
 
-// The coupled film problem (docs/theory.md, coupled solver). Unknowns: the deformation δ at
-// the gap's nodes (in clearances) and the pressure μ(p) is evaluated at (in p_ref). One
-// evaluation: Reynolds with cavitation at the iterate → p; δ̃ = C (p + p_c(h)) and p̃ = p make
-// G(x), the residual f = G(x) − x. Converged when max|f_δ| ≤ tol, max|f_p| ≤ tol and the
-// normal load (F_x, F_y, M_x/L, M_y/L) of p + p_c changed over the last step, times the
-// step's reduction |f_k|/|f_k−1| of the residual, by at most tol F_ref,
-// F_ref = max(|F|, |M|/L, p_ref 2 R L).
-// With deformable bodies the step is Newton's: J s = f with J = I − ∂G/∂δ applied matrix-free
-// (the pressure's derivative by one back-substitution with the Reynolds factorisation at the
-// fixed active set, the contact's analytically, the bodies' by their operators), solved by
-// GMRES to 1e−2 relative, the step limited to kMaxCoupledStep clearances per node and halved
-// while the residual does not fall; μ(p) follows the last pressure (Picard). With a rigid
-// gap and μ(p) alone: Anderson-accelerated damped Picard (elastic.relaxation,
-// elastic.anderson_depth). Throws pg::RecoverableSolverError with the pose and the
-// residuals if elastic.max_iterations evaluations pass.
+// The coupled film problem (docs/theory.md, coupled solver). Unknown: the deformation δ at
+// the gap's nodes (in clearances). One evaluation: Reynolds with cavitation at the iterate
+// (in the reduced pressure q with μ(p), docs/theory.md) → p; δ̃ = C (p + p_c(h)) makes G(x),
+// the residual f = G(x) − x. Converged when max|f| ≤ tol and the normal load (F_x, F_y,
+// M_x/L, M_y/L) of p + p_c changed over the last step, times the step's reduction
+// |f_k|/|f_k−1| of the residual, by at most tol F_ref, F_ref = max(|F|, |M|/L, p_ref 2 R L).
+// The step is Newton's: J s = f with J = I − ∂G/∂δ applied matrix-free (the pressure's
+// derivative by one back-substitution with the Reynolds factorisation at the fixed active
+// set, times dP/dq; the contact's analytically; the bodies' by their operators), solved by
+// GMRES to 1e−2 relative, the step limited to kMaxCoupledStep clearances per node and to
+// closing no node's film by more than kMaxClosing of it, and halved while the residual does
+// not fall. Throws pg::RecoverableSolverError with the pose and the residuals if
+// elastic.max_iterations evaluations pass.
 const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmState& s) {
   ++geometry_count_;
   ++coupled_solves_;
@@ -729,26 +727,22 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   coupled_geometry(m, s);
   coupled_warm_start(m);
 
-  const bool deformed = m.elastic_ != nullptr;
-  const bool variable_mu = m.variable_viscosity_;
   const int nt = fem_.n_theta();
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
-  const Eigen::Index off_p = deformed ? nb : 0;
-  const Eigen::Index nv = off_p + (variable_mu ? nb : 0);
   const double c = m.clearance_;
   const double p_ref = std::max({s.chamber_pressure, s.case_pressure, 1e6});
   const double length = s.inner_edge - s.outer_edge;
   const io::ElasticSpec& opt = m.case_.elastic;
   const double tol = opt.tolerance;
-  const double beta = opt.relaxation;
-  const int depth = opt.anderson_depth;
   const double ke = m.case_.surfaces.contact_modulus;
   const auto f52 = m.case_.surfaces.f52;
 
-  auto x = aa_x_.head(nv);
-  auto f = aa_f_.head(nv);
-  double r_h = 0, r_p = 0, r_f = 0;
+  auto x = x_.head(nb);
+  auto f = f_.head(nb);
+  auto x_accepted = x_accepted_.head(nb);
+  auto step = step_.head(nb);
+  double r_h = 0, r_f = 0;
   int iterations = 0;  // over both attempts
   bool converged = false;
   // A warm-started solve that does not converge is retried once from the rigid film with a
@@ -757,21 +751,14 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   const bool cold_retry = coupled_warm_;
   const int attempts = cold_retry ? 2 : 1;
   for (int attempt = 0; attempt < attempts && !converged; ++attempt) {
-    if (attempt == 1) {
-      delta_.setZero();
-      p_mu_.setZero();
-    }
-    if (deformed) x.head(nb) = delta_.segment(n0, nb) / c;
-    if (variable_mu) x.segment(off_p, nb) = p_mu_.segment(n0, nb) / p_ref;
+    if (attempt == 1) delta_.setZero();
+    x = delta_.segment(n0, nb) / c;
 
     std::array<double, 4> load_prev{};
     bool have_prev = false;
-    int history = 0;  // Anderson: columns of aa_dx_/aa_df_ in use
-    int next = 0;     // Anderson: the ring buffer's next column
-    double best_norm = std::numeric_limits<double>::infinity();
-    double accepted_norm = std::numeric_limits<double>::infinity();  // Newton
-    double lambda = 1.0;                                             // Newton step length
-    int stalls = 0;  // Newton: consecutive steps accepted at the shortest length without descent
+    double accepted_norm = std::numeric_limits<double>::infinity();
+    double lambda = 1.0;  // step length
+    int stalls = 0;       // consecutive steps accepted at the shortest length without descent
     double previous_norm = std::numeric_limits<double>::infinity();
     const int budget = iterations + opt.max_iterations;
     while (iterations < budget) {
@@ -786,14 +773,14 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         throw RecoverableSolverError(
             fmt::format("coupled film solve, iteration {}: {}", iterations, e.what()));
       }
-      const auto& p = fem_.pressure();
-      // G(x): the bodies' response to this pressure, and the pressure itself.
+      const auto& p = pressure();
+      // G(x): the bodies' response to this pressure.
       std::array<double, 4> load{};
       for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
         const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
         for (int i = 0; i < nt; ++i) {
           const int n = fem_.node(i, j);
-          const double h = h_rigid_node_[n] + (deformed ? delta_[n] : 0.0);
+          const double h = h_rigid_node_[n] + delta_[n];
           const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
           node_load_[n] = total;
           const double w = node_area_[n] * total;
@@ -801,24 +788,17 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
           load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
           load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
           load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
-          if (deformed) {
-            // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
-            const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
-            const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
-                                  tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
-                                 (2.0 * eps);
-            contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
-          }
+          // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
+          const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
+          const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                                tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                               (2.0 * eps);
+          contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
         }
       }
-      if (deformed) {
-        elastic_response(m, s);
-        f.head(nb) =
-            (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x.head(nb);
-      }
-      if (variable_mu) f.segment(off_p, nb) = p.segment(n0, nb) / p_ref - x.segment(off_p, nb);
-      r_h = deformed ? f.head(nb).cwiseAbs().maxCoeff() : 0.0;
-      r_p = variable_mu ? f.segment(off_p, nb).cwiseAbs().maxCoeff() : 0.0;
+      elastic_response(m, s);
+      f = (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x;
+      r_h = f.cwiseAbs().maxCoeff();
       const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
                                      p_ref * 2.0 * m.radius_ * length});
       const double norm = f.norm();
@@ -832,125 +812,73 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         r_f *= std::min(1.0, norm / previous_norm) / f_ref;
       }
       previous_norm = norm;
-      if (!std::isfinite(r_h) || !std::isfinite(r_p)) break;
-      if (r_h <= tol && r_p <= tol && r_f <= tol) {
+      if (!std::isfinite(r_h)) break;
+      if (r_h <= tol && r_f <= tol) {
         converged = true;
         break;
       }
       load_prev = load;
       have_prev = true;
 
-      if (deformed) {
-        // Newton on the deformation, Picard on μ's pressure, the two halved together from the
-        // last accepted iterate while the residual does not fall. (Judging by the
-        // deformation's residual alone, with μ's pressure always taking the newest pressure,
-        // was tried: the EHD baseline then failed at 0.01° instead of 1.3°.)
-        if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
-          lambda *= 0.5;
-          x = aa_x_prev_.head(nv) + lambda * aa_f_prev_.head(nv);
-        } else {
-          // A stall: the shortest step did not reduce the residual either. Three in a row
-          // end a warm-started attempt early, for the start from the rigid film.
-          stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
-          if (stalls >= kMaxStalls && attempt + 1 < attempts) break;
-          accepted_norm = norm;
-          lambda = 1.0;
-          aa_x_prev_.head(nv) = x;
-          // The Newton step on the deformation; μ's pressure takes the new pressure.
-          nk_b_.setZero();
-          nk_b_.segment(n0, nb) = f.head(nb);
-          // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
-          gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
-          auto step = aa_f_prev_.head(nv);
-          step.head(nb) = nk_step_.segment(n0, nb);
-          if (variable_mu) step.segment(off_p, nb) = f.segment(off_p, nb);
-          const double largest = step.head(nb).cwiseAbs().maxCoeff();
-          double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
-          // A step closes no node's film by more than half of it (the pressure grows like
-          // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
-          for (Eigen::Index i = 0; i < nb; ++i) {
-            const double closing = -c * step[i];
-            if (closing <= 0) continue;
-            const int n = static_cast<int>(n0 + i);
-            const double room = kMaxClosing * std::max(h_rigid_node_[n] + delta_[n],
-                                                       kMinFilm * m.sigma_ + 1e-3 * c);
-            if (closing * scale > room) scale = room / closing;
-          }
-          step *= scale;
-          x += step;
-        }
+      // Halved from the last accepted iterate while the residual does not fall.
+      if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
+        lambda *= 0.5;
+        x = x_accepted + lambda * step;
       } else {
-        // Anderson-accelerated damped Picard on μ's pressure.
-        if (norm > 10.0 * best_norm) history = 0;  // diverging: restart the history
-        best_norm = std::min(best_norm, norm);
-        if (depth > 0 && iterations > 1) {
-          aa_dx_.col(next).head(nv) = x - aa_x_prev_.head(nv);
-          aa_df_.col(next).head(nv) = f - aa_f_prev_.head(nv);
-          next = (next + 1) % depth;
-          history = std::min(history + 1, depth);
+        // A stall: the shortest step did not reduce the residual either. Three in a row end
+        // a warm-started attempt early, for the start from the rigid film.
+        stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
+        if (stalls >= kMaxStalls && attempt + 1 < attempts) break;
+        accepted_norm = norm;
+        lambda = 1.0;
+        x_accepted = x;
+        nk_b_.setZero();
+        nk_b_.segment(n0, nb) = f;
+        // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
+        gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
+        step = nk_step_.segment(n0, nb);
+        const double largest = step.cwiseAbs().maxCoeff();
+        double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
+        // A step closes no node's film by more than half of it (the pressure grows like
+        // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
+        for (Eigen::Index i = 0; i < nb; ++i) {
+          const double closing = -c * step[i];
+          if (closing <= 0) continue;
+          const int n = static_cast<int>(n0 + i);
+          const double room = kMaxClosing * std::max(h_rigid_node_[n] + delta_[n],
+                                                     kMinFilm * m.sigma_ + 1e-3 * c);
+          if (closing * scale > room) scale = room / closing;
         }
-        aa_x_prev_.head(nv) = x;
-        aa_f_prev_.head(nv) = f;
-        if (history == 0) {
-          x += beta * f;
-        } else {
-          using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 10, 10>;
-          using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 10, 1>;
-          const auto dfm = aa_df_.leftCols(history).topRows(nv);
-          const auto dxm = aa_dx_.leftCols(history).topRows(nv);
-          // Lazy products: no GEMM blocking buffers (allocation-free).
-          Small a(history, history);
-          a.noalias() = dfm.transpose().lazyProduct(dfm);
-          SmallVec b(history);
-          b.noalias() = dfm.transpose().lazyProduct(f);
-          a.diagonal().array() += 1e-12 * a.diagonal().sum() + 1e-300;
-          const SmallVec gamma = a.ldlt().solve(b);
-          if (gamma.allFinite()) {
-            x += beta * f;
-            x.noalias() -= dxm.lazyProduct(gamma);
-            x.noalias() -= beta * dfm.lazyProduct(gamma);
-          } else {
-            history = 0;
-            x += beta * f;
-          }
-        }
+        step *= scale;
+        x += step;
       }
-      if (deformed) delta_.segment(n0, nb) = c * x.head(nb);
-      if (variable_mu) p_mu_.segment(n0, nb) = p_ref * x.segment(off_p, nb);
+      delta_.segment(n0, nb) = c * x;
     }
   }
   coupled_iterations_ += iterations;
   if (!converged) {
     restore_converged();  // the next solve starts from the last converged one
     throw RecoverableSolverError(fmt::format(
-        "coupled film solve (elastic.model, fluid.viscosity_law) did not converge in {} "
-        "iterations{} at ζ_OLE = {:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, "
-        "tilt = ({:.6g}, {:.6g}) mrad, rates ė = ({:.6g}, {:.6g}) m/s, θ̇ = ({:.6g}, {:.6g}) rad/s, "
-        "v_p = {:.6g} m/s, p_DC = {:.3f} MPa: residuals deformation {:.3g} c, "
-        "pressure {:.3g} p_ref, load {:.3g} F_ref (elastic.tolerance = {:g}); a larger "
-        "elastic.max_iterations may help",
+        "coupled film solve (elastic.model) did not converge in {} iterations{} at ζ_OLE = "
+        "{:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, tilt = ({:.6g}, {:.6g}) mrad, "
+        "rates ė = ({:.6g}, {:.6g}) m/s, θ̇ = ({:.6g}, {:.6g}) rad/s, v_p = {:.6g} m/s, p_DC = "
+        "{:.3f} MPa: residuals deformation {:.3g} c, load {:.3g} F_ref (elastic.tolerance = "
+        "{:g}); a larger elastic.max_iterations may help",
         iterations,
         cold_retry ? " (from the last solve's deformation, then from the rigid film)" : "",
         s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6, s.tilt_x * 1e3,
         s.tilt_y * 1e3, s.ecc_x_rate, s.ecc_y_rate, s.tilt_x_rate, s.tilt_y_rate, s.axial_velocity,
-        s.chamber_pressure * 1e-6, r_h, r_p, r_f, tol));
+        s.chamber_pressure * 1e-6, r_h, r_f, tol));
   }
-  if (variable_mu) p_mu_.segment(n0, nb) = fem_.pressure().segment(n0, nb);
   save_converged();
   last_state_ = s;
   compute_loads(m, s, false);
   loads_.coupled_iterations = iterations;
-  loads_.coupled_residual = std::max({r_h, r_p, r_f});
-  if (deformed) {
-    loads_.bore_deformation_max = response_bore_.segment(n0, nb).maxCoeff();
-    loads_.bore_deformation_min = response_bore_.segment(n0, nb).minCoeff();
-    loads_.piston_deformation_max = response_piston_.segment(n0, nb).maxCoeff();
-    loads_.piston_deformation_min = response_piston_.segment(n0, nb).minCoeff();
-  }
-  loads_.viscosity_max = variable_mu
-                             ? std::min(m.viscosity_law_.at(std::max(loads_.pressure_max, 0.0)),
-                                        kMaxViscosityRatio * m.viscosity_)
-                             : m.viscosity_;
+  loads_.coupled_residual = std::max(r_h, r_f);
+  loads_.bore_deformation_max = response_bore_.segment(n0, nb).maxCoeff();
+  loads_.bore_deformation_min = response_bore_.segment(n0, nb).minCoeff();
+  loads_.piston_deformation_max = response_piston_.segment(n0, nb).maxCoeff();
+  loads_.piston_deformation_min = response_piston_.segment(n0, nb).minCoeff();
   coupled_warm_ = true;
   geometry_valid_ = true;
   return loads_;
@@ -959,7 +887,8 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
 // docs/model.md §6.
 void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool same_geometry) {
   FilmLoads L;
-  const auto& p = fem_.pressure();
+  const auto& p = pressure();
+  const bool variable_mu = m.variable_viscosity_;
   const double u = s.sliding_velocity;
   const double v = s.axial_velocity;
   const double ke = m.case_.surfaces.contact_modulus;
@@ -1016,8 +945,11 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
     L.contact_moment_y -= w * pc * zeta * st;
     // Viscous shear on the piston: its per-point factors come from assemble_inputs().
     if (!same_geometry) pc_q_[pt.qi] = pc;
-    const double tau_x = shear_v_q_[pt.qi] * u - shear_p_q_[pt.qi] * dpdx;
-    const double tau_y = -shear_v_q_[pt.qi] * v - shear_p_q_[pt.qi] * dpdy;
+    // The Couette shear with μ̂(p) at the point (μ0 in shear_v_q_).
+    const double sv =
+        variable_mu ? shear_v_q_[pt.qi] * (m.viscosity_at(pq) / m.viscosity_) : shear_v_q_[pt.qi];
+    const double tau_x = sv * u - shear_p_q_[pt.qi] * dpdx;
+    const double tau_y = -sv * v - shear_p_q_[pt.qi] * dpdy;
     const double tc = mu_f * pc;
     const double tc_x = tc * cdir_x;
     const double tc_y = tc * cdir_y;
@@ -1106,13 +1038,15 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
     if (fem_.status(n) != fem::NodeStatus::kInactive) pmax = std::max(pmax, p[n]);
   }
   L.pressure_max = pmax;
+  L.viscosity_max = m.viscosity_at(std::max(pmax, 0.0));
   L.gap_length = s.inner_edge - s.outer_edge;
   L.factorizations = fem_.stats().factorizations;
   L.active_set_iterations = fem_.stats().active_set_iterations;
   loads_ = L;
 }
 
-// The Poiseuille flux out of the domain through a Dirichlet edge row (docs/model.md §6): the
+// The Poiseuille flux out of the domain through a Dirichlet edge row (docs/model.md §6; with
+// μ(p) the reduced pressure's flux, the same flux: φh³/12μ ∇p = φh³/12μ0 ∇q): the
 // consistent FEM reaction Σ (K p − F)_i over the row's nodes, the weak form of
 // ∮ w (A∇p)·n = ∫ ∇w·A∇p + ∫ w ∇·(A∇p) with w the row's hat functions. The identity
 // replaces ∇·(A∇p) by the Reynolds source ψ, which holds only in the full film: in a
@@ -1147,7 +1081,9 @@ double FilmWorkspace::edge_poiseuille_flux(const FilmModel& m, int row) const {
 // Per geometry (built on the first call after a new geometry, docs/model.md §8): the
 // sensitivity sources ∂f/∂(velocity k), which depend on the film thickness only, the nodal
 // weights of the nine load components that are linear in the pressure, and the integrals of
-// the Couette shear and the asperity pressure that make the explicit v_p terms.
+// the Couette shear and the asperity pressure that make the explicit v_p terms. With μ(p)
+// the Couette shear μ̂(p) S U depends on the pressure too: its derivative μ̂'(p) S U enters
+// the friction weights, and the weights are rebuilt after every solve (they depend on p).
 void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
   const FilmState& s = last_state_;
   for (auto& d : dsource_) d.setZero();
@@ -1156,11 +1092,15 @@ void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
   contact_moments_ = {};
   const double r = m.radius_;
   const bool deformed = m.elastic_ != nullptr;
+  const bool variable_mu = m.variable_viscosity_;
+  const double mu_cap = FilmModel::kMaxViscosityRatio * m.viscosity_;
   TriangleField df;  // δ: its axial gradient enters the v_p wedge term
+  TriangleField pf;  // μ(p): the pressure
   for_each_point(
       m,
       [&](const TriangleView& tri) {
         if (deformed) df.gather(delta_, tri);
+        if (variable_mu) pf.gather(pressure(), tri);
       },
       [&](const TriangleView& tri, const PointView& pt) {
         const double w = tri.w;
@@ -1174,6 +1114,16 @@ void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
                                              -phi_c * zeta * st,
                                              (-0.5 * phi_c + 0.5 * dphis_q_[pt.qi]) * dhdy};
         const double sp = shear_p_q_[pt.qi];
+        // μ̂(p)/μ0 at the point and its derivative in p (0 above the cap).
+        double ratio = 1.0;
+        double dratio = 0.0;
+        if (variable_mu) {
+          const double pq = pf.at(m.bary_[static_cast<std::size_t>(pt.q)]);
+          const double mu = m.viscosity_law_.at(pq);
+          ratio = std::min(mu, mu_cap) / m.viscosity_;
+          dratio = mu < mu_cap ? m.viscosity_law_.derivative(pq) / m.viscosity_ : 0.0;
+        }
+        const double sv = shear_v_q_[pt.qi];
         for (int a = 0; a < 3; ++a) {
           const auto node = static_cast<Eigen::Index>(tri.nodes[static_cast<std::size_t>(a)]);
           const double wb =
@@ -1183,8 +1133,12 @@ void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
           }
           // Normal load of the pressure at the point, −p n dA, and the shear of its gradient,
           // −Φfp (h_f/2) ∇p, in the components of compute_loads().
-          const double gx = -w * sp * tri.grad[0][static_cast<std::size_t>(a)];
-          const double gy = -w * sp * tri.grad[1][static_cast<std::size_t>(a)];
+          double gx = -w * sp * tri.grad[0][static_cast<std::size_t>(a)];
+          double gy = -w * sp * tri.grad[1][static_cast<std::size_t>(a)];
+          if (variable_mu) {  // τ ∋ μ̂(p) S (u, −v_p)
+            gx += wb * dratio * sv * s.sliding_velocity;
+            gy -= wb * dratio * sv * s.axial_velocity;
+          }
           load_weight_[kWeightForceX][node] -= wb * st;
           load_weight_[kWeightForceY][node] -= wb * ct;
           load_weight_[kWeightMomentX][node] += wb * zeta * ct;
@@ -1197,22 +1151,27 @@ void FilmWorkspace::build_derivative_weights(const FilmModel& m) {
         }
         const double basis[5] = {w * ct, w * st, w, w * zeta * st, w * zeta * ct};
         for (int b = 0; b < 5; ++b) {
-          shear_v_moments_[static_cast<std::size_t>(b)] += shear_v_q_[pt.qi] * basis[b];
+          shear_v_moments_[static_cast<std::size_t>(b)] += ratio * sv * basis[b];
           contact_moments_[static_cast<std::size_t>(b)] += pc_q_[pt.qi] * basis[b];
         }
       });
   derivative_geometry_ = geometry_count_;
+  derivative_solve_ = solve_count_;
 }
 
 const std::array<LoadDerivative, kNumVelocities>& FilmWorkspace::velocity_derivatives(
     const FilmModel& m) {
   const FilmState& s = last_state_;
-  if (derivative_geometry_ != geometry_count_) build_derivative_weights(m);
+  if (derivative_geometry_ != geometry_count_ ||
+      (m.variable_viscosity_ && derivative_solve_ != solve_count_)) {
+    build_derivative_weights(m);
+  }
   const bool clip_mode = m.case_.film.cavitation == io::Cavitation::kClip;
   std::array<LoadDerivative, kNumVelocities> d{};
   for (int k = 0; k < kNumVelocities; ++k) {
     auto& dp = dpressure_[static_cast<std::size_t>(k)];
     fem_.solve_sensitivity(dsource_[static_cast<std::size_t>(k)], dp);
+    if (m.variable_viscosity_) dp.array() *= q_slope_.array();  // dp = P'(q) dq
     if (clip_mode) {
       for (int n = 0; n < fem_.num_nodes(); ++n) {
         if (clipped_[static_cast<std::size_t>(n)]) dp[n] = 0.0;
@@ -1275,7 +1234,7 @@ FilmFields FilmWorkspace::fields(const FilmModel& m) const {
       f.h.push_back(h);
       f.delta_bore.push_back(deformed ? response_bore_[n] : 0.0);
       f.delta_piston.push_back(deformed ? response_piston_[n] : 0.0);
-      f.p.push_back(fem_.pressure()[n]);
+      f.p.push_back(pressure()[n]);
       f.p_contact.push_back(tribology::asperity_pressure(
           h, m.sigma_, m.case_.surfaces.contact_modulus, m.case_.surfaces.f52));
       const bool cav = fem_.status(n) == fem::NodeStatus::kCavitated ||

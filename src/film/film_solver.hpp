@@ -35,8 +35,7 @@ class FilmWorkspace {
   const fem::PeriodicStripFem& fem() const { return fem_; }
   /// Starts the next solve's cavitation active set from `other`'s last one (a workspace of
   /// the same model), e.g. for perturbed solves about another workspace's state.
-  /// With a coupled film (FilmModel::coupled()) the deformation and the pressure of the
-  /// viscosity start from `other`'s too.
+  /// With a coupled film (FilmModel::coupled()) the deformation starts from `other`'s too.
   void warm_start_from(const FilmWorkspace& other);
   /// Coupled solves and their Reynolds solves since construction.
   long coupled_solves() const { return coupled_solves_; }
@@ -67,10 +66,15 @@ class FilmWorkspace {
   void for_each_point(const FilmModel& m, OnTriangle&& on_triangle, OnPoint&& on_point) const;
 
   void check_model(const FilmModel& m) const;
+  // The nodal pressure of the last solve: P(q) with a pressure-dependent viscosity, the
+  // FEM's solution itself otherwise.
+  const Eigen::VectorXd& pressure() const {
+    return model_->variable_viscosity() ? p_ : fem_.pressure();
+  }
   const FilmLoads& solve(const FilmModel& m, const FilmState& s);
   void solve_reynolds(const FilmModel& m);
-  // The coupled solve (docs/theory.md, coupled solver): Anderson-accelerated damped fixed
-  // point on the deformation and the pressure μ(p) is evaluated at.
+  // The coupled solve (docs/theory.md, coupled solver): damped Newton–Krylov on the
+  // deformation.
   const FilmLoads& solve_coupled(const FilmModel& m, const FilmState& s);
   // Per geometry: the rigid nodal film, the gap rows in the bodies' axial coordinates and
   // the nodes' lumped areas.
@@ -146,14 +150,17 @@ class FilmWorkspace {
   std::array<double, 5> contact_moments_{};
   long geometry_count_ = 0;        // solves with a new geometry
   long derivative_geometry_ = -1;  // the geometry the weights were built for
+  long derivative_solve_ = -1;     // and the solve (μ(p): they depend on the pressure)
   std::vector<char> clipped_;      // clip mode: node was clipped
+  // μ(p) (docs/theory.md, reduced pressure): p = P(q) and dP/dq at every node of the last
+  // solve, the FEM's unknown being q.
+  Eigen::VectorXd p_, q_slope_;
   // Coupled film (unused with a rigid, constant-viscosity model): nodal fields over all
   // nodes, the gap's band in use.
   std::optional<elastic::InfluenceOperator> bushing_op_, piston_op_;
   std::optional<elastic::SurfaceTransfer> bushing_transfer_, piston_transfer_;
   Eigen::VectorXd delta_;                            // δ_bore + δ_piston in h [m]
   Eigen::VectorXd response_bore_, response_piston_;  // δ of the last pressure [m]
-  Eigen::VectorXd p_mu_;                             // the pressure of μ(p) [Pa]
   Eigen::VectorXd h_rigid_node_, node_load_, node_area_;
   // Newton–Krylov: per-point derivatives (∂a_x/∂h, ∂a_y/∂h, ψ's c_h and c_g), the nodal
   // contact stiffness −∂p_c/∂h, and GMRES work.
@@ -170,14 +177,14 @@ class FilmWorkspace {
   std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]
   std::vector<double> ring_cos_, ring_sin_;      // piston grid's patch columns
   bool coupled_warm_ = false;                    // the coupled fields hold a converged solve
-  // The last converged solve's deformation and μ's pressure: a failed solve restores them,
+  // The last converged solve's deformation: a failed solve restores it,
   // so that the next one (the integrator's retry) starts from there, not from the failed
   // iterate or from δ = 0.
-  Eigen::VectorXd delta_converged_, p_mu_converged_;
+  Eigen::VectorXd delta_converged_;
   std::vector<double> bore_patch_converged_, piston_patch_converged_;
-  // Anderson acceleration: the iterate, its residual, and the history of differences.
-  Eigen::VectorXd aa_x_, aa_f_, aa_x_prev_, aa_f_prev_;
-  Eigen::MatrixXd aa_dx_, aa_df_;
+  // Newton on the deformation [c]: the iterate, its residual, the last accepted iterate and
+  // the step from it.
+  Eigen::VectorXd x_, f_, x_accepted_, step_;
   long coupled_solves_ = 0;
   long coupled_iterations_ = 0;
   FilmLoads loads_;

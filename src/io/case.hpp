@@ -153,8 +153,6 @@ struct ElasticSpec {
   PistonRigidMotion piston_rigid_motion = PistonRigidMotion::kRemoved;
   double tolerance = 0;    // coupled-solve tolerance (relative)
   int max_iterations = 0;  // coupled-solve iteration limit
-  double relaxation = 0;   // fixed-point damping β
-  int anderson_depth = 0;  // Anderson-acceleration history (0: damped fixed point)
   std::optional<double> bushing_outer_radius;  // b [m]; derived R_c + 3 mm when absent
   BushingSupportChoice bushing_support = BushingSupportChoice::kRigidOuter;
   std::optional<double> block_ring_outer_radius;  // [m]; derived b + 10 mm with a block ring

@@ -237,9 +237,9 @@ std::vector<Field> build_schema() {
   f.push_back(choice(
       Spec{"fluid.viscosity_law", P::kDefaulted, "\"constant\"",
            "μ(p) (docs/model.md §13): constant (the paper's), barus μ0 exp(α p) or roelands "
-           "μ0 exp[(ln μ0 + 9.67)((1 + p/p_r)^Z − 1)], with μ0 = fluid.viscosity. A "
-           "pressure-dependent law makes every film solve a nonlinear one (the coupled solver "
-           "of [elastic])."},
+           "μ0 exp[(ln μ0 + 9.67)((1 + p/p_r)^Z − 1)], with μ0 = fluid.viscosity; held below "
+           "1e4 μ0. The film is solved in the reduced pressure q = ∫ μ0/μ dp, in which the "
+           "Reynolds equation is linear (docs/theory.md, reduced pressure)."},
       {"constant", "barus", "roelands"}, [](auto& c) -> auto& { return c.fluid.viscosity_law; }));
   f.push_back(quantity(
       Spec{"fluid.pressure_viscosity_coefficient", P::kDefaulted, "\"2e-8 1/Pa\"",
@@ -640,25 +640,15 @@ std::vector<Field> build_schema() {
       {"removed", "kept"}, [](auto& c) -> auto& { return c.elastic.piston_rigid_motion; }));
   f.push_back(number(
       Spec{"elastic.tolerance", P::kDefaulted, "1e-6",
-           "Convergence of the coupled film solve (elastic or μ(p)): the change of the "
-           "deformation below tolerance × clearance at every node, of the pressure below "
-           "tolerance × p_ref, and of the normal load (F_x, F_y, M_x/L, M_y/L) below "
-           "tolerance × F_ref (docs/theory.md, coupled solver)."},
+           "Convergence of the coupled (elastic) film solve: the change of the deformation "
+           "below tolerance × clearance at every node and of the normal load (F_x, F_y, "
+           "M_x/L, M_y/L) below tolerance × F_ref (docs/theory.md, coupled solver)."},
       open(0.0, 1e-2), [](auto& c) -> auto& { return c.elastic.tolerance; }));
   f.push_back(integer(
       Spec{"elastic.max_iterations", P::kDefaulted, "200",
            "Iteration limit of the coupled film solve; beyond it the solve fails with the "
            "pose and the residual."},
       closed(1, 100000), [](auto& c) -> auto& { return c.elastic.max_iterations; }));
-  f.push_back(number(
-      Spec{"elastic.relaxation", P::kDefaulted, "0.5",
-           "Damping β of the coupled solve's fixed-point step."},
-      left_open(0.0, 1.0), [](auto& c) -> auto& { return c.elastic.relaxation; }));
-  f.push_back(integer(
-      Spec{"elastic.anderson_depth", P::kDefaulted, "5",
-           "Iterates kept by the Anderson acceleration of the coupled solve (0: the damped "
-           "fixed point alone)."},
-      closed(0, 10), [](auto& c) -> auto& { return c.elastic.anderson_depth; }));
   f.push_back(optional_quantity(
       Spec{"elastic.bushing_outer_radius", P::kOptional, "\"11.015 mm\"",
            "Outer radius b of the bushing (docs/model.md §13); absent: R_c + 3 mm."},

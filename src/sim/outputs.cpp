@@ -76,7 +76,7 @@ constexpr std::array kQuantities = {
   OutputQuantity{"piston_deformation_max", "m", "Largest inward piston displacement δ_piston over the gap (0 with rigid bodies).", [](const S& s) { return s.loads.piston_deformation_max; }, kLoad | kIndexMax},
   OutputQuantity{"piston_deformation_min", "m", "Smallest (most outward) piston displacement δ_piston over the gap.", [](const S& s) { return s.loads.piston_deformation_min; }, kLoad},
   OutputQuantity{"viscosity_max", "Pa s", "Largest viscosity μ(p) in the film (fluid.viscosity_law).", [](const S& s) { return s.loads.viscosity_max; }, kLoad},
-  OutputQuantity{"coupled_iterations", "1", "Reynolds solves of the coupled film solve (elastic.model, fluid.viscosity_law; 0 for a rigid, constant-viscosity film).", [](const S& s) { return static_cast<double>(s.loads.coupled_iterations); }, kLoad},
+  OutputQuantity{"coupled_iterations", "1", "Reynolds solves of the coupled film solve (elastic.model; 0 for rigid bodies).", [](const S& s) { return static_cast<double>(s.loads.coupled_iterations); }, kLoad},
   OutputQuantity{"swash_reaction", "N", "Normal force of the swash-plate constraint on the piston head, λ_1 (docs/model.md §8).", [](const S& s) { return s.swash_reaction_normal; }, kSeries},
   OutputQuantity{"constraint_residual", "m", "|Φ_1|, the swash-plate constraint residual (dynamic model; 0 for the quasistatic).", [](const S& s) { return s.constraint_residual; }, kSeries},
   OutputQuantity{"integrator_steps", "1", "BDF steps in the sample interval ending at this sample.", [](const S& s) { return static_cast<double>(s.integrator_steps); }, kSeries},

@@ -4,6 +4,8 @@
 // condition) are treated as 0.
 #pragma once
 
+#include <vector>
+
 namespace pg::tribology {
 
 enum class ViscosityLaw {
@@ -26,6 +28,44 @@ struct Viscosity {
   /// The initial pressure-viscosity coefficient α* = d ln μ / dp at p = 0 [1/Pa]: α for
   /// Barus, (ln μ0 + 9.67) Z / p_r for Roelands, 0 for a constant viscosity.
   double initial_coefficient() const;
+};
+
+/// The reduced pressure q(p) = ∫_0^p μ0/μ̂(p') dp' of a pressure-only viscosity, μ̂ = min(μ,
+/// cap μ0) (docs/theory.md, reduced pressure): μ0/μ̂(p) ∇p = ∇q, so the Reynolds equation in q
+/// is the constant-viscosity one with μ0, and p = P(q) node by node. Strictly increasing and
+/// unbounded (slope 1/cap above the cap), so P is defined for every q. q = p for p ≤ 0 (the
+/// laws treat a negative gauge pressure as 0). Constant law: the identity, exactly.
+/// Barus: q = (1 − e^(−αp))/α in closed form. Roelands: a cubic Hermite table in p on
+/// kRoelandsKnots uniform intervals up to the cap (values by 5-point Gauss–Legendre of
+/// μ0/μ per interval, slopes exact); P by Newton on the same cubic, so P(Q(p)) = p to
+/// round-off and P' = 1/Q' of the one interpolant.
+class ReducedPressure {
+ public:
+  static constexpr int kRoelandsKnots = 4096;
+  ReducedPressure() = default;  // the identity
+  ReducedPressure(const Viscosity& law, double cap);
+
+  bool identity() const { return kind_ == Kind::kIdentity; }
+  /// q = Q(p) [Pa].
+  double reduced(double p) const;
+  /// p = P(q) [Pa], the inverse of reduced().
+  double pressure(double q) const;
+  /// dP/dq = μ̂(P(q))/μ0 [1].
+  double slope(double q) const;
+
+ private:
+  enum class Kind { kIdentity, kBarus, kTable };
+  // One Hermite interval of the table: q and dq/dp at t = (p − p_k)/h ∈ [0, 1].
+  double table_value(int k, double t) const;
+  double table_derivative(int k, double t) const;  // dq/dp
+
+  Kind kind_ = Kind::kIdentity;
+  double alpha_ = 0;  // Barus α
+  double p_cap_ = 0;  // μ̂ = cap μ0 above p_cap_
+  double q_cap_ = 0;  // Q(p_cap_)
+  double cap_ = 1;
+  double step_ = 0;                     // table: p_{k+1} − p_k
+  std::vector<double> q_knot_, s_knot_;  // table: q_k and dq/dp = μ0/μ(p_k)
 };
 
 /// The Poiseuille leakage of a concentric smooth gap of radius R, clearance c and length L

@@ -127,8 +127,8 @@ TEST(NoAllocation, MicroMotionModelsOverARevolution) {
 }
 
 TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
-  // A Roelands oil with rigid bodies (the Anderson-accelerated Picard iteration) and with
-  // deformable ones (the finite-element path with a synthetic circulant operator, and the
+  // A Roelands oil with rigid bodies (one solve in the reduced pressure, its table and
+  // velocity sensitivities) and with deformable ones (the finite-element path with a synthetic circulant operator, and the
   // local bed: Newton–Krylov): the iterations, the transfers and the FFTs allocate nothing
   // once the workspace is built.
   for (const char* model : {"rigid", "local", "finite_element"}) {
@@ -156,7 +156,7 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
         (spec.kind == pg::elastic::BodyKind::kBushing ? g->bushing : g->piston) = d;
       }
     }
-    if (c.elastic.model == pg::io::ElasticModel::kRigid) g = nullptr;  // μ(p) alone: Picard
+    if (c.elastic.model == pg::io::ElasticModel::kRigid) g = nullptr;  // μ(p) alone
     pg::film::FilmSolver solver(std::make_shared<const pg::film::FilmModel>(c, nullptr, g));
     auto state = [&](int k) {
       pg::film::FilmState s = solver.nominal_state(kTwoPi * k / kAngles);
@@ -168,7 +168,8 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
     const long n = allocations_during([&] {
       for (int k = 0; k < kAngles; ++k) {
         const auto& r = solver.solve(state(k));
-        EXPECT_GE(r.coupled_iterations, 1);
+        EXPECT_GE(r.coupled_iterations, g ? 1 : 0);
+        if (!g) solver.velocity_derivatives();
       }
     });
     EXPECT_EQ(n, 0) << model;

@@ -123,6 +123,23 @@ TEST(FilmVelocityJacobian, MatchesFiniteDifferencesForClipAndSmooth) {
       90, true);
 }
 
+// μ(p) (docs/theory.md, reduced pressure): the loads are no longer affine in the rates
+// (p = P(q), q affine), but central differences with these steps still meet 1e−6 of the
+// column (the curvature term is O(step²)); the columns hold dp = P'(q) dq and the Couette
+// shear's μ'(p) dp. (At 37° the Roelands film cavitates where the constant one does not: the
+// wedge's swing in q is the same, p_DC's lift in q smaller.)
+TEST(FilmVelocityJacobian, MatchesFiniteDifferencesWithRoelandsViscosity) {
+  check_against_finite_differences({"fluid.viscosity_law=\"roelands\""}, 37, true);
+  check_against_finite_differences({"fluid.viscosity_law=\"roelands\"", "bore.clearance=\"9 um\""},
+                                   90, true, true);
+}
+
+TEST(FilmVelocityJacobian, MatchesFiniteDifferencesWithBarusViscosity) {
+  check_against_finite_differences(
+      {"fluid.viscosity_law=\"barus\"", "fluid.pressure_viscosity_coefficient=\"3e-8 1/Pa\""}, 90,
+      true);
+}
+
 // A second solve that changes only the velocities reuses the per-point factors and the
 // factorisation (when the cavitated set is unchanged); its loads must equal those of a
 // fresh solver that computes everything from scratch. 1e-10 relative: the two paths do

@@ -100,3 +100,55 @@ TEST(Viscosity, BarusLeakageClosedFormMatchesTheQuadratureOfTheLaw) {
   // A thicker oil leaks less.
   EXPECT_LT(closed, constant);
 }
+
+// The reduced pressure q = ∫_0^p μ0/μ̂ dp' (docs/theory.md, reduced pressure).
+TEST(ReducedPressure, ConstantLawIsTheIdentityBitForBit) {
+  const pg::tribology::ReducedPressure r(law(ViscosityLaw::kConstant), 1e4);
+  EXPECT_TRUE(r.identity());
+  for (const double p : {-3e6, 0.0, 1.234567e7, 9e8}) {
+    EXPECT_EQ(r.reduced(p), p);
+    EXPECT_EQ(r.pressure(p), p);
+    EXPECT_EQ(r.slope(p), 1.0);
+  }
+}
+
+TEST(ReducedPressure, BarusIsItsClosedFormUpToTheCapAndLinearAbove) {
+  const Viscosity v = law(ViscosityLaw::kBarus);
+  const double cap = 1e4;
+  const pg::tribology::ReducedPressure r(v, cap);
+  const double p_cap = std::log(cap) / v.alpha;  // 460.5 MPa
+  for (const double p : {1e6, 50e6, 300e6}) {
+    EXPECT_NEAR(r.reduced(p), -std::expm1(-v.alpha * p) / v.alpha, 1e-15 * p);
+    EXPECT_NEAR(r.pressure(r.reduced(p)) / p, 1.0, 1e-12);  // log1p of a rounded q
+  }
+  // Above the cap μ̂ = cap μ0: the slope of q is 1/cap, and P' = cap.
+  const double q_cap = r.reduced(p_cap);
+  EXPECT_NEAR(r.reduced(p_cap + 1e8) - q_cap, 1e8 / cap, 1e-9 * 1e8 / cap);
+  EXPECT_NEAR(r.slope(q_cap + 1.0), cap, 1e-12 * cap);
+  EXPECT_NEAR(r.slope(r.reduced(100e6)), std::exp(v.alpha * 100e6), 1e-9 * std::exp(2.0));
+  EXPECT_EQ(r.reduced(-2e6), -2e6);  // μ = μ0 below 0
+}
+
+TEST(ReducedPressure, RoelandsTableMatchesTheQuadratureOfTheLaw) {
+  const Viscosity v = law(ViscosityLaw::kRoelands);
+  const pg::tribology::ReducedPressure r(v, 1e4);
+  EXPECT_FALSE(r.identity());
+  // Against Simpson with 20000 intervals of μ0/μ (fourth order: its error is below 1e−12 of
+  // q at these pressures); the table's Hermite error is ~(α h)⁴/(384 α) ≈ 1e−5 Pa.
+  for (const double p : {0.5e6, 16e6, 120e6, 400e6, 690e6}) {
+    const double quad = kMu0 * inverse_viscosity_integral(v, p, 20000);
+    EXPECT_NEAR(r.reduced(p), quad, 1e-10 * quad) << p;
+    // The inverse is the same cubic's: P(Q(p)) = p to round-off of the Newton solve.
+    EXPECT_NEAR(r.pressure(r.reduced(p)), p, 1e-12 * p + 1e-6) << p;
+    // P' = μ/μ0 (the law), to the table's derivative accuracy.
+    EXPECT_NEAR(r.slope(r.reduced(p)) / (v.at(p) / kMu0), 1.0, 1e-7) << p;
+  }
+  // Strictly increasing across the cap (702 MPa for this oil) and beyond.
+  double last = -1;
+  for (double p = 0; p < 1.5e9; p += 7.3e6) {
+    const double q = r.reduced(p);
+    EXPECT_GT(q, last) << p;
+    last = q;
+  }
+  EXPECT_NEAR(r.slope(r.reduced(1.2e9)), 1e4, 1e-6 * 1e4);
+}

@@ -112,20 +112,22 @@ std::shared_ptr<const el::OperatorData> synthetic_operator(const el::BodySpec& s
 }  // namespace
 
 // docs/model.md §13: Q = 2π R c³ (1 − e^(−α p_DC)) / (12 μ0 α L) for a Barus oil in a rigid
-// concentric gap; the reduced pressure (1 − e^(−αp))/α is linear in ζ. The Picard iteration
-// on μ(p) converges to 1e−11. The leakage (the consistent reaction) converges at fourth
-// order: the P1 nodal pressures of this 1-D problem are exact but for the degree-2
-// quadrature of μ(p) (measured 4.0 at 10 → 20 → 40 rows; at 80 it reaches round-off).
-TEST(EhdVerification, BarusConcentricLeakageConvergesAtFourthOrder) {
+// concentric gap. The film is solved in the reduced pressure q = (1 − e^(−αp))/α
+// (docs/theory.md), linear in ζ here, so the P1 solution is the closed form on every mesh:
+// no order to observe; nodal pressures and leakage to round-off (1e−12; measured 3e−14),
+// in one linear solve (not a coupled one).
+TEST(EhdVerification, BarusConcentricLeakageIsExactOnEveryMesh) {
   const double alpha = 2e-8;
   const double expected = pg::tribology::barus_concentric_leakage(R, c, L, mu, alpha, p_dc);
-  std::vector<double> errors;
   for (int n : {10, 20, 40}) {
     film::FilmSolver solver(smooth_case(
         8, n, {"fluid.viscosity_law=\"barus\"", "fluid.pressure_viscosity_coefficient=2e-8 1/Pa"}));
+    ASSERT_FALSE(solver.model().coupled());
     const auto& r = solver.solve(concentric_gap());
-    EXPECT_GT(r.coupled_iterations, 1);
-    EXPECT_NEAR(r.leakage_inner_poiseuille, r.leakage_outer_poiseuille, 1e-8 * expected);
+    EXPECT_EQ(r.coupled_iterations, 0);
+    EXPECT_NEAR(r.leakage_outer_poiseuille, expected, 1e-12 * expected) << n;
+    EXPECT_NEAR(r.leakage_inner_poiseuille, expected, 1e-12 * expected) << n;
+    EXPECT_NEAR(r.viscosity_max, mu * std::exp(alpha * p_dc), 1e-12 * mu * std::exp(alpha * p_dc));
     const film::FilmFields f = solver.fields();
     const double q_dc = (1 - std::exp(-alpha * p_dc)) / alpha;
     double p_error = 0;
@@ -137,16 +139,63 @@ TEST(EhdVerification, BarusConcentricLeakageConvergesAtFourthOrder) {
         p_error = std::max(p_error, std::abs(pn - exact) / p_dc);
       }
     }
-    EXPECT_LT(p_error, 1e-9) << n;  // nodal pressures: the closed form to 1e−9 of p_DC
-    errors.push_back(std::abs(r.leakage_outer_poiseuille - expected) / expected);
+    EXPECT_LT(p_error, 1e-12) << n;
     if (n == 40) {
       report("Barus concentric leakage (α = 2e-8 1/Pa)", expected, r.leakage_outer_poiseuille,
-             observed_order(errors[1], errors[2]));
+             std::nan(""));
     }
   }
-  EXPECT_LT(errors[0], 1e-8);
-  EXPECT_GT(observed_order(errors[0], errors[1]), 3.5);
-  EXPECT_GT(observed_order(errors[1], errors[2]), 3.5);
+}
+
+// docs/model.md §13, both at once: a Barus oil in a local (Winkler) bore, h = c + k p. The
+// flux is uniform, so 12 μ0 L Q / (2π R) = ∫_0^p_DC (c + k p)³ e^(−αp) dp, in closed form by
+// parts: Σ_j [f⁽ʲ⁾(0) − f⁽ʲ⁾(p_DC) e^(−α p_DC)] / α^(j+1), f = (c + k p)³. Now h is not linear
+// in the unknown q: the film's deformation is the P1 interpolant of k P(q) at the nodes,
+// O(Δζ²) from k P(q_h) inside an element, so the leakage converges at second order
+// (measured 2.00, 2.00 at 10 → 20 → 40 rows; 2.2e−5 at 40).
+TEST(EhdVerification, BarusOilInAWinklerBoreConvergesAtSecondOrder) {
+  const double alpha = 2e-8;
+  const double k = 0.5 * c / p_dc;
+  const auto f = [&](double p, int d) {
+    const double h = c + k * p;
+    switch (d) {
+      case 0:
+        return h * h * h;
+      case 1:
+        return 3 * k * h * h;
+      case 2:
+        return 6 * k * k * h;
+      default:
+        return 6 * k * k * k;
+    }
+  };
+  double integral = 0;
+  for (int d = 0; d < 4; ++d) {
+    integral += (f(0, d) - f(p_dc, d) * std::exp(-alpha * p_dc)) / std::pow(alpha, d + 1);
+  }
+  const double expected = 2 * kPi * R * integral / (12 * mu * L);
+  std::vector<double> errors;
+  for (int n : {10, 20, 40}) {
+    film::FilmSolver solver(
+        smooth_case(8, n,
+                    {"elastic.model=\"local\"",
+                     "elastic.bore_compliance=" + std::to_string(k * 1e9 * 1e6) + " nm/MPa",
+                     "elastic.piston_compliance=0 nm/MPa", "fluid.viscosity_law=\"barus\"",
+                     "fluid.pressure_viscosity_coefficient=2e-8 1/Pa"}));
+    const auto& r = solver.solve(concentric_gap());
+    EXPECT_GT(r.coupled_iterations, 1);
+    // The two edges' fluxes agree to the coupled tolerance (mass conservation).
+    EXPECT_NEAR(r.leakage_inner_poiseuille, r.leakage_outer_poiseuille, 1e-9 * expected) << n;
+    errors.push_back(std::abs(r.leakage_outer_poiseuille - expected) / expected);
+    if (n == 40) {
+      report("Barus oil in a Winkler bore (k p_DC = c/2, α = 2e-8 1/Pa)", expected,
+             r.leakage_outer_poiseuille, observed_order(errors[1], errors[2]));
+    }
+  }
+  EXPECT_LT(errors[2], 5e-5);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(observed_order(errors[i], errors[i + 1]), 2.0, 0.15) << i;
+  }
 }
 
 // docs/model.md §13: a local (Winkler) bore δ_b = k p with constant viscosity:
