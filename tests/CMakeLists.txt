@@ -26,6 +26,7 @@ pg_test_suite(pg_unit_tests unit
   unit/loader_test.cpp
   unit/kinematics_test.cpp
   unit/dynamic_model_test.cpp
+  unit/coupled_stop_test.cpp
   unit/chamber_pressure_test.cpp
   unit/strip_fem_test.cpp
   unit/band_ldlt_test.cpp

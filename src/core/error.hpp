@@ -1,6 +1,7 @@
 // Error types shared by every layer. Messages are complete sentences meant for users.
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -26,6 +27,17 @@ class RecoverableSolverError : public SolverError {
  public:
   using SolverError::SolverError;
 };
+
+/// The caller asked the computation to stop (a signal, a stop callback): unwinds from wherever
+/// it was noticed to the run, which keeps what it has and reports "interrupted".
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A stop request the layers below the run can ask without knowing who answers: "" to go on,
+/// otherwise the reason (e.g. "SIGTERM received").
+using StopCheck = std::function<std::string()>;
 
 /// Process exit codes of the pistongap CLI (documented in docs/user-guide.md).
 enum ExitCode : int {

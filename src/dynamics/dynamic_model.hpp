@@ -16,6 +16,10 @@ struct DynamicWorkspace : MotionWorkspace {
   long film_factorizations() const override {
     return film.fem().total_factorizations() + probe.fem().total_factorizations();
   }
+  void set_stop(const StopCheck* stop) override {
+    film.set_stop(stop);
+    probe.set_stop(stop);
+  }
   film::FilmWorkspace probe;
   Vec6 acceleration{};  // δq̈ of the last evaluation
 };

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/error.hpp"
 #include "film/film_solver.hpp"
 #include "io/case.hpp"
 #include "pump/pump_model.hpp"
@@ -47,6 +48,9 @@ struct MotionWorkspace {
   /// Film solves and numeric factorisations in every film workspace of this one.
   virtual long film_solves() const { return film.solve_count(); }
   virtual long film_factorizations() const { return film.fem().total_factorizations(); }
+  /// The stop request every film workspace of this one asks during long (coupled) solves;
+  /// nullptr: none. The caller keeps it alive while it is set.
+  virtual void set_stop(const StopCheck* stop) { film.set_stop(stop); }
 
   film::FilmWorkspace film;
   PistonSnapshot snapshot;

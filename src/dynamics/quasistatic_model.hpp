@@ -16,6 +16,10 @@ struct QuasistaticWorkspace : MotionWorkspace {
   long film_factorizations() const override {
     return film.fem().total_factorizations() + probe.fem().total_factorizations();
   }
+  void set_stop(const StopCheck* stop) override {
+    film.set_stop(stop);
+    probe.set_stop(stop);
+  }
   // The coupled film's differenced velocity Jacobian (unused with a rigid film).
   film::FilmWorkspace probe;
   std::array<double, 4> velocity{};  // the last balance's squeeze velocities

@@ -763,6 +763,13 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     const int budget = iterations + opt.max_iterations;
     while (iterations < budget) {
       ++iterations;
+      if (stop_ != nullptr && *stop_) {
+        if (std::string why = (*stop_)(); !why.empty()) {
+          restore_converged();
+          throw Interrupted(
+              fmt::format("{} during a coupled film solve (iteration {})", why, iterations));
+        }
+      }
       try {
         assemble_inputs(m, s, false);
         fem_.assemble();
@@ -845,8 +852,8 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
           const double closing = -c * step[i];
           if (closing <= 0) continue;
           const int n = static_cast<int>(n0 + i);
-          const double room = kMaxClosing * std::max(h_rigid_node_[n] + delta_[n],
-                                                     kMinFilm * m.sigma_ + 1e-3 * c);
+          const double room =
+              kMaxClosing * std::max(h_rigid_node_[n] + delta_[n], kMinFilm * m.sigma_ + 1e-3 * c);
           if (closing * scale > room) scale = room / closing;
         }
         step *= scale;

@@ -13,6 +13,7 @@
 #include <span>
 #include <vector>
 
+#include "core/error.hpp"
 #include "elastic/influence_operator.hpp"
 #include "elastic/surface_transfer.hpp"
 #include "fem/strip_fem.hpp"
@@ -40,6 +41,10 @@ class FilmWorkspace {
   /// Coupled solves and their Reynolds solves since construction.
   long coupled_solves() const { return coupled_solves_; }
   long coupled_iterations() const { return coupled_iterations_; }
+  /// A stop request asked once per iteration of a coupled solve (nullptr: none): when it
+  /// answers a reason the solve throws pg::Interrupted with it, the last converged
+  /// deformation kept for the next solve. The caller keeps it alive while it is set.
+  void set_stop(const StopCheck* stop) { stop_ = stop; }
   /// The model this workspace was built for.
   const FilmModel& model() const { return *model_; }
 
@@ -190,6 +195,7 @@ class FilmWorkspace {
   FilmLoads loads_;
   FilmState last_state_;
   bool geometry_valid_ = false;  // the per-point caches hold last_state_'s geometry
+  const StopCheck* stop_ = nullptr;
   long solve_count_ = 0;
 };
 

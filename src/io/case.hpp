@@ -151,8 +151,8 @@ struct ElasticSpec {
   std::optional<double> bore_compliance;    // local k_b [m/Pa]; derived (Lamé) when absent
   std::optional<double> piston_compliance;  // local k_p [m/Pa]; derived when absent
   PistonRigidMotion piston_rigid_motion = PistonRigidMotion::kRemoved;
-  double tolerance = 0;    // coupled-solve tolerance (relative)
-  int max_iterations = 0;  // coupled-solve iteration limit
+  double tolerance = 0;                        // coupled-solve tolerance (relative)
+  int max_iterations = 0;                      // coupled-solve iteration limit
   std::optional<double> bushing_outer_radius;  // b [m]; derived R_c + 3 mm when absent
   BushingSupportChoice bushing_support = BushingSupportChoice::kRigidOuter;
   std::optional<double> block_ring_outer_radius;  // [m]; derived b + 10 mm with a block ring

@@ -15,14 +15,6 @@
 namespace pg::sim {
 
 namespace {
-// A stop asked for by the caller (a signal), unwinding from a sample to Simulation::run.
-class Interrupted : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-}  // namespace
-
-namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }
 
@@ -168,6 +160,13 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   };
   RevolutionMap map(case_, *model_, *workspace_);
   const int n = map.state_size();
+  // Long coupled film solves ask the stop request too, once per iteration (a run stuck in
+  // failing solves answers a signal within one of them, not at its next sample).
+  struct StopGuard {
+    dynamics::MotionWorkspace& ws;
+    ~StopGuard() { ws.set_stop(nullptr); }
+  } stop_guard{*workspace_};
+  if (stop) workspace_->set_stop(&stop);
   std::vector<double> y(static_cast<std::size_t>(n));
   try {
     initial_state(y.data(), result, on_progress, stop);
@@ -266,6 +265,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
     result.status = RunStatus::kInterrupted;
     result.failure = e.what();
     result.periodic.tail = pmap.tail();
+    workspace_->set_stop(nullptr);  // the samples' film solves run to their end
     try {
       evaluate_samples(last_rev + 1);
     } catch (const std::exception&) {

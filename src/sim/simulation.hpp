@@ -91,8 +91,9 @@ class Simulation {
 
   /// Runs revolutions until periodic or periodic.max_revolutions. Never throws for a
   /// failing computation: the result says "failed" and why. `stop` is asked at every sample
-  /// (every output.sample_interval of shaft angle); when it answers a reason, the run ends
-  /// there with status "interrupted", the reason, and the samples computed so far.
+  /// (every output.sample_interval of shaft angle) and at every iteration of a coupled film
+  /// solve; when it answers a reason, the run ends there with status "interrupted", the
+  /// reason, and the samples computed so far.
   RunResult run(const std::function<void(const Progress&)>& on_progress = {},
                 const std::function<std::string()>& stop = {});
 

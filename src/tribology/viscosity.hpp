@@ -64,7 +64,7 @@ class ReducedPressure {
   double p_cap_ = 0;  // μ̂ = cap μ0 above p_cap_
   double q_cap_ = 0;  // Q(p_cap_)
   double cap_ = 1;
-  double step_ = 0;                     // table: p_{k+1} − p_k
+  double step_ = 0;                      // table: p_{k+1} − p_k
   std::vector<double> q_knot_, s_knot_;  // table: q_k and dq/dp = μ0/μ(p_k)
 };
 

@@ -128,9 +128,9 @@ TEST(NoAllocation, MicroMotionModelsOverARevolution) {
 
 TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
   // A Roelands oil with rigid bodies (one solve in the reduced pressure, its table and
-  // velocity sensitivities) and with deformable ones (the finite-element path with a synthetic circulant operator, and the
-  // local bed: Newton–Krylov): the iterations, the transfers and the FFTs allocate nothing
-  // once the workspace is built.
+  // velocity sensitivities) and with deformable ones (the finite-element path with a synthetic
+  // circulant operator, and the local bed: Newton–Krylov): the iterations, the transfers and the
+  // FFTs allocate nothing once the workspace is built.
   for (const char* model : {"rigid", "local", "finite_element"}) {
     const pg::io::Case c = pg::io::load_case(pg::testing::baseline_case(),
                                              {std::string("elastic.model=\"") + model + "\"",
