@@ -1,6 +1,7 @@
 #include "app/interrupt.hpp"
 
 #include <signal.h>
+#include <time.h>
 
 #include <atomic>
 
@@ -15,7 +16,31 @@ namespace {
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the flag is set in a signal handler");
 
-extern "C" void on_interrupt(int signal_number) { g_signal.store(signal_number); }
+// CLOCK_MONOTONIC in ns of the first signal (clock_gettime is async-signal-safe).
+std::atomic<long long> g_first_ns{0};
+static_assert(std::atomic<long long>::is_always_lock_free, "the time is set in a signal handler");
+// A repeat within this of the first signal is the same request delivered twice: `timeout`
+// signals the command and then its process group, a terminal's Ctrl-C reaches every process
+// of the group. Only a later one ends the process at once.
+constexpr long long kRepeatWindowNs = 1'000'000'000;
+
+long long monotonic_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<long long>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+extern "C" void on_interrupt(int signal_number) {
+  const long long now = monotonic_ns();
+  if (g_signal.load() == 0) {
+    g_first_ns.store(now);
+    g_signal.store(signal_number);
+    return;
+  }
+  if (now - g_first_ns.load() < kRepeatWindowNs) return;  // a duplicate of the first
+  signal(signal_number, SIG_DFL);
+  raise(signal_number);
+}
 
 }  // namespace
 
@@ -24,8 +49,10 @@ void install_interrupt_handlers() {
   action.sa_handler = on_interrupt;
   sigemptyset(&action.sa_mask);
   // No SA_RESTART: a sweep blocked in waitpid() wakes to pass the signal on to its cases.
-  // SA_RESETHAND: a second signal takes the default action and ends the process.
-  action.sa_flags = SA_RESETHAND;
+  // A second signal more than a second after the first ends the process at once (the
+  // handler then takes the default action); until 2026-12-17 SA_RESETHAND did so for any
+  // second one, and `timeout`'s double delivery killed runs with an empty staging folder.
+  action.sa_flags = 0;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }

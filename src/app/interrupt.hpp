@@ -1,6 +1,7 @@
 // SIGINT and SIGTERM end a run or a sweep cleanly (docs/user-guide.md, "Exit codes"): the
-// first one is recorded here and the work stops at its next check; the handler is then reset,
-// so a second one ends the process at once.
+// first one is recorded here and the work stops at its next check; a second one more than a
+// second later ends the process at once (one within the second is the same request delivered
+// twice, as `timeout` and a terminal's process group do).
 #pragma once
 
 #include <string>

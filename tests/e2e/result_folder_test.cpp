@@ -195,6 +195,24 @@ TEST(ResultFolder, SigintAndSigtermMarkTheFolderInterrupted) {
   }
 }
 
+// The same request delivered twice at once (`timeout` signals the command, then its process
+// group) is one stop, not a stop and a kill: the folder is written as for one signal (until
+// 2026-12-17 the second killed the run, leaving an empty staging folder).
+TEST(ResultFolder, ARepeatedSignalWithinASecondIsOneStop) {
+  const auto dir = scratch_dir("rf-twice");
+  const auto out = dir / "out";
+  const Background run = spawn_cli(run_args(out, kLong), dir, "run");
+  ASSERT_GT(run.pid, 0);
+  ASSERT_TRUE(wait_until([&] { return computing(out); }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(run.pid, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(run.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(run), 143) << read_file(run.err);
+  EXPECT_EQ(summary_of(out)["status"], "interrupted");
+  EXPECT_EQ(count_prefixed(dir, ".out."), 0) << "staging folder or lock left behind";
+}
+
 // Issue 15, defect 4: SIGKILL cannot be handled: the older result stays whole (it is the last
 // complete one) and the next writer removes the killed run's staging folder.
 TEST(ResultFolder, SigkillLeavesTheOlderResultWholeAndTheNextRunCleansUp) {
