@@ -57,8 +57,13 @@ std::string command_line(int argc, char** argv) {
 
 void check_case(const io::Case& c) {
   pump::validate_geometry(c);
-  // A mesh beyond the machine is bad input, found before anything is computed.
-  const film::FilmModel film(c);
+  // A mesh beyond the machine is bad input, found before anything is computed. The estimate
+  // is the film mesh's alone: the model is built with rigid bodies, because the
+  // finite-element operators are read from the cache, which a first run has not yet filled
+  // (ensure_elastic_operators builds them after this check).
+  io::Case mesh_only = c;
+  mesh_only.elastic.model = io::ElasticModel::kRigid;
+  const film::FilmModel film(mesh_only);
   const double need = film.estimated_workspace_bytes() * workspaces_of_a_run(c);
   const double have = physical_memory_bytes();
   if (have > 0.0 && need > kMemoryShare * have) {

@@ -3,12 +3,14 @@
 // before any work; the result-folder contract; the baseline case itself.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -207,4 +209,39 @@ TEST(ElasticCli, ASignalStopsTheBuildCleanly) {
     EXPECT_EQ(count_prefixed(cache, "bushing"), 0);
     EXPECT_EQ(count_prefixed(cache, "."), 0);
   }
+}
+
+TEST(ElasticCli, AFirstRunWithAnEmptyCacheBuildsTheOperatorsAndComputes) {
+  // `pistongap run` of a finite-element case on a fresh machine: the cache is empty, so the
+  // run builds both operators with the helper and then computes. Until 2026-12-17 the case
+  // check before that built the film model, which reads the operators, and the run failed at
+  // once (exit 3, "the bushing operator ... is missing"). Stopped by SIGTERM once it computes.
+  using pg::testing::count_prefixed;
+  using pg::testing::spawn_cli;
+  using pg::testing::wait_exit;
+  using pg::testing::wait_until;
+  const auto dir = scratch_dir("elastic-first-run");
+  const auto cache = dir / "cache";
+  const auto out = dir / "out";
+  ::setenv("PISTONGAP_CACHE_DIR", cache.c_str(), 1);
+  const auto b = spawn_cli(
+      {"run", baseline_case().string(), "--set", "elastic.model=\"finite_element\"", "--set",
+       "elastic.grid_circumferential=8", "--set", "elastic.grid_axial=4", "--set",
+       "elastic.bushing_radial_cells=1", "--set", "elastic.piston_radial_cells=1", "--set",
+       "film.elements_circumferential=12", "--set", "film.elements_axial=8", "--out", out.string()},
+      dir, "run");
+  ::unsetenv("PISTONGAP_CACHE_DIR");
+  ASSERT_GT(b.pid, 0);
+  const auto built = [&] {
+    return count_prefixed(cache, "bushing-") == 1 && count_prefixed(cache, "piston-") == 1;
+  };
+  const bool ready = wait_until(built);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(b.pid, SIGTERM);
+  const int code = wait_exit(b);
+  ASSERT_TRUE(ready) << read_file(b.out) << read_file(b.err);
+  EXPECT_EQ(code, 143) << read_file(b.err);
+  EXPECT_NE(read_file(b.out).find("building it with the finite-element helper"), std::string::npos)
+      << read_file(b.out);
+  EXPECT_EQ(nlohmann::json::parse(read_file(out / "summary.json"))["status"], "interrupted");
 }
