@@ -118,6 +118,7 @@ ordered_json film_results_json(const film::FilmSolver& solver, const film::FilmS
                  {"factorizations", loads.factorizations},
                  {"active_set_iterations", loads.active_set_iterations},
                  {"coupled_iterations", loads.coupled_iterations},
+                 {"coupled_continuation_steps", loads.coupled_continuation_steps},
                  {"coupled_residual", loads.coupled_residual},
                  {"wall_time_s", wall_time_s}};
   // No result file holds NaN or inf: a non-finite load is a failed solve (exit 1).
@@ -184,11 +185,14 @@ int run_film(const FilmOptions& options) {
       loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
   if (solver.model().coupled()) {
     fmt::print(
-        "  coupled          {} Reynolds solve(s), residual {:.2e} (elastic.tolerance); δ_bore "
+        "  coupled          {} Reynolds solve(s){}, residual {:.2e} (elastic.tolerance); δ_bore "
         "{:.3f} … {:.3f} um, δ_piston {:.3f} … {:.3f} um\n",
-        loads.coupled_iterations, loads.coupled_residual, loads.bore_deformation_min * 1e6,
-        loads.bore_deformation_max * 1e6, loads.piston_deformation_min * 1e6,
-        loads.piston_deformation_max * 1e6);
+        loads.coupled_iterations,
+        loads.coupled_continuation_steps > 0
+            ? fmt::format(" over {} continuation states", loads.coupled_continuation_steps)
+            : std::string(),
+        loads.coupled_residual, loads.bore_deformation_min * 1e6, loads.bore_deformation_max * 1e6,
+        loads.piston_deformation_min * 1e6, loads.piston_deformation_max * 1e6);
   }
   if (solver.model().variable_viscosity()) {
     fmt::print("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);

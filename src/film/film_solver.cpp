@@ -29,6 +29,11 @@ constexpr double kMinFilm = 0.25;
 // Consecutive stalled Newton steps (no descent at 1/64 of the step) that end a warm-started
 // coupled attempt early (docs/theory.md, coupled solver).
 constexpr int kMaxStalls = 3;
+// Pose continuation of a coupled solve (docs/theory.md, coupled solver): evaluations per
+// continuation state at most, and the shortest step along the path from the last converged
+// state to the requested one.
+constexpr int kContinuationStepIterations = 30;
+constexpr double kMinContinuationStep = 1.0 / 64;
 // GMRES of the Newton step: Krylov dimension before a restart, and iterations at most.
 constexpr int kGmresRestart = 30;
 constexpr int kGmresMaxIterations = 90;
@@ -52,6 +57,28 @@ struct TriangleField {
     return bary[0] * v[0] + bary[1] * v[1] + bary[2] * v[2];
   }
 };
+
+// The state a fraction t of the way from a to b, every field on the straight line.
+FilmState states_between(const FilmState& a, const FilmState& b, double t) {
+  const auto mix = [t](double x, double y) { return x + t * (y - x); };
+  FilmState r;
+  r.outer_edge = mix(a.outer_edge, b.outer_edge);
+  r.inner_edge = mix(a.inner_edge, b.inner_edge);
+  r.bore_shift = mix(a.bore_shift, b.bore_shift);
+  r.axial_velocity = mix(a.axial_velocity, b.axial_velocity);
+  r.sliding_velocity = mix(a.sliding_velocity, b.sliding_velocity);
+  r.case_pressure = mix(a.case_pressure, b.case_pressure);
+  r.chamber_pressure = mix(a.chamber_pressure, b.chamber_pressure);
+  r.ecc_x = mix(a.ecc_x, b.ecc_x);
+  r.ecc_y = mix(a.ecc_y, b.ecc_y);
+  r.tilt_x = mix(a.tilt_x, b.tilt_x);
+  r.tilt_y = mix(a.tilt_y, b.tilt_y);
+  r.ecc_x_rate = mix(a.ecc_x_rate, b.ecc_x_rate);
+  r.ecc_y_rate = mix(a.ecc_y_rate, b.ecc_y_rate);
+  r.tilt_x_rate = mix(a.tilt_x_rate, b.tilt_x_rate);
+  r.tilt_y_rate = mix(a.tilt_y_rate, b.tilt_y_rate);
+  return r;
+}
 
 }  // namespace
 
@@ -135,10 +162,11 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   bore_patch_d_ = other.bore_patch_d_;
   piston_patch_d_ = other.piston_patch_d_;
   coupled_warm_ = true;
-  save_converged();
+  save_converged(other.converged_state_);
 }
 
-void FilmWorkspace::save_converged() {
+void FilmWorkspace::save_converged(const FilmState& s) {
+  converged_state_ = s;
   delta_converged_ = delta_;
   bore_patch_converged_ = bore_patch_d_;
   piston_patch_converged_ = piston_patch_d_;
@@ -716,25 +744,19 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
 // set, times dP/dq; the contact's analytically; the bodies' by their operators), solved by
 // GMRES to 1e−2 relative, the step limited to kMaxCoupledStep clearances per node and to
 // closing no node's film by more than kMaxClosing of it, and halved while the residual does
-// not fall. Throws pg::RecoverableSolverError with the pose and the residuals if
-// elastic.max_iterations evaluations pass.
-const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmState& s) {
-  ++geometry_count_;
-  ++coupled_solves_;
-  geometry_valid_ = false;
-  if (m.graded_columns_) place_columns(m, s);
-  place_rows(m, s);
-  coupled_geometry(m, s);
-  coupled_warm_start(m);
-
+// not fall. Starts from delta_ on the geometry placed for s; counts its evaluations in
+// `iterations` up to `budget`. With `stall_exit`, three steps in a row that do not reduce
+// the residual even at 1/64 of their length end it early. A Reynolds failure ends it with
+// the reason in reynolds_failure_ (failure path only).
+bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int budget,
+                                   bool stall_exit, CoupledProgress& pr) {
   const int nt = fem_.n_theta();
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
   const double c = m.clearance_;
   const double p_ref = std::max({s.chamber_pressure, s.case_pressure, 1e6});
   const double length = s.inner_edge - s.outer_edge;
-  const io::ElasticSpec& opt = m.case_.elastic;
-  const double tol = opt.tolerance;
+  const double tol = m.case_.elastic.tolerance;
   const double ke = m.case_.surfaces.contact_modulus;
   const auto f52 = m.case_.surfaces.f52;
 
@@ -742,151 +764,220 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   auto f = f_.head(nb);
   auto x_accepted = x_accepted_.head(nb);
   auto step = step_.head(nb);
-  double r_h = 0, r_f = 0;
-  int iterations = 0;  // over both attempts
-  bool converged = false;
-  // A warm-started solve that does not converge is retried once from the rigid film with a
-  // budget of its own: at edge contact the warm start can sit where the Newton steps are
-  // poor (docs/results-ehd.md) while the start from the rigid film's high pressures is not.
-  const bool cold_retry = coupled_warm_;
-  const int attempts = cold_retry ? 2 : 1;
-  for (int attempt = 0; attempt < attempts && !converged; ++attempt) {
-    if (attempt == 1) delta_.setZero();
-    x = delta_.segment(n0, nb) / c;
+  x = delta_.segment(n0, nb) / c;
 
-    std::array<double, 4> load_prev{};
-    bool have_prev = false;
-    double accepted_norm = std::numeric_limits<double>::infinity();
-    double lambda = 1.0;  // step length
-    int stalls = 0;       // consecutive steps accepted at the shortest length without descent
-    double previous_norm = std::numeric_limits<double>::infinity();
-    const int budget = iterations + opt.max_iterations;
-    while (iterations < budget) {
-      ++iterations;
-      if (stop_ != nullptr && *stop_) {
-        if (std::string why = (*stop_)(); !why.empty()) {
-          restore_converged();
-          throw Interrupted(
-              fmt::format("{} during a coupled film solve (iteration {})", why, iterations));
-        }
-      }
-      try {
-        assemble_inputs(m, s, false);
-        fem_.assemble();
-        solve_reynolds(m);
-      } catch (const SolverError& e) {
-        if (attempt + 1 < attempts) break;  // on to the start from the rigid film
+  std::array<double, 4> load_prev{};
+  bool have_prev = false;
+  double accepted_norm = std::numeric_limits<double>::infinity();
+  double lambda = 1.0;  // step length
+  int stalls = 0;       // consecutive steps accepted at the shortest length without descent
+  double previous_norm = std::numeric_limits<double>::infinity();
+  while (pr.iterations < budget) {
+    ++pr.iterations;
+    if (stop_ != nullptr && *stop_) {
+      if (std::string why = (*stop_)(); !why.empty()) {
         restore_converged();
-        throw RecoverableSolverError(
-            fmt::format("coupled film solve, iteration {}: {}", iterations, e.what()));
+        throw Interrupted(
+            fmt::format("{} during a coupled film solve (iteration {})", why, pr.iterations));
       }
-      const auto& p = pressure();
-      // G(x): the bodies' response to this pressure.
-      std::array<double, 4> load{};
-      for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
-        const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
-        for (int i = 0; i < nt; ++i) {
-          const int n = fem_.node(i, j);
-          const double h = h_rigid_node_[n] + delta_[n];
-          const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
-          node_load_[n] = total;
-          const double w = node_area_[n] * total;
-          load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
-          load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
-          load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
-          load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
-          // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
-          const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
-          const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
-                                tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
-                               (2.0 * eps);
-          contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
-        }
+    }
+    try {
+      assemble_inputs(m, s, false);
+      fem_.assemble();
+      solve_reynolds(m);
+    } catch (const SolverError& e) {
+      pr.reynolds_failure = e.what();
+      return false;
+    }
+    const auto& p = pressure();
+    // G(x): the bodies' response to this pressure.
+    std::array<double, 4> load{};
+    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+      const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+      for (int i = 0; i < nt; ++i) {
+        const int n = fem_.node(i, j);
+        const double h = h_rigid_node_[n] + delta_[n];
+        const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
+        node_load_[n] = total;
+        const double w = node_area_[n] * total;
+        load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
+        load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
+        load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
+        load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
+        // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
+        const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
+        const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                              tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                             (2.0 * eps);
+        contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
       }
-      elastic_response(m, s);
-      f = (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x;
-      r_h = f.cwiseAbs().maxCoeff();
-      const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
-                                     p_ref * 2.0 * m.radius_ * length});
-      const double norm = f.norm();
-      r_f = std::numeric_limits<double>::infinity();
-      if (have_prev) {
-        // The load's remaining error, estimated as its change over the last step scaled by
-        // the step's reduction of the residual (the next step changes the load by about as
-        // much less as the residual fell).
-        r_f = 0.0;
-        for (std::size_t a = 0; a < 4; ++a) r_f = std::max(r_f, std::abs(load[a] - load_prev[a]));
-        r_f *= std::min(1.0, norm / previous_norm) / f_ref;
-      }
-      previous_norm = norm;
-      if (!std::isfinite(r_h)) break;
-      if (r_h <= tol && r_f <= tol) {
-        converged = true;
-        break;
-      }
-      load_prev = load;
-      have_prev = true;
+    }
+    elastic_response(m, s);
+    f = (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x;
+    pr.r_h = f.cwiseAbs().maxCoeff();
+    const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
+                                   p_ref * 2.0 * m.radius_ * length});
+    const double norm = f.norm();
+    pr.r_f = std::numeric_limits<double>::infinity();
+    if (have_prev) {
+      // The load's remaining error, estimated as its change over the last step scaled by
+      // the step's reduction of the residual (the next step changes the load by about as
+      // much less as the residual fell).
+      pr.r_f = 0.0;
+      for (std::size_t a = 0; a < 4; ++a)
+        pr.r_f = std::max(pr.r_f, std::abs(load[a] - load_prev[a]));
+      pr.r_f *= std::min(1.0, norm / previous_norm) / f_ref;
+    }
+    previous_norm = norm;
+    if (!std::isfinite(pr.r_h)) return false;
+    if (pr.r_h <= tol && pr.r_f <= tol) return true;
+    load_prev = load;
+    have_prev = true;
 
-      // Halved from the last accepted iterate while the residual does not fall.
-      if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
-        lambda *= 0.5;
-        x = x_accepted + lambda * step;
-      } else {
-        // A stall: the shortest step did not reduce the residual either. Three in a row end
-        // a warm-started attempt early, for the start from the rigid film.
-        stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
-        if (stalls >= kMaxStalls && attempt + 1 < attempts) break;
-        accepted_norm = norm;
-        lambda = 1.0;
-        x_accepted = x;
-        nk_b_.setZero();
-        nk_b_.segment(n0, nb) = f;
-        // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
-        gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
-        step = nk_step_.segment(n0, nb);
-        const double largest = step.cwiseAbs().maxCoeff();
-        double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
-        // A step closes no node's film by more than half of it (the pressure grows like
-        // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
-        for (Eigen::Index i = 0; i < nb; ++i) {
-          const double closing = -c * step[i];
-          if (closing <= 0) continue;
-          const int n = static_cast<int>(n0 + i);
-          const double room =
-              kMaxClosing * std::max(h_rigid_node_[n] + delta_[n], kMinFilm * m.sigma_ + 1e-3 * c);
-          if (closing * scale > room) scale = room / closing;
-        }
-        step *= scale;
-        x += step;
+    // Halved from the last accepted iterate while the residual does not fall.
+    if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
+      lambda *= 0.5;
+      x = x_accepted + lambda * step;
+    } else {
+      // A stall: the shortest step did not reduce the residual either.
+      stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
+      if (stall_exit && stalls >= kMaxStalls) return false;
+      accepted_norm = norm;
+      lambda = 1.0;
+      x_accepted = x;
+      nk_b_.setZero();
+      nk_b_.segment(n0, nb) = f;
+      // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
+      gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
+      step = nk_step_.segment(n0, nb);
+      const double largest = step.cwiseAbs().maxCoeff();
+      double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
+      // A step closes no node's film by more than half of it (the pressure grows like
+      // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
+      for (Eigen::Index i = 0; i < nb; ++i) {
+        const double closing = -c * step[i];
+        if (closing <= 0) continue;
+        const int n = static_cast<int>(n0 + i);
+        const double room =
+            kMaxClosing * std::max(h_rigid_node_[n] + delta_[n], kMinFilm * m.sigma_ + 1e-3 * c);
+        if (closing * scale > room) scale = room / closing;
       }
-      delta_.segment(n0, nb) = c * x;
+      step *= scale;
+      x += step;
+    }
+    delta_.segment(n0, nb) = c * x;
+  }
+  return false;
+}
+
+void FilmWorkspace::coupled_place(const FilmModel& m, const FilmState& s) {
+  if (m.graded_columns_) place_columns(m, s);
+  place_rows(m, s);
+  coupled_geometry(m, s);
+  coupled_warm_start(m);
+}
+
+// Continuation in the pose (docs/theory.md, coupled solver): from the last converged state
+// (or, before any, from the centred piston at rest, solved from the rigid film) along the
+// straight line of states to s, in steps that double after a converged one and halve after
+// a failed one, each from the last converged deformation, down to kMinContinuationStep.
+// Ends with the geometry placed for s when it converges there.
+bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
+                                         CoupledProgress& pr) {
+  const int budget = pr.iterations + m.case_.elastic.max_iterations;
+  if (!coupled_warm_) {
+    FilmState centred = s;
+    centred.ecc_x = centred.ecc_y = centred.tilt_x = centred.tilt_y = 0.0;
+    centred.ecc_x_rate = centred.ecc_y_rate = centred.tilt_x_rate = centred.tilt_y_rate = 0.0;
+    coupled_place(m, centred);
+    if (!coupled_newton(m, centred, budget, true, pr)) return false;
+    coupled_warm_ = true;
+    save_converged(centred);
+  }
+  restore_converged();
+  const FilmState from = converged_state_;
+  double tau = 0.0;
+  double dtau = 0.5;
+  while (pr.iterations < budget) {
+    const double next = std::min(1.0, tau + dtau);
+    const FilmState target = next >= 1.0 ? s : states_between(from, s, next);
+    coupled_place(m, target);
+    ++pr.continuation_steps;
+    if (coupled_newton(m, target, std::min(budget, pr.iterations + kContinuationStepIterations),
+                       true, pr)) {
+      if (next >= 1.0) return true;
+      save_converged(target);
+      dtau = 2.0 * (next - tau);
+      tau = next;
+    } else {
+      restore_converged();
+      dtau = 0.5 * (next - tau);
+      if (dtau < kMinContinuationStep) return false;
     }
   }
-  coupled_iterations_ += iterations;
+  return false;
+}
+
+// The coupled solve (docs/theory.md, coupled solver): Newton from the last converged
+// deformation (none on a first solve); if that fails, continuation in the pose from the
+// last converged state; if that fails, Newton from the rigid film. Throws
+// pg::RecoverableSolverError with the pose and the residuals if all fail, the last
+// converged deformation kept for the next solve.
+const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmState& s) {
+  ++geometry_count_;
+  ++coupled_solves_;
+  geometry_valid_ = false;
+  const int max_iterations = m.case_.elastic.max_iterations;
+  const bool warm = coupled_warm_;
+  CoupledProgress pr;
+  coupled_place(m, s);
+  bool converged = coupled_newton(m, s, max_iterations, true, pr);
+  if (!converged && !(s.same_geometry(converged_state_) && warm)) {
+    converged = coupled_continuation(m, s, pr);
+  }
+  if (!converged && warm) {
+    // From the rigid film's high pressures: at edge contact the warm start can sit where
+    // the Newton steps are poor (docs/results-ehd.md) while this start is not.
+    coupled_place(m, s);
+    delta_.setZero();
+    pr.reynolds_failure.clear();
+    converged = coupled_newton(m, s, pr.iterations + max_iterations, false, pr);
+  }
+  coupled_iterations_ += pr.iterations;
+  const int nt = fem_.n_theta();
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
   if (!converged) {
     restore_converged();  // the next solve starts from the last converged one
+    const std::string how =
+        warm ? " (from the last solve's deformation, by continuation from its pose, then from "
+               "the rigid film)"
+             : " (from the rigid film, then by continuation from the centred piston)";
+    if (!pr.reynolds_failure.empty()) {
+      throw RecoverableSolverError(fmt::format("coupled film solve{}, iteration {}: {}", how,
+                                               pr.iterations, pr.reynolds_failure));
+    }
     throw RecoverableSolverError(fmt::format(
         "coupled film solve (elastic.model) did not converge in {} iterations{} at ζ_OLE = "
         "{:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, tilt = ({:.6g}, {:.6g}) mrad, "
         "rates ė = ({:.6g}, {:.6g}) m/s, θ̇ = ({:.6g}, {:.6g}) rad/s, v_p = {:.6g} m/s, p_DC = "
         "{:.3f} MPa: residuals deformation {:.3g} c, load {:.3g} F_ref (elastic.tolerance = "
         "{:g}); a larger elastic.max_iterations may help",
-        iterations,
-        cold_retry ? " (from the last solve's deformation, then from the rigid film)" : "",
-        s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6, s.tilt_x * 1e3,
-        s.tilt_y * 1e3, s.ecc_x_rate, s.ecc_y_rate, s.tilt_x_rate, s.tilt_y_rate, s.axial_velocity,
-        s.chamber_pressure * 1e-6, r_h, r_f, tol));
+        pr.iterations, how, s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6,
+        s.tilt_x * 1e3, s.tilt_y * 1e3, s.ecc_x_rate, s.ecc_y_rate, s.tilt_x_rate, s.tilt_y_rate,
+        s.axial_velocity, s.chamber_pressure * 1e-6, pr.r_h, pr.r_f, m.case_.elastic.tolerance));
   }
-  save_converged();
+  coupled_warm_ = true;
+  save_converged(s);
   last_state_ = s;
   compute_loads(m, s, false);
-  loads_.coupled_iterations = iterations;
-  loads_.coupled_residual = std::max(r_h, r_f);
+  loads_.coupled_iterations = pr.iterations;
+  loads_.coupled_residual = std::max(pr.r_h, pr.r_f);
+  loads_.coupled_continuation_steps = pr.continuation_steps;
   loads_.bore_deformation_max = response_bore_.segment(n0, nb).maxCoeff();
   loads_.bore_deformation_min = response_bore_.segment(n0, nb).minCoeff();
   loads_.piston_deformation_max = response_piston_.segment(n0, nb).maxCoeff();
   loads_.piston_deformation_min = response_piston_.segment(n0, nb).minCoeff();
-  coupled_warm_ = true;
   geometry_valid_ = true;
   return loads_;
 }

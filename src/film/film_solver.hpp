@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/error.hpp"
@@ -81,6 +82,20 @@ class FilmWorkspace {
   // The coupled solve (docs/theory.md, coupled solver): damped Newton–Krylov on the
   // deformation.
   const FilmLoads& solve_coupled(const FilmModel& m, const FilmState& s);
+  // What one coupled solve has done so far, over its attempts.
+  struct CoupledProgress {
+    int iterations = 0;            // Reynolds solves (evaluations)
+    int continuation_steps = 0;    // states of the pose continuation tried
+    double r_h = 0, r_f = 0;       // the last evaluation's residuals
+    std::string reynolds_failure;  // why the last attempt's Reynolds solve failed, if it did
+  };
+  // One damped Newton–Krylov attempt at s from delta_, the geometry placed for s.
+  bool coupled_newton(const FilmModel& m, const FilmState& s, int budget, bool stall_exit,
+                      CoupledProgress& progress);
+  // Continuation in the pose from the last converged state (or the centred piston) to s.
+  bool coupled_continuation(const FilmModel& m, const FilmState& s, CoupledProgress& progress);
+  // Mesh, rigid film and the first iterate for a coupled solve at s.
+  void coupled_place(const FilmModel& m, const FilmState& s);
   // Per geometry: the rigid nodal film, the gap rows in the bodies' axial coordinates and
   // the nodes' lumped areas.
   void coupled_geometry(const FilmModel& m, const FilmState& s);
@@ -89,7 +104,7 @@ class FilmWorkspace {
   // node_load_ (p + p_c) → response_bore_, response_piston_ over the gap's nodes.
   void elastic_response(const FilmModel& m, const FilmState& s);
   void remove_rigid_motion(std::span<double> patch_delta) const;
-  void save_converged();
+  void save_converged(const FilmState& s);
   void restore_converged();
   // ∂(K p − F)/∂δ · v (v nodal [m]) at the last assembly.
   void residual_derivative(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& v,
@@ -187,6 +202,7 @@ class FilmWorkspace {
   // iterate or from δ = 0.
   Eigen::VectorXd delta_converged_;
   std::vector<double> bore_patch_converged_, piston_patch_converged_;
+  FilmState converged_state_;  // and its state
   // Newton on the deformation [c]: the iterate, its residual, the last accepted iterate and
   // the step from it.
   Eigen::VectorXd x_, f_, x_accepted_, step_;

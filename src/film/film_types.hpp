@@ -66,7 +66,8 @@ struct FilmLoads {
   // coupled solve's iterations (Reynolds solves; 0 for a rigid, constant-viscosity film).
   int factorizations = 0, active_set_iterations = 0;
   int coupled_iterations = 0;
-  double coupled_residual = 0;  // the last iterate's scaled residual (≤ elastic.tolerance)
+  int coupled_continuation_steps = 0;  // states of the pose continuation (0: not needed)
+  double coupled_residual = 0;         // the last iterate's scaled residual (≤ elastic.tolerance)
 };
 
 /// Nodal fields of the last solve over the lubricated domain, for output.

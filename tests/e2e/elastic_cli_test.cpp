@@ -245,3 +245,37 @@ TEST(ElasticCli, AFirstRunWithAnEmptyCacheBuildsTheOperatorsAndComputes) {
       << read_file(b.out);
   EXPECT_EQ(nlohmann::json::parse(read_file(out / "summary.json"))["status"], "interrupted");
 }
+
+TEST(ElasticCli, ACockedPoseConvergesByContinuationFromTheCentredPiston) {
+  // docs/theory.md (coupled solver, continuation in the pose): 0.7 of the way from the
+  // centre to the pose where the EHD baseline's dynamic run stops (49.8°, docs/results-ehd.md),
+  // with the baseline's finite-element brass bushing and steel piston and Roelands oil.
+  // Newton from the rigid film stalls there (before 2026-12-17 the solve failed, residual
+  // > 0.1 c after 200 evaluations); the continuation from the centred piston converges
+  // (measured: 107 Reynolds solves over 2 continuation states).
+  const auto dir = scratch_dir("elastic-continuation");
+  const auto cache = dir / "cache";
+  const std::string ehd =
+      quoted(pg::testing::source_dir() / "cases" / "zhao2021_baseline_ehd.toml");
+  const auto built = run_cli("elastic " + ehd + " --cache-dir " + quoted(cache) + " --quiet", dir);
+  ASSERT_EQ(built.exit_code, 0) << built.err;
+  {
+    std::ofstream pose(dir / "pose.toml");
+    pose << "[pose]\nshaft_angle = \"49.81 deg\"\nouter_edge = \"-0.0023 mm\"\n"
+            "inner_edge = \"33.0 mm\"\naxial_velocity = \"1.02055 m/s\"\n"
+            "chamber_pressure = \"16 MPa\"\neccentricity_x = \"1.73544 um\"\n"
+            "eccentricity_y = \"14.95676 um\"\ntilt_x = \"0.000892647 rad\"\n"
+            "tilt_y = \"-9.60547e-05 rad\"\neccentricity_x_rate = \"0.001097831 m/s\"\n"
+            "eccentricity_y_rate = \"-0.00070616 m/s\"\ntilt_x_rate = \"-0.003995607 rad/s\"\n"
+            "tilt_y_rate = \"-0.06582961 rad/s\"\n";
+  }
+  ::setenv("PISTONGAP_CACHE_DIR", cache.c_str(), 1);
+  const auto r = run_cli(
+      "film " + ehd + " " + quoted(dir / "pose.toml") + " --json " + quoted(dir / "r.json"), dir);
+  ::unsetenv("PISTONGAP_CACHE_DIR");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(read_file(dir / "r.json"));
+  EXPECT_GT(j["solver"]["coupled_continuation_steps"].get<int>(), 0) << j["solver"].dump();
+  EXPECT_LE(j["solver"]["coupled_residual"].get<double>(), 1e-6);  // elastic.tolerance
+  EXPECT_NE(r.out.find("continuation states"), std::string::npos) << r.out;
+}

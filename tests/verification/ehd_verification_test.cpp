@@ -316,7 +316,12 @@ TEST(EhdVerification, UnconvergedSolveFailsWithThePoseAndTheResiduals) {
     FAIL() << "an unconverged solve returned";
   } catch (const pg::RecoverableSolverError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("did not converge in 1 iterations"), std::string::npos) << what;
+    // One evaluation from the rigid film, one of the continuation's centred start (which
+    // does not converge in one either), each within elastic.max_iterations.
+    EXPECT_NE(what.find("did not converge in 2 iterations (from the rigid film, then by "
+                        "continuation from the centred piston)"),
+              std::string::npos)
+        << what;
     EXPECT_NE(what.find("ζ_OLE"), std::string::npos) << what;
     EXPECT_NE(what.find("residuals deformation"), std::string::npos) << what;
   }
