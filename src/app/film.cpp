@@ -196,6 +196,17 @@ int run_film(const FilmOptions& options) {
   }
   if (solver.model().variable_viscosity()) {
     fmt::print("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);
+    if (loads.viscosity_capped_area_fraction > 0) {
+      fmt::print(stderr,
+                 "warning: μ(p) is at its cap ({:g} μ0, above {:.0f} MPa) on {:.3g} % of the gap: "
+                 "the film's reduced pressure there exceeds {:.2f} MPa, about the viscosity law's "
+                 "limit q(∞), beyond which the oil's pressure has no finite value; the pressures "
+                 "and loads there are the cap's (docs/theory.md, piezoviscous limit)\n",
+                 film::FilmModel::kMaxViscosityRatio,
+                 solver.model().reduced_pressure().cap_pressure() * 1e-6,
+                 100 * loads.viscosity_capped_area_fraction,
+                 solver.model().reduced_pressure().cap_reduced() * 1e-6);
+    }
   }
 
   if (!options.json_path.empty()) io::write_text_atomically(options.json_path, json_text);

@@ -14,6 +14,7 @@
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
+#include "film/film_model.hpp"
 #include "io/result_folder.hpp"
 #include "io/schema.hpp"
 #include "pistongap/version.hpp"
@@ -98,6 +99,24 @@ class ProgressPrinter {
   std::vector<double> rev_times_;
 };
 
+// docs/theory.md (piezoviscous limit): samples whose film has μ(p) at its cap.
+void warn_if_viscosity_capped(const sim::RunResult& r) {
+  int capped = 0;
+  double largest = 0.0;
+  for (const auto& sample : r.samples) {
+    if (sample.loads.viscosity_capped_area_fraction > 0) ++capped;
+    largest = std::max(largest, sample.loads.viscosity_capped_area_fraction);
+  }
+  if (capped == 0) return;
+  fmt::print(stderr,
+             "warning: μ(p) is at its cap of {:g} μ0 in {} of {} samples (up to {:.3g} % of the "
+             "gap): there the film's reduced pressure exceeds the viscosity law's limit and the "
+             "pressures are the cap's, not the oil's; with rigid bodies at edge contact expect "
+             "this (timeseries: viscosity_capped_area_fraction; docs/theory.md, piezoviscous "
+             "limit)\n",
+             film::FilmModel::kMaxViscosityRatio, capped, r.samples.size(), 100 * largest);
+}
+
 }  // namespace
 
 // The periodic-orbit method, its work and what it found, on one line.
@@ -174,6 +193,7 @@ int run_simulation(const RunOptions& options) {
   const sim::RunResult r = simulation.run([&](const sim::Progress& p) { printer.update(p); },
                                           [] { return interrupt_reason(); });
   printer.finish();
+  if (!options.quiet) warn_if_viscosity_capped(r);
 
   const sim::RunInfo info{options.case_path, options.command_line};
   nlohmann::ordered_json summary;

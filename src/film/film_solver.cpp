@@ -1009,6 +1009,8 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   double area = 0.0;
   double contact_area = 0.0;
   double cavitated_area = 0.0;
+  double capped_area = 0.0;
+  const double p_cap = m.reduced_pressure().cap_pressure();
   TriangleField pf;
   auto on_triangle = [&](const TriangleView& tri) {
     pf.gather(p, tri);
@@ -1018,6 +1020,7 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
           (clip_mode && clipped_[static_cast<std::size_t>(node)])) {
         cavitated_area += tri.w;  // lumped: a third of the triangle per vertex
       }
+      if (p[node] >= p_cap) capped_area += tri.w;
     }
   };
   auto on_point = [&](const TriangleView& tri, const PointView& pt) {
@@ -1072,6 +1075,7 @@ void FilmWorkspace::compute_loads(const FilmModel& m, const FilmState& s, bool s
   L.friction_force_axial = L.friction_axial_viscous + L.friction_axial_contact;
   L.contact_area_fraction = area > 0 ? contact_area / area : 0.0;
   L.cavitated_area_fraction = area > 0 ? cavitated_area / area : 0.0;
+  L.viscosity_capped_area_fraction = area > 0 ? capped_area / area : 0.0;
 
   // Leakage (docs/model.md §6): Poiseuille by the consistent reaction, Couette by its formula.
   L.leakage_outer_poiseuille = -edge_poiseuille_flux(m, fem_.row_lo());

@@ -62,6 +62,9 @@ struct FilmLoads {
   double bore_deformation_max = 0, bore_deformation_min = 0;
   double piston_deformation_max = 0, piston_deformation_min = 0;
   double viscosity_max = 0;
+  // Share of the gap's area where μ(p) is at its cap (FilmModel::kMaxViscosityRatio μ0):
+  // there the pressure is the cap's, not the oil's (the piezoviscous limit, docs/theory.md).
+  double viscosity_capped_area_fraction = 0;
   // Solver counts of this solve: factorisations, cavitation active-set iterations, and the
   // coupled solve's iterations (Reynolds solves; 0 for a rigid, constant-viscosity film).
   int factorizations = 0, active_set_iterations = 0;

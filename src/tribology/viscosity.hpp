@@ -4,6 +4,7 @@
 // condition) are treated as 0.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 namespace pg::tribology {
@@ -52,6 +53,16 @@ class ReducedPressure {
   double pressure(double q) const;
   /// dP/dq = μ̂(P(q))/μ0 [1].
   double slope(double q) const;
+  /// The pressure above which μ̂ is at its cap, and q there [Pa] (+∞ for the identity). The
+  /// law's own q(∞) is finite (Barus 1/α, Roelands 58.47 MPa for the baseline's oil) and
+  /// barely above cap_reduced(): a film whose q exceeds it has no finite pressure but for
+  /// the cap (the piezoviscous limit, docs/theory.md).
+  double cap_pressure() const {
+    return identity() ? std::numeric_limits<double>::infinity() : p_cap_;
+  }
+  double cap_reduced() const {
+    return identity() ? std::numeric_limits<double>::infinity() : q_cap_;
+  }
 
  private:
   enum class Kind { kIdentity, kBarus, kTable };

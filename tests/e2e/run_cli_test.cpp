@@ -49,8 +49,8 @@ TEST(RunCli, WritesTimeSeriesSummarySnapshotsAndProvenance) {
             "leakage_inner_couette [m^3/s],leakage_inner_poiseuille [m^3/s],"
             "contact_force [N],contact_area_fraction [1],cavitated_area_fraction [1],"
             "pressure_max [Pa],bore_deformation_max [m],piston_deformation_max [m],"
-            "piston_deformation_min [m],viscosity_max [Pa s],coupled_iterations [1],swash_reaction "
-            "[N],constraint_residual [m],"
+            "piston_deformation_min [m],viscosity_max [Pa s],viscosity_capped_area_fraction [1],"
+            "coupled_iterations [1],swash_reaction [N],constraint_residual [m],"
             "integrator_steps [1]");
   EXPECT_EQ(count_lines(csv), 1 + 720);  // one row per 0.5° of the converged revolution
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));

@@ -152,3 +152,26 @@ TEST(ReducedPressure, RoelandsTableMatchesTheQuadratureOfTheLaw) {
   }
   EXPECT_NEAR(r.slope(r.reduced(1.2e9)), 1e4, 1e-6 * 1e4);
 }
+
+// The piezoviscous limit (docs/theory.md): the cap's pressure and reduced pressure. Barus in
+// closed form: p_cap = ln(cap)/α, q_cap = (1 − 1/cap)/α, just below the law's q(∞) = 1/α.
+// Roelands: μ(p_cap) = cap μ0 and q_cap = Q(p_cap); the law's q(∞) (Simpson to 20 GPa, whose
+// tail beyond is below 1e−30 of it) exceeds q_cap by the little the oil admits above the cap.
+// The identity has no cap.
+TEST(ReducedPressure, TheCapSitsJustBelowTheLawsLimitOfTheReducedPressure) {
+  const Viscosity b = law(ViscosityLaw::kBarus);
+  const pg::tribology::ReducedPressure rb(b, 1e4);
+  EXPECT_NEAR(rb.cap_pressure(), std::log(1e4) / b.alpha, 1e-12 * rb.cap_pressure());
+  EXPECT_NEAR(rb.cap_reduced(), (1.0 - 1e-4) / b.alpha, 1e-12 / b.alpha);
+  const Viscosity v = law(ViscosityLaw::kRoelands);
+  const pg::tribology::ReducedPressure r(v, 1e4);
+  EXPECT_NEAR(v.at(r.cap_pressure()) / kMu0, 1e4, 1e-9 * 1e4);
+  EXPECT_NEAR(r.cap_reduced(), r.reduced(r.cap_pressure()), 1e-12 * r.cap_reduced());
+  const double q_inf = kMu0 * inverse_viscosity_integral(v, 20e9, 400000);
+  EXPECT_NEAR(q_inf, 58.4735e6, 1e-4 * 58.4735e6);  // scipy.integrate.quad: 58.47348 MPa
+  EXPECT_GT(q_inf, r.cap_reduced());
+  EXPECT_LT(q_inf - r.cap_reduced(), 1e-3 * q_inf);
+  const pg::tribology::ReducedPressure identity(law(ViscosityLaw::kConstant), 1e4);
+  EXPECT_TRUE(std::isinf(identity.cap_pressure()));
+  EXPECT_TRUE(std::isinf(identity.cap_reduced()));
+}

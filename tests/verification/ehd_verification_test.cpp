@@ -348,3 +348,36 @@ TEST(EhdVerification, LocalBedConvergesFromTheRigidDeepestContactPose) {
   EXPECT_GT(r.moft, -1.0e-6);  // rigid: −2.8 µm
   EXPECT_GT(r.bore_deformation_max, 0.5e-6);
 }
+
+// docs/theory.md (piezoviscous limit): with rigid bodies at the rigid baseline's deepest
+// contact (φ = 103.5°, MOFT −2.8 µm) the constant-viscosity film's pressure reaches 3.2 GPa,
+// far beyond Roelands' q(∞) = 58.5 MPa, so the Roelands film's pressure there is the cap's:
+// the capped share of the gap is reported (measured 1.17 %) and the pressure exceeds the
+// cap's 703 MPa. At the example pose (p_max 16.4 MPa) nothing is capped; nor with a constant
+// viscosity anywhere.
+TEST(EhdVerification, RigidRoelandsFilmAtEdgeContactReportsTheCappedViscosity) {
+  film::FilmState deepest;
+  for (const char* l : {"roelands", "constant"}) {
+    const io::Case c = io::load_case(pg::testing::baseline_case(),
+                                     {std::string("fluid.viscosity_law=\"") + l + "\""})
+                           .value;
+    film::FilmSolver s(c);
+    deepest = s.model().nominal_state(103.5 * kPi / 180.0);
+    deepest.ecc_x = 4.244772322e-06;
+    deepest.ecc_y = 8.582749349e-06;
+    deepest.tilt_x = 7.135131927e-04;
+    deepest.tilt_y = -4.210927782e-04;
+    const film::FilmLoads deep = s.solve(deepest);
+    const film::FilmLoads calm = s.solve(example_state(s.model()));
+    EXPECT_EQ(calm.viscosity_capped_area_fraction, 0.0) << l;
+    if (std::string(l) == "roelands") {
+      EXPECT_GT(deep.viscosity_capped_area_fraction, 0.005);
+      EXPECT_LT(deep.viscosity_capped_area_fraction, 0.05);
+      EXPECT_GT(deep.pressure_max, s.model().reduced_pressure().cap_pressure());
+      EXPECT_NEAR(deep.viscosity_max, 1e4 * c.fluid.viscosity, 1e-9 * 1e4 * c.fluid.viscosity);
+    } else {
+      EXPECT_EQ(deep.viscosity_capped_area_fraction, 0.0);
+      EXPECT_GT(deep.pressure_max, 3e9);  // measured 3.18 GPa
+    }
+  }
+}
