@@ -1,6 +1,7 @@
 # film: the gap for one pose — geometry, average Reynolds, cavitation, loads (docs/model.md §2–6),
 # and the elastohydrodynamic coupling to the solids' operators (§13).
 add_library(pg_film STATIC
+  coupled_solve.cpp
   elastic_bodies.cpp
   film_model.cpp
   film_solver.cpp

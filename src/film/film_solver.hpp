@@ -55,6 +55,9 @@ class FilmWorkspace {
                                                                                 FilmWorkspace&);
   friend FilmFields fields(const FilmModel&, const FilmWorkspace&);
 
+  // GMRES of the coupled solve's Newton step: Krylov dimension before a restart.
+  static constexpr int kGmresRestart = 30;
+
   // One triangle of the active band and one of its quadrature points (docs/model.md §9).
   struct TriangleView {
     int t = 0;     // triangle index

@@ -1,0 +1,510 @@
+// The coupled (elastohydrodynamic) film solve of FilmWorkspace (docs/theory.md, coupled
+// solver; docs/model.md §13): the bodies' response to the film's load, the Newton–Krylov
+// iteration on the deformation, its continuation in the pose and its retries. The film's
+// own assembly, Reynolds solve and loads are in film_solver.cpp.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "film/film_solver.hpp"
+#include "tribology/contact.hpp"
+
+namespace pg::film {
+
+namespace {
+
+// Largest change of the deformation in one coupled iteration, in clearances.
+constexpr double kMaxCoupledStep = 0.25;
+// Largest closing of the film at a node in one step, as a fraction of its thickness (taken
+// as at least kMinFilm σ).
+constexpr double kMaxClosing = 0.5;
+constexpr double kMinFilm = 0.25;
+// Consecutive stalled Newton steps (no descent at 1/64 of the step) that end a warm-started
+// coupled attempt early (docs/theory.md, coupled solver).
+constexpr int kMaxStalls = 3;
+// Pose continuation of a coupled solve (docs/theory.md, coupled solver): evaluations per
+// continuation state at most, and the shortest step along the path from the last converged
+// state to the requested one.
+constexpr int kContinuationStepIterations = 30;
+constexpr double kMinContinuationStep = 1.0 / 64;
+// GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
+constexpr int kGmresMaxIterations = 90;
+
+// The state a fraction t of the way from a to b, every field on the straight line.
+FilmState states_between(const FilmState& a, const FilmState& b, double t) {
+  const auto mix = [t](double x, double y) { return x + t * (y - x); };
+  FilmState r;
+  r.outer_edge = mix(a.outer_edge, b.outer_edge);
+  r.inner_edge = mix(a.inner_edge, b.inner_edge);
+  r.bore_shift = mix(a.bore_shift, b.bore_shift);
+  r.axial_velocity = mix(a.axial_velocity, b.axial_velocity);
+  r.sliding_velocity = mix(a.sliding_velocity, b.sliding_velocity);
+  r.case_pressure = mix(a.case_pressure, b.case_pressure);
+  r.chamber_pressure = mix(a.chamber_pressure, b.chamber_pressure);
+  r.ecc_x = mix(a.ecc_x, b.ecc_x);
+  r.ecc_y = mix(a.ecc_y, b.ecc_y);
+  r.tilt_x = mix(a.tilt_x, b.tilt_x);
+  r.tilt_y = mix(a.tilt_y, b.tilt_y);
+  r.ecc_x_rate = mix(a.ecc_x_rate, b.ecc_x_rate);
+  r.ecc_y_rate = mix(a.ecc_y_rate, b.ecc_y_rate);
+  r.tilt_x_rate = mix(a.tilt_x_rate, b.tilt_x_rate);
+  r.tilt_y_rate = mix(a.tilt_y_rate, b.tilt_y_rate);
+  return r;
+}
+
+}  // namespace
+
+void FilmWorkspace::coupled_warm_start(const FilmModel& m) {
+  if (!coupled_warm_) {
+    delta_.setZero();
+    return;
+  }
+  // The deformation is carried in the bodies' own coordinates: the last solve's patch
+  // displacements, transferred to the moved mesh. The local bed's is nodal.
+  const GapElasticity* el = m.elasticity();
+  if (el != nullptr && el->model == io::ElasticModel::kFiniteElement) {
+    const int nt = fem_.n_theta();
+    const int rows = fem_.row_hi() - fem_.row_lo() + 1;
+    const int n0 = fem_.node(0, fem_.row_lo());
+    const std::span<const double> theta(theta_.data(), static_cast<std::size_t>(nt));
+    const auto nb = static_cast<std::size_t>(rows) * static_cast<std::size_t>(nt);
+    bushing_transfer_->to_film(
+        bore_patch_d_, theta,
+        std::span<const double>(rows_bore_.data(), static_cast<std::size_t>(rows)),
+        std::span<double>(response_bore_.data() + n0, nb));
+    piston_transfer_->to_film(
+        piston_patch_d_, theta,
+        std::span<const double>(rows_piston_.data(), static_cast<std::size_t>(rows)),
+        std::span<double>(response_piston_.data() + n0, nb));
+    delta_.segment(n0, static_cast<Eigen::Index>(nb)) =
+        response_bore_.segment(n0, static_cast<Eigen::Index>(nb)) +
+        response_piston_.segment(n0, static_cast<Eigen::Index>(nb));
+  }
+}
+
+// The rigid translation and tilt of the piston axis in a piston patch field: per ring, the
+// first circumferential harmonic (a_l cos θ + b_l sin θ); a_l and b_l fitted by straight
+// lines in s over the rings (least squares) and the lines' harmonic subtracted.
+void FilmWorkspace::remove_rigid_motion(std::span<double> d) const {
+  const auto& g = model_->elasticity()->piston->grid;
+  const int nt = g.n_theta;
+  const int na = g.n_axial;
+  double s_mean = 0.0;
+  for (int l = 0; l < na; ++l) s_mean += g.s_centre(l) / na;
+  double sa = 0, sb = 0, ssa = 0, ssb = 0, ss = 0;
+  for (int l = 0; l < na; ++l) {
+    double a = 0.0;
+    double b = 0.0;
+    for (int k = 0; k < nt; ++k) {
+      const double v = d[static_cast<std::size_t>(k) +
+                         static_cast<std::size_t>(nt) * static_cast<std::size_t>(l)];
+      a += v * ring_cos_[static_cast<std::size_t>(k)];
+      b += v * ring_sin_[static_cast<std::size_t>(k)];
+    }
+    a *= 2.0 / nt;
+    b *= 2.0 / nt;
+    const double x = g.s_centre(l) - s_mean;
+    sa += a;
+    sb += b;
+    ssa += x * a;
+    ssb += x * b;
+    ss += x * x;
+  }
+  const double a0 = sa / na;
+  const double b0 = sb / na;
+  const double a1 = ss > 0 ? ssa / ss : 0.0;
+  const double b1 = ss > 0 ? ssb / ss : 0.0;
+  for (int l = 0; l < na; ++l) {
+    const double x = g.s_centre(l) - s_mean;
+    const double a = a0 + a1 * x;
+    const double b = b0 + b1 * x;
+    for (int k = 0; k < nt; ++k) {
+      d[static_cast<std::size_t>(k) + static_cast<std::size_t>(nt) * static_cast<std::size_t>(l)] -=
+          a * ring_cos_[static_cast<std::size_t>(k)] + b * ring_sin_[static_cast<std::size_t>(k)];
+    }
+  }
+}
+
+// docs/model.md §13: the bodies' displacement under p + p_c on the gap and p_DC beyond it.
+void FilmWorkspace::elastic_response(const FilmModel& m, const FilmState& s) {
+  compliance(m, node_load_, s.case_pressure, s.chamber_pressure, s.chamber_pressure, response_bore_,
+             response_piston_);
+}
+
+void FilmWorkspace::compliance(const FilmModel& m, const Eigen::VectorXd& node_load,
+                               double p_before, double p_after, double p_dc, Eigen::VectorXd& bore,
+                               Eigen::VectorXd& piston) {
+  const GapElasticity& el = *m.elasticity();
+  const int nt = fem_.n_theta();
+  const int rows = fem_.row_hi() - fem_.row_lo() + 1;
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(rows) * nt;
+  if (el.model == io::ElasticModel::kLocal) {
+    bore.segment(n0, nb) = el.bore_compliance * node_load.segment(n0, nb);
+    piston.segment(n0, nb) = el.piston_compliance * node_load.segment(n0, nb);
+    return;
+  }
+  const std::span<const double> theta(theta_.data(), static_cast<std::size_t>(nt));
+  const std::span<const double> load(node_load.data() + n0, static_cast<std::size_t>(nb));
+  const std::span<const double> rows_b(rows_bore_.data(), static_cast<std::size_t>(rows));
+  const std::span<const double> rows_p(rows_piston_.data(), static_cast<std::size_t>(rows));
+  bushing_transfer_->to_patches(theta, rows_b, load, p_before, p_after, bore_patch_p_);
+  bushing_op_->apply(bore_patch_p_, p_dc, bore_patch_d_);
+  bushing_transfer_->to_film(bore_patch_d_, theta, rows_b,
+                             std::span<double>(bore.data() + n0, static_cast<std::size_t>(nb)));
+  piston_transfer_->to_patches(theta, rows_p, load, p_before, p_after, piston_patch_p_);
+  piston_op_->apply(piston_patch_p_, p_dc, piston_patch_d_);
+  if (el.remove_piston_rigid_motion) remove_rigid_motion(piston_patch_d_);
+  piston_transfer_->to_film(piston_patch_d_, theta, rows_p,
+                            std::span<double>(piston.data() + n0, static_cast<std::size_t>(nb)));
+}
+
+void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
+                                    const Eigen::VectorXd& z, Eigen::VectorXd& out) {
+  const double c = m.clearance_;
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
+  nk_v_.setZero();
+  nk_v_.segment(n0, nb) = c * z.segment(n0, nb);
+  residual_derivative(m, s, nk_v_, nk_dr_);
+  nk_dr_ = -nk_dr_;
+  fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dp = −K⁻¹ ∂R/∂δ v at the fixed active set
+  nk_load_.setZero();
+  // dp = P'(q) dq with μ(p) (the FEM's unknown is q).
+  if (m.variable_viscosity_) {
+    nk_dp_.segment(n0, nb).array() *= q_slope_.segment(n0, nb).array();
+  }
+  nk_load_.segment(n0, nb) =
+      nk_dp_.segment(n0, nb) + contact_slope_.segment(n0, nb).cwiseProduct(nk_v_.segment(n0, nb));
+  compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_);
+  out.setZero();
+  out.segment(n0, nb) =
+      z.segment(n0, nb) - (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
+}
+
+// Restarted GMRES with Givens rotations (Saad, Iterative Methods, §6.5), over the gap's nodes,
+// unpreconditioned: J = I − ∂G/∂δ is the identity plus a compact-ish operator (the bodies'
+// smooth response). A diagonal preconditioner from the local film stiffness was tried and
+// made the steps worse in thin-film contact (docs/results-ehd.md); so did the local bed's
+// exact step as a preconditioner of the finite-element step (2026-12-17: 0.15 relative
+// residual after 90 iterations where the plain iteration reaches 7e−3 in 14). z must not be
+// one of the workspace's nk_ buffers: the basis products use nk_u_ and nk_w_ (until
+// 2026-12-17 z aliased the product buffer, which doubled the step and lost the iterate at a
+// restart). Allocation-free.
+int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b,
+                         Eigen::VectorXd& z, double relative_tolerance) {
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
+  z.setZero();
+  const double b_norm = b.segment(n0, nb).norm();
+  if (b_norm == 0.0) return 0;
+  int total = 0;
+  while (total < kGmresMaxIterations) {
+    // r = b − J z
+    newton_operator(m, s, z, nk_w_);
+    nk_w_.segment(n0, nb) = b.segment(n0, nb) - nk_w_.segment(n0, nb);
+    const double beta = nk_w_.segment(n0, nb).norm();
+    if (beta <= relative_tolerance * b_norm) break;
+    krylov_.col(0).segment(n0, nb) = nk_w_.segment(n0, nb) / beta;
+    gmres_g_.setZero();
+    gmres_g_[0] = beta;
+    int k = 0;
+    for (; k < kGmresRestart && total < kGmresMaxIterations; ++k, ++total) {
+      nk_u_.setZero();
+      nk_u_.segment(n0, nb) = krylov_.col(k).segment(n0, nb);
+      newton_operator(m, s, nk_u_, nk_w_);
+      for (int i = 0; i <= k; ++i) {
+        hessenberg_(i, k) = nk_w_.segment(n0, nb).dot(krylov_.col(i).segment(n0, nb));
+        nk_w_.segment(n0, nb) -= hessenberg_(i, k) * krylov_.col(i).segment(n0, nb);
+      }
+      const double h_next = nk_w_.segment(n0, nb).norm();
+      hessenberg_(k + 1, k) = h_next;
+      if (h_next > 0) krylov_.col(k + 1).segment(n0, nb) = nk_w_.segment(n0, nb) / h_next;
+      for (int i = 0; i < k; ++i) {
+        const double t = givens_c_[i] * hessenberg_(i, k) + givens_s_[i] * hessenberg_(i + 1, k);
+        hessenberg_(i + 1, k) =
+            -givens_s_[i] * hessenberg_(i, k) + givens_c_[i] * hessenberg_(i + 1, k);
+        hessenberg_(i, k) = t;
+      }
+      const double r = std::hypot(hessenberg_(k, k), hessenberg_(k + 1, k));
+      givens_c_[k] = r > 0 ? hessenberg_(k, k) / r : 1.0;
+      givens_s_[k] = r > 0 ? hessenberg_(k + 1, k) / r : 0.0;
+      hessenberg_(k, k) = r;
+      hessenberg_(k + 1, k) = 0.0;
+      gmres_g_[k + 1] = -givens_s_[k] * gmres_g_[k];
+      gmres_g_[k] = givens_c_[k] * gmres_g_[k];
+      if (std::abs(gmres_g_[k + 1]) <= relative_tolerance * b_norm || h_next == 0.0) {
+        ++k;
+        ++total;
+        break;
+      }
+    }
+    // y = H⁻¹ g (upper triangular k × k), z += V y.
+    for (int i = k - 1; i >= 0; --i) {
+      double t = gmres_g_[i];
+      for (int j = i + 1; j < k; ++j) t -= hessenberg_(i, j) * gmres_g_[j];
+      gmres_g_[i] = t / hessenberg_(i, i);
+    }
+    for (int i = 0; i < k; ++i) {
+      z.segment(n0, nb) += gmres_g_[i] * krylov_.col(i).segment(n0, nb);
+    }
+    if (k < kGmresRestart) break;  // converged within this cycle
+  }
+  krylov_iterations_ += total;
+  return total;
+}
+
+// The coupled film problem (docs/theory.md, coupled solver). Unknown: the deformation δ at
+// the gap's nodes (in clearances). One evaluation: Reynolds with cavitation at the iterate
+// (in the reduced pressure q with μ(p), docs/theory.md) → p; δ̃ = C (p + p_c(h)) makes G(x),
+// the residual f = G(x) − x. Converged when max|f| ≤ tol and the normal load (F_x, F_y,
+// M_x/L, M_y/L) of p + p_c changed over the last step, times the step's reduction
+// |f_k|/|f_k−1| of the residual, by at most tol F_ref, F_ref = max(|F|, |M|/L, p_ref 2 R L).
+// The step is Newton's: J s = f with J = I − ∂G/∂δ applied matrix-free (the pressure's
+// derivative by one back-substitution with the Reynolds factorisation at the fixed active
+// set, times dP/dq; the contact's analytically; the bodies' by their operators), solved by
+// GMRES to 1e−2 relative, the step limited to kMaxCoupledStep clearances per node and to
+// closing no node's film by more than kMaxClosing of it, and halved while the residual does
+// not fall. Starts from delta_ on the geometry placed for s; counts its evaluations in
+// `iterations` up to `budget`. With `stall_exit`, three steps in a row that do not reduce
+// the residual even at 1/64 of their length end it early. A Reynolds failure ends it with
+// the reason in reynolds_failure_ (failure path only).
+bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int budget,
+                                   bool stall_exit, CoupledProgress& pr) {
+  const int nt = fem_.n_theta();
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
+  const double c = m.clearance_;
+  const double p_ref = std::max({s.chamber_pressure, s.case_pressure, 1e6});
+  const double length = s.inner_edge - s.outer_edge;
+  const double tol = m.case_.elastic.tolerance;
+  const double ke = m.case_.surfaces.contact_modulus;
+  const auto f52 = m.case_.surfaces.f52;
+
+  auto x = x_.head(nb);
+  auto f = f_.head(nb);
+  auto x_accepted = x_accepted_.head(nb);
+  auto step = step_.head(nb);
+  x = delta_.segment(n0, nb) / c;
+
+  std::array<double, 4> load_prev{};
+  bool have_prev = false;
+  double accepted_norm = std::numeric_limits<double>::infinity();
+  double lambda = 1.0;  // step length
+  int stalls = 0;       // consecutive steps accepted at the shortest length without descent
+  double previous_norm = std::numeric_limits<double>::infinity();
+  while (pr.iterations < budget) {
+    ++pr.iterations;
+    if (stop_ != nullptr && *stop_) {
+      if (std::string why = (*stop_)(); !why.empty()) {
+        restore_converged();
+        throw Interrupted(
+            fmt::format("{} during a coupled film solve (iteration {})", why, pr.iterations));
+      }
+    }
+    try {
+      assemble_inputs(m, s, false);
+      fem_.assemble();
+      solve_reynolds(m);
+    } catch (const SolverError& e) {
+      pr.reynolds_failure = e.what();
+      return false;
+    }
+    const auto& p = pressure();
+    // G(x): the bodies' response to this pressure.
+    std::array<double, 4> load{};
+    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+      const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+      for (int i = 0; i < nt; ++i) {
+        const int n = fem_.node(i, j);
+        const double h = h_rigid_node_[n] + delta_[n];
+        const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
+        node_load_[n] = total;
+        const double w = node_area_[n] * total;
+        load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
+        load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
+        load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
+        load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
+        // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
+        const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
+        const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                              tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                             (2.0 * eps);
+        contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
+      }
+    }
+    elastic_response(m, s);
+    f = (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c - x;
+    pr.r_h = f.cwiseAbs().maxCoeff();
+    const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
+                                   p_ref * 2.0 * m.radius_ * length});
+    const double norm = f.norm();
+    pr.r_f = std::numeric_limits<double>::infinity();
+    if (have_prev) {
+      // The load's remaining error, estimated as its change over the last step scaled by
+      // the step's reduction of the residual (the next step changes the load by about as
+      // much less as the residual fell).
+      pr.r_f = 0.0;
+      for (std::size_t a = 0; a < 4; ++a)
+        pr.r_f = std::max(pr.r_f, std::abs(load[a] - load_prev[a]));
+      pr.r_f *= std::min(1.0, norm / previous_norm) / f_ref;
+    }
+    previous_norm = norm;
+    if (!std::isfinite(pr.r_h)) return false;
+    if (pr.r_h <= tol && pr.r_f <= tol) return true;
+    load_prev = load;
+    have_prev = true;
+
+    // Halved from the last accepted iterate while the residual does not fall.
+    if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
+      lambda *= 0.5;
+      x = x_accepted + lambda * step;
+    } else {
+      // A stall: the shortest step did not reduce the residual either.
+      stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
+      if (stall_exit && stalls >= kMaxStalls) return false;
+      accepted_norm = norm;
+      lambda = 1.0;
+      x_accepted = x;
+      nk_b_.setZero();
+      nk_b_.segment(n0, nb) = f;
+      // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
+      gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
+      step = nk_step_.segment(n0, nb);
+      const double largest = step.cwiseAbs().maxCoeff();
+      double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
+      // A step closes no node's film by more than half of it (the pressure grows like
+      // h⁻² to h⁻³ there: a full Newton step into a thin film overshoots to GPa).
+      for (Eigen::Index i = 0; i < nb; ++i) {
+        const double closing = -c * step[i];
+        if (closing <= 0) continue;
+        const int n = static_cast<int>(n0 + i);
+        const double room =
+            kMaxClosing * std::max(h_rigid_node_[n] + delta_[n], kMinFilm * m.sigma_ + 1e-3 * c);
+        if (closing * scale > room) scale = room / closing;
+      }
+      step *= scale;
+      x += step;
+    }
+    delta_.segment(n0, nb) = c * x;
+  }
+  return false;
+}
+
+void FilmWorkspace::coupled_place(const FilmModel& m, const FilmState& s) {
+  if (m.graded_columns_) place_columns(m, s);
+  place_rows(m, s);
+  coupled_geometry(m, s);
+  coupled_warm_start(m);
+}
+
+// Continuation in the pose (docs/theory.md, coupled solver): from the last converged state
+// (or, before any, from the centred piston at rest, solved from the rigid film) along the
+// straight line of states to s, in steps that double after a converged one and halve after
+// a failed one, each from the last converged deformation, down to kMinContinuationStep.
+// Ends with the geometry placed for s when it converges there.
+bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
+                                         CoupledProgress& pr) {
+  const int budget = pr.iterations + m.case_.elastic.max_iterations;
+  if (!coupled_warm_) {
+    FilmState centred = s;
+    centred.ecc_x = centred.ecc_y = centred.tilt_x = centred.tilt_y = 0.0;
+    centred.ecc_x_rate = centred.ecc_y_rate = centred.tilt_x_rate = centred.tilt_y_rate = 0.0;
+    coupled_place(m, centred);
+    if (!coupled_newton(m, centred, budget, true, pr)) return false;
+    coupled_warm_ = true;
+    save_converged(centred);
+  }
+  restore_converged();
+  const FilmState from = converged_state_;
+  double tau = 0.0;
+  double dtau = 0.5;
+  while (pr.iterations < budget) {
+    const double next = std::min(1.0, tau + dtau);
+    const FilmState target = next >= 1.0 ? s : states_between(from, s, next);
+    coupled_place(m, target);
+    ++pr.continuation_steps;
+    if (coupled_newton(m, target, std::min(budget, pr.iterations + kContinuationStepIterations),
+                       true, pr)) {
+      if (next >= 1.0) return true;
+      save_converged(target);
+      dtau = 2.0 * (next - tau);
+      tau = next;
+    } else {
+      restore_converged();
+      dtau = 0.5 * (next - tau);
+      if (dtau < kMinContinuationStep) return false;
+    }
+  }
+  return false;
+}
+
+// The coupled solve (docs/theory.md, coupled solver): Newton from the last converged
+// deformation (none on a first solve); if that fails, continuation in the pose from the
+// last converged state; if that fails, Newton from the rigid film. Throws
+// pg::RecoverableSolverError with the pose and the residuals if all fail, the last
+// converged deformation kept for the next solve.
+const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmState& s) {
+  ++geometry_count_;
+  ++coupled_solves_;
+  geometry_valid_ = false;
+  const int max_iterations = m.case_.elastic.max_iterations;
+  const bool warm = coupled_warm_;
+  CoupledProgress pr;
+  coupled_place(m, s);
+  bool converged = coupled_newton(m, s, max_iterations, true, pr);
+  if (!converged && !(s.same_geometry(converged_state_) && warm)) {
+    converged = coupled_continuation(m, s, pr);
+  }
+  if (!converged && warm) {
+    // From the rigid film's high pressures: at edge contact the warm start can sit where
+    // the Newton steps are poor (docs/results-ehd.md) while this start is not.
+    coupled_place(m, s);
+    delta_.setZero();
+    pr.reynolds_failure.clear();
+    converged = coupled_newton(m, s, pr.iterations + max_iterations, false, pr);
+  }
+  coupled_iterations_ += pr.iterations;
+  const int nt = fem_.n_theta();
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
+  if (!converged) {
+    restore_converged();  // the next solve starts from the last converged one
+    const std::string how =
+        warm ? " (from the last solve's deformation, by continuation from its pose, then from "
+               "the rigid film)"
+             : " (from the rigid film, then by continuation from the centred piston)";
+    if (!pr.reynolds_failure.empty()) {
+      throw RecoverableSolverError(fmt::format("coupled film solve{}, iteration {}: {}", how,
+                                               pr.iterations, pr.reynolds_failure));
+    }
+    throw RecoverableSolverError(fmt::format(
+        "coupled film solve (elastic.model) did not converge in {} iterations{} at ζ_OLE = "
+        "{:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, tilt = ({:.6g}, {:.6g}) mrad, "
+        "rates ė = ({:.6g}, {:.6g}) m/s, θ̇ = ({:.6g}, {:.6g}) rad/s, v_p = {:.6g} m/s, p_DC = "
+        "{:.3f} MPa: residuals deformation {:.3g} c, load {:.3g} F_ref (elastic.tolerance = "
+        "{:g}); a larger elastic.max_iterations may help",
+        pr.iterations, how, s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6,
+        s.tilt_x * 1e3, s.tilt_y * 1e3, s.ecc_x_rate, s.ecc_y_rate, s.tilt_x_rate, s.tilt_y_rate,
+        s.axial_velocity, s.chamber_pressure * 1e-6, pr.r_h, pr.r_f, m.case_.elastic.tolerance));
+  }
+  coupled_warm_ = true;
+  save_converged(s);
+  last_state_ = s;
+  compute_loads(m, s, false);
+  loads_.coupled_iterations = pr.iterations;
+  loads_.coupled_residual = std::max(pr.r_h, pr.r_f);
+  loads_.coupled_continuation_steps = pr.continuation_steps;
+  loads_.bore_deformation_max = response_bore_.segment(n0, nb).maxCoeff();
+  loads_.bore_deformation_min = response_bore_.segment(n0, nb).minCoeff();
+  loads_.piston_deformation_max = response_piston_.segment(n0, nb).maxCoeff();
+  loads_.piston_deformation_min = response_piston_.segment(n0, nb).minCoeff();
+  geometry_valid_ = true;
+  return loads_;
+}
+
+}  // namespace pg::film
