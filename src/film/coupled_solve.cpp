@@ -349,8 +349,9 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
       // the step's reduction of the residual (the next step changes the load by about as
       // much less as the residual fell).
       pr.r_f = 0.0;
-      for (std::size_t a = 0; a < 4; ++a)
+      for (std::size_t a = 0; a < 4; ++a) {
         pr.r_f = std::max(pr.r_f, std::abs(load[a] - load_prev[a]));
+      }
       pr.r_f *= std::min(1.0, norm / previous_norm) / f_ref;
     }
     previous_norm = norm;
