@@ -34,10 +34,11 @@ constexpr double kMinContinuationStep = 1.0 / 64;
 // GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
 constexpr int kGmresMaxIterations = 90;
 
-// The state a fraction t of the way from a to b, every field on the straight line.
+// The state a fraction t of the way from a to b, every field on the straight line (a field
+// not listed here would take b's value, never a default).
 FilmState states_between(const FilmState& a, const FilmState& b, double t) {
   const auto mix = [t](double x, double y) { return x + t * (y - x); };
-  FilmState r;
+  FilmState r = b;
   r.outer_edge = mix(a.outer_edge, b.outer_edge);
   r.inner_edge = mix(a.inner_edge, b.inner_edge);
   r.bore_shift = mix(a.bore_shift, b.bore_shift);

@@ -261,7 +261,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
     }
   } catch (const Interrupted& e) {
     // What this revolution computed up to the stop is kept, as for a failure (a second
-    // signal ends the process at once: the handler is reset by the first).
+    // signal more than a second later ends the process at once, app/interrupt.hpp).
     result.status = RunStatus::kInterrupted;
     result.failure = e.what();
     result.periodic.tail = pmap.tail();
