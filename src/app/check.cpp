@@ -64,7 +64,9 @@ void check_case(const io::Case& c) {
   io::Case mesh_only = c;
   mesh_only.elastic.model = io::ElasticModel::kRigid;
   const film::FilmModel film(mesh_only);
-  const double need = film.estimated_workspace_bytes() * workspaces_of_a_run(c);
+  const double coupled_bytes =
+      c.elastic.model == io::ElasticModel::kRigid ? 0.0 : film.full_system_bytes();
+  const double need = (film.estimated_workspace_bytes() + coupled_bytes) * workspaces_of_a_run(c);
   const double have = physical_memory_bytes();
   if (have > 0.0 && need > kMemoryShare * have) {
     throw InputError(fmt::format(

@@ -170,6 +170,15 @@ void PeriodicStripFem::clear_cavitation() {
   }
 }
 
+void PeriodicStripFem::set_cavitated(int node, bool cavitated, double p_cav) {
+  const auto i = static_cast<std::size_t>(node);
+  if (status_[i] != NodeStatus::kFree && status_[i] != NodeStatus::kCavitated) {
+    throw SolverError(fmt::format("FEM node {} is not in the band's interior", node));
+  }
+  status_[i] = cavitated ? NodeStatus::kCavitated : NodeStatus::kFree;
+  if (cavitated) bc_value_[static_cast<Eigen::Index>(i)] = p_cav;
+}
+
 void PeriodicStripFem::copy_cavitation(const PeriodicStripFem& from) {
   if (from.status_.size() != status_.size()) {
     throw SolverError("FEM strips of different sizes cannot share a cavitated set");

@@ -134,6 +134,15 @@ class PeriodicStripFem {
 
   const SolveStats& stats() const { return stats_; }
 
+  /// The unconstrained stiffness K (full symmetric pattern, all nodes) and load vector F of
+  /// the last assemble().
+  const Eigen::SparseMatrix<double>& stiffness() const { return k_full_; }
+  const Eigen::VectorXd& load_vector() const { return f_full_; }
+  /// Marks a node of the band's interior cavitated (held at p_cav) or free, for a caller
+  /// that solves the complementarity problem itself (the coupled film's full-system Newton,
+  /// which then writes pressure_mut()); the next solve starts from this set.
+  void set_cavitated(int node, bool cavitated, double p_cav);
+
   /// The matrix and right-hand side of the last factorisation (for benchmarks and tests).
   const Eigen::SparseMatrix<double>& constrained_matrix() const { return band_->k; }
   const Eigen::VectorXd& constrained_rhs() const { return band_->f; }

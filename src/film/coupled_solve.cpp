@@ -29,10 +29,71 @@ constexpr int kMaxStalls = 3;
 // Pose continuation of a coupled solve (docs/theory.md, coupled solver): evaluations per
 // continuation state at most, and the shortest step along the path from the last converged
 // state to the requested one.
-constexpr int kContinuationStepIterations = 30;
+constexpr int kContinuationStepIterations = 40;
 constexpr double kMinContinuationStep = 1.0 / 64;
+// Full-system Newton: the Reynolds rows' residual, in elastic.tolerance, below which a Newton
+// step below the tolerance counts as converged.
+constexpr double kFullStepResidualBound = 1e3;
+// Full-system Newton: steps of iterative refinement after a direct solve.
+constexpr int kFullRefinements = 2;
 // GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
 constexpr int kGmresMaxIterations = 90;
+
+// Right-preconditioned GMRES, one cycle of at most max_it iterations (Saad, Iterative
+// Methods, §9.3.2), modified Gram–Schmidt and Givens rotations: A x = b with A v = apply(v)
+// and x = P⁻¹ u, P⁻¹ v = precondition(v). `achieved` is the final relative residual.
+// Allocation-free on the caller's storage (basis n × (max_it + 1) at least).
+template <class Apply, class Precondition>
+int gmres_right(Apply&& apply, Precondition&& precondition,
+                const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> x,
+                double rtol, int max_it, Eigen::MatrixXd& basis, Eigen::MatrixXd& h,
+                Eigen::VectorXd& cs, Eigen::VectorXd& sn, Eigen::VectorXd& g, Eigen::VectorXd& w,
+                Eigen::VectorXd& t, double& achieved) {
+  const Eigen::Index n = b.size();
+  x.setZero();
+  const double beta = b.norm();
+  achieved = 0.0;
+  if (beta == 0.0) return 0;
+  basis.col(0).head(n) = b / beta;
+  g.setZero();
+  g[0] = beta;
+  int k = 0;
+  while (k < max_it) {
+    precondition(basis.col(k).head(n), t.head(n));
+    apply(t.head(n), w.head(n));
+    for (int i = 0; i <= k; ++i) {
+      h(i, k) = w.head(n).dot(basis.col(i).head(n));
+      w.head(n) -= h(i, k) * basis.col(i).head(n);
+    }
+    const double h_next = w.head(n).norm();
+    h(k + 1, k) = h_next;
+    if (h_next > 0) basis.col(k + 1).head(n) = w.head(n) / h_next;
+    for (int i = 0; i < k; ++i) {
+      const double v = cs[i] * h(i, k) + sn[i] * h(i + 1, k);
+      h(i + 1, k) = -sn[i] * h(i, k) + cs[i] * h(i + 1, k);
+      h(i, k) = v;
+    }
+    const double r = std::hypot(h(k, k), h(k + 1, k));
+    cs[k] = r > 0 ? h(k, k) / r : 1.0;
+    sn[k] = r > 0 ? h(k + 1, k) / r : 0.0;
+    h(k, k) = r;
+    h(k + 1, k) = 0.0;
+    g[k + 1] = -sn[k] * g[k];
+    g[k] = cs[k] * g[k];
+    ++k;
+    if (std::abs(g[k]) <= rtol * beta || h_next == 0.0) break;
+  }
+  achieved = std::abs(g[k]) / beta;
+  for (int i = k - 1; i >= 0; --i) {
+    double v = g[i];
+    for (int j = i + 1; j < k; ++j) v -= h(i, j) * g[j];
+    g[i] = v / h(i, i);
+  }
+  w.head(n).setZero();
+  for (int i = 0; i < k; ++i) w.head(n) += g[i] * basis.col(i).head(n);
+  precondition(w.head(n), x);
+  return k;
+}
 
 // The state a fraction t of the way from a to b, every field on the straight line (a field
 // not listed here would take b's value, never a default).
@@ -397,6 +458,436 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
   return false;
 }
 
+// The full-system residual (docs/theory.md, coupled solver) at the pressure fs_p_ and the
+// deformation delta_, the geometry placed for s: the Reynolds rows (K Q(p) − F)_n / r_scale
+// at free interior nodes and (p − p_cav)/p_ref at cavitated ones, and the deformation rows
+// x − C(p + p_c(h))/c. Leaves the FEM's unknown at Q(p), node_load_, contact_slope_ and
+// the bodies' response at this iterate. Returns |r|² + |e|².
+double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, double r_scale,
+                                    double p_ref) {
+  const int nt = fem_.n_theta();
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
+  const Eigen::Index ni = nb - 2 * static_cast<Eigen::Index>(nt);
+  const double c = m.clearance_;
+  const double ke = m.case_.surfaces.contact_modulus;
+  const auto f52 = m.case_.surfaces.f52;
+  const double p_cav = m.case_.film.cavitation_pressure;
+  assemble_inputs(m, s, false);
+  fem_.assemble();
+  auto& q = fem_.pressure_mut();
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const auto n = static_cast<Eigen::Index>(n0) + b;
+    q[n] = m.reduced_.reduced(fs_p_[n]);
+    if (m.variable_viscosity_) {
+      p_[n] = fs_p_[n];
+      q_slope_[n] = m.reduced_.slope(q[n]);
+    }
+  }
+  for (Eigen::Index a = 0; a < ni; ++a) {
+    const int n = static_cast<int>(n0 + nt + a);
+    fs_r_[a] = fem_.status(n) == fem::NodeStatus::kCavitated ? (fs_p_[n] - p_cav) / p_ref
+                                                             : fem_.node_residual(n) / r_scale;
+  }
+  const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    const auto n = static_cast<Eigen::Index>(n0) + b;
+    const double h = h_rigid_node_[n] + delta_[n];
+    node_load_[n] = fs_p_[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
+    contact_slope_[n] = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                         tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                        (2.0 * eps);  // −∂p_c/∂h ≥ 0
+  }
+  elastic_response(m, s);
+  fs_e_.head(nb) = delta_.segment(n0, nb) / c -
+                   (response_bore_.segment(n0, nb) + response_piston_.segment(n0, nb)) / c;
+  return fs_r_.head(ni).squaredNorm() + fs_e_.head(nb).squaredNorm();
+}
+
+// Full-system Newton (docs/theory.md, coupled solver; Habchi's full-system approach for
+// EHL): the unknowns are the interior nodal pressures p and the deformation x = δ/c
+// together, so that where the film is piezoviscous and Hertzian (μ at its cap, the
+// Reynolds flux insensitive to p) the pressure is set by the bodies and the film's shape by
+// Reynolds, instead of the pressure being re-solved from a fixed film, which there amplifies
+// every change of h by μ/μ0 (up to 1e4). The residual is full_residual(); the Jacobian
+//   [ K diag(dQ/dp) p_ref / r_scale    ∂R/∂x / r_scale ]   (free rows; cavitated: identity)
+//   [ −Ĉ p_ref                         I + Ĉ D c        ]
+// with Ĉ = C/c dense (one compliance application per gap node, rebuilt when the gap's rows
+// move), ∂R/∂x by residual_derivative() on a colouring of the nodes, D = −∂p_c/∂h. The
+// deformation is eliminated (M = I + Ĉ D c by Woodbury over the contact nodes) and the
+// Schur complement S = J_pp + J_px M⁻¹ Ĝ on the pressure is solved by GMRES, applied
+// matrix-free and preconditioned by a dense LU of an earlier S (refactorised, and the step
+// solved directly, when GMRES does not reach kFullGmresTolerance in kFullGmresIterations).
+// The cavitated set is updated each iteration as by the FEM's primal–dual active-set method
+// (p ≤ p_cav: cavitated; a negative multiplier: free), trial pressures projected on
+// p ≥ p_cav. Backtracking on |r|² + |e|², the deformation step limited to kMaxCoupledStep.
+// Converged when max|e| ≤ tol, max|r| ≤ tol and the set did not change.
+bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, int budget,
+                                        CoupledProgress& pr) {
+  const int nt = fem_.n_theta();
+  const int lo = fem_.row_lo();
+  const int hi = fem_.row_hi();
+  const int n0 = fem_.node(0, lo);
+  const auto nb = static_cast<Eigen::Index>(hi - lo + 1) * nt;
+  const Eigen::Index ni = nb - 2 * static_cast<Eigen::Index>(nt);
+  const double c = m.clearance_;
+  const double tol = m.case_.elastic.tolerance;
+  const double p_ref = std::max({s.chamber_pressure, s.case_pressure, 1e6});
+  const double p_cav = m.case_.film.cavitation_pressure;
+  const bool complementarity = m.case_.film.cavitation == io::Cavitation::kReynolds;
+  if (m.case_.film.cavitation == io::Cavitation::kClip) return false;
+  // The first pressure: the last converged one where there is one (the pose is near), else
+  // Reynolds at the starting deformation; held below the viscosity's cap (a rigid film at
+  // edge contact carries 1e13 Pa, docs/results-ehd.md).
+  if (!coupled_warm_) {
+    try {
+      assemble_inputs(m, s, false);
+      fem_.assemble();
+      solve_reynolds(m);
+    } catch (const SolverError& e) {
+      pr.reynolds_failure = e.what();
+      return false;
+    }
+    ++pr.iterations;
+  }
+  const double p_hold = std::min(m.reduced_.cap_pressure(), 1e9);
+  {
+    const auto& p = coupled_warm_ ? p_converged_ : pressure();
+    for (Eigen::Index b = 0; b < nb; ++b) {
+      const auto n = static_cast<Eigen::Index>(n0) + b;
+      fs_p_[n] = std::min(p[n], p_hold);
+    }
+    for (int i = 0; i < nt; ++i) {
+      fs_p_[fem_.node(i, lo)] = s.case_pressure;
+      fs_p_[fem_.node(i, hi)] = s.chamber_pressure;
+    }
+  }
+  // Ĉ = C/c over the gap's nodes, one unit load at a time, for these rows.
+  bool same_rows = fs_c_lo_ == lo && fs_c_hi_ == hi;
+  for (int j = 0; same_rows && j <= hi - lo; ++j) {
+    const auto r = static_cast<std::size_t>(j);
+    same_rows = fs_c_rows_[2 * r] == rows_bore_[r] && fs_c_rows_[2 * r + 1] == rows_piston_[r];
+  }
+  for (int i = 0; same_rows && i < nt; ++i) {
+    same_rows = fs_c_theta_[static_cast<std::size_t>(i)] == theta_[static_cast<std::size_t>(i)];
+  }
+  if (!same_rows) {
+    for (Eigen::Index j = 0; j < nb; ++j) {
+      nk_load_.setZero();
+      nk_load_[n0 + j] = 1.0;
+      compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_);
+      fs_c_.col(j).head(nb) = (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
+    }
+    fs_c_lo_ = lo;
+    fs_c_hi_ = hi;
+    for (int j = 0; j <= hi - lo; ++j) {
+      const auto r = static_cast<std::size_t>(j);
+      fs_c_rows_[2 * r] = rows_bore_[r];
+      fs_c_rows_[2 * r + 1] = rows_piston_[r];
+    }
+    for (int i = 0; i < nt; ++i) {
+      fs_c_theta_[static_cast<std::size_t>(i)] = theta_[static_cast<std::size_t>(i)];
+    }
+  }
+  const auto g_hat = fs_c_.block(0, nt, nb, ni);  // Ĝ / p_ref
+  // Colours of the nodes for ∂R/∂x: nodes of one colour share no triangle neighbour.
+  int kc = nt;
+  for (int k = 3; k <= nt; ++k) {
+    if (nt % k == 0) {
+      kc = k;
+      break;
+    }
+  }
+  // The Reynolds rows' scale: the largest element load at the first iterate.
+  assemble_inputs(m, s, false);
+  fem_.assemble();
+  double r_scale = 0.0;
+  for (Eigen::Index a = 0; a < ni; ++a) {
+    r_scale = std::max(r_scale, std::abs(fem_.load_vector()[n0 + nt + a]));
+  }
+  if (!(r_scale > 0)) r_scale = 1.0;
+  double merit = full_residual(m, s, r_scale, p_ref);
+  ++pr.iterations;
+  bool set_changed = true;
+  bool force_direct = false;   // the last GMRES step did not descend: refactorise
+  bool predicted_set = false;  // the set was just predicted from a step: no release now
+  Eigen::Index ns = 0;
+  // M⁻¹ v over the gap (Woodbury with the contact nodes of this iterate), in place.
+  const auto apply_m_inverse = [&](Eigen::Ref<Eigen::VectorXd> v) {
+    if (ns == 0) return;
+    for (Eigen::Index u = 0; u < ns; ++u) {
+      fs_gs_[u] = v[fs_contact_[static_cast<std::size_t>(u)]];
+    }
+    fs_gs_.head(ns) = fs_wlu_.solve(fs_gs_.head(ns)).eval();
+    v.noalias() -= fs_u_.topLeftCorner(v.size(), ns) * fs_gs_.head(ns);
+  };
+  // S v = J_pp v + J_px M⁻¹ Ĝ v.
+  const auto apply_schur = [&](const Eigen::Ref<const Eigen::VectorXd>& v,
+                               Eigen::Ref<Eigen::VectorXd> out) {
+    fs_t1_.head(nb).noalias() = p_ref * (g_hat * v);
+    apply_m_inverse(fs_t1_.head(nb));
+    out.noalias() = fs_jpp_ * v;
+    out.noalias() += fs_jpx_ * fs_t1_.head(nb);
+  };
+  while (pr.iterations < budget) {
+    if (stop_ != nullptr && *stop_) {
+      if (std::string why = (*stop_)(); !why.empty()) {
+        restore_converged();
+        throw Interrupted(
+            fmt::format("{} during a coupled film solve (iteration {})", why, pr.iterations));
+      }
+    }
+    pr.r_h = fs_e_.head(nb).cwiseAbs().maxCoeff();
+    pr.r_f = 0.0;
+    for (Eigen::Index a = 0; a < ni; ++a) {
+      if (fem_.status(static_cast<int>(n0 + nt + a)) == fem::NodeStatus::kFree) {
+        pr.r_f = std::max(pr.r_f, std::abs(fs_r_[a]));
+      }
+    }
+    if (!std::isfinite(merit)) return false;
+    if (!set_changed && pr.r_h <= tol && pr.r_f <= tol) return true;
+    // The cavitated set at this iterate.
+    set_changed = false;
+    if (complementarity) {
+      for (Eigen::Index a = 0; a < ni; ++a) {
+        const int n = static_cast<int>(n0 + nt + a);
+        if (fem_.status(n) == fem::NodeStatus::kFree && fs_p_[n] <= p_cav) {
+          fem_.set_cavitated(n, true, p_cav);
+          fs_p_[n] = p_cav;
+          set_changed = true;
+        } else if (!predicted_set && fem_.status(n) == fem::NodeStatus::kCavitated &&
+                   fem_.node_residual(n) < -tol * r_scale) {
+          // Freed only by a multiplier beyond the tolerance of the Reynolds rows: a node at
+          // p_cav whose multiplier is round-off would otherwise flip every iteration.
+          fem_.set_cavitated(n, false, p_cav);
+          set_changed = true;
+        }
+      }
+      if (set_changed) {
+        merit = full_residual(m, s, r_scale, p_ref);
+        ++pr.iterations;
+      }
+    }
+    // J_pp: K diag(dQ/dp) on free rows, the identity on cavitated ones.
+    const auto& k = fem_.stiffness();
+    const auto& q = fem_.pressure();
+    fs_triplets_.clear();
+    for (Eigen::Index a = 0; a < ni; ++a) {
+      const int n = static_cast<int>(n0 + nt + a);
+      if (fem_.status(n) == fem::NodeStatus::kCavitated) {
+        fs_triplets_.emplace_back(static_cast<int>(a), static_cast<int>(a), 1.0);
+        continue;
+      }
+      for (Eigen::SparseMatrix<double>::InnerIterator it(k, n); it; ++it) {
+        const Eigen::Index b = it.row() - n0 - nt;
+        if (b < 0 || b >= ni) continue;
+        fs_triplets_.emplace_back(static_cast<int>(a), static_cast<int>(b),
+                                  it.value() * p_ref / (m.reduced_.slope(q[it.row()]) * r_scale));
+      }
+    }
+    fs_jpp_.resize(ni, ni);
+    fs_jpp_.setFromTriplets(fs_triplets_.begin(), fs_triplets_.end());
+    // J_px by colours.
+    fs_triplets_.clear();
+    for (int ci = 0; ci < kc; ++ci) {
+      for (int cj = 0; cj < 3; ++cj) {
+        nk_v_.setZero();
+        for (int j = lo; j <= hi; ++j) {
+          if ((j - lo) % 3 != cj) continue;
+          for (int i = ci; i < nt; i += kc) nk_v_[fem_.node(i, j)] = c;
+        }
+        residual_derivative(m, s, nk_v_, nk_dr_);
+        for (int j = lo + 1; j < hi; ++j) {
+          for (int i = 0; i < nt; ++i) {
+            const int n = fem_.node(i, j);
+            if (fem_.status(n) != fem::NodeStatus::kFree) continue;
+            for (int dj = -1; dj <= 1; ++dj) {
+              const int jb = j + dj;
+              if ((jb - lo) % 3 != cj) continue;
+              for (int di = -1; di <= 1; ++di) {
+                const int ib = ((i + di) % nt + nt) % nt;
+                if (ib % kc != ci) continue;
+                fs_triplets_.emplace_back(static_cast<int>(n - n0 - nt), fem_.node(ib, jb) - n0,
+                                          nk_dr_[n] / r_scale);
+              }
+            }
+          }
+        }
+      }
+    }
+    fs_jpx_.resize(ni, nb);
+    fs_jpx_.setFromTriplets(fs_triplets_.begin(), fs_triplets_.end());
+    // The contact nodes, U = Ĉ_{:,S} d_S and W = I + Ĉ_SS d_S (d = D c).
+    fs_contact_.clear();
+    for (Eigen::Index b = 0; b < nb; ++b) {
+      if (contact_slope_[n0 + b] > 0) fs_contact_.push_back(static_cast<int>(b));
+    }
+    ns = static_cast<Eigen::Index>(fs_contact_.size());
+    if (fs_u_.cols() < ns || fs_u_.rows() < nb) {
+      // Grows to the largest contact set met (then allocation-free).
+      const Eigen::Index cap = std::max(ns, fs_u_.cols());
+      fs_u_.resize(std::max(nb, fs_u_.rows()), cap);
+      fs_w_.resize(cap, cap);
+      fs_ws_.resize(cap, fs_schur_.cols());
+    }
+    if (ns > 0) {
+      for (Eigen::Index u = 0; u < ns; ++u) {
+        const auto col = static_cast<Eigen::Index>(fs_contact_[static_cast<std::size_t>(u)]);
+        fs_u_.col(u).head(nb) = contact_slope_[n0 + col] * c * fs_c_.col(col).head(nb);
+        for (Eigen::Index v = 0; v < ns; ++v) {
+          fs_w_(v, u) = fs_u_(fs_contact_[static_cast<std::size_t>(v)], u);
+        }
+        fs_w_(u, u) += 1.0;
+      }
+      fs_wlu_.compute(fs_w_.topLeftCorner(ns, ns));
+    }
+    // rhs = −r + J_px M⁻¹ e.
+    fs_z_.head(nb) = fs_e_.head(nb);
+    apply_m_inverse(fs_z_.head(nb));
+    fs_rhs_.head(ni) = -fs_r_.head(ni);
+    fs_rhs_.head(ni).noalias() += fs_jpx_ * fs_z_.head(nb);
+    // S dp = rhs: GMRES preconditioned by the last LU, or a new LU.
+    bool solved = false;
+    // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
+    const double linear_tolerance = std::clamp(0.1 * std::sqrt(merit), 1e-10, kFullGmresTolerance);
+    if (fs_lu_size_ == ni && !force_direct) {
+      double achieved = 1.0;
+      const int its = gmres_right(
+          apply_schur,
+          [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
+            out = fs_lu_.solve(v);
+          },
+          fs_rhs_.head(ni), fs_dp_.head(ni), linear_tolerance, kFullGmresIterations, fs_krylov_,
+          fs_hessenberg_, fs_cs_, fs_sn_, fs_g_, fs_t2_, fs_t3_, achieved);
+      fs_gmres_iterations_ += its;
+      solved = achieved <= linear_tolerance;
+    }
+    if (!solved) {
+      auto y = fs_y_.topLeftCorner(nb, ni);
+      y = p_ref * g_hat;
+      if (ns > 0) {
+        fs_ws_.topLeftCorner(ns, ni) = fs_wlu_.solve(y(fs_contact_, Eigen::all));
+        y.noalias() -= fs_u_.topLeftCorner(nb, ns) * fs_ws_.topLeftCorner(ns, ni);
+      }
+      auto schur = fs_schur_.topLeftCorner(ni, ni);
+      schur = fs_jpp_;
+      schur.noalias() += fs_jpx_ * y;
+      fs_lu_.compute(schur);
+      fs_lu_size_ = ni;
+      ++fs_factorizations_;
+      fs_dp_.head(ni) = fs_lu_.solve(fs_rhs_.head(ni));
+      // Iterative refinement with the operator itself: S is badly scaled where the film is
+      // Hertzian (dQ/dp down to 1e−4), and the LU's solution is only as good as its pivots.
+      for (int refine = 0; refine < kFullRefinements; ++refine) {
+        apply_schur(fs_dp_.head(ni), fs_t2_.head(ni));
+        fs_t2_.head(ni) = fs_rhs_.head(ni) - fs_t2_.head(ni);
+        fs_dp_.head(ni) += fs_lu_.solve(fs_t2_.head(ni));
+      }
+    }
+    // dx = M⁻¹ Ĝ dp − z.
+    fs_dx_.head(nb).noalias() = p_ref * (g_hat * fs_dp_.head(ni));
+    apply_m_inverse(fs_dx_.head(nb));
+    fs_dx_.head(nb) -= fs_z_.head(nb);
+    // Converged also when the whole Newton step is below the tolerance: the deformation's at
+    // every node, and the normal load's (of dp and of the contact's response to dx) against
+    // F_ref. At a kink of the discrete map (the film floor, a node at p_cav) the residual of
+    // the Reynolds rows can stall above tol while the step that would remove it is this small
+    // (measured in the EHD baseline's run: max|r| 3e−5 to 4e−4 with |e| < 1e−10, no descent
+    // even with a fresh factorisation). Only with the Reynolds rows within
+    // kFullStepResidualBound tol: a step is only a measure of the error near a solution.
+    if (!set_changed && pr.r_f <= kFullStepResidualBound * tol) {
+      const double length = s.inner_edge - s.outer_edge;
+      std::array<double, 4> load{};
+      std::array<double, 4> step_load{};
+      for (int j = lo; j <= hi; ++j) {
+        const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
+        for (int i = 0; i < nt; ++i) {
+          const int n = fem_.node(i, j);
+          const Eigen::Index b = n - n0;
+          double dp = -contact_slope_[n] * c * fs_dx_[b];
+          if (j > lo && j < hi) dp += p_ref * fs_dp_[b - nt];
+          const double sn = node_sin_[static_cast<std::size_t>(i)];
+          const double cs = node_cos_[static_cast<std::size_t>(i)];
+          for (auto [w, out] : {std::pair{node_area_[n] * node_load_[n], &load},
+                                std::pair{node_area_[n] * dp, &step_load}}) {
+            (*out)[0] -= w * sn;
+            (*out)[1] -= w * cs;
+            (*out)[2] += w * zeta * cs / length;
+            (*out)[3] -= w * zeta * sn / length;
+          }
+        }
+      }
+      const double f_ref = std::max({std::hypot(load[0], load[1]), std::hypot(load[2], load[3]),
+                                     p_ref * 2.0 * m.radius_ * length});
+      double step_norm = 0.0;
+      for (const double v : step_load) step_norm = std::max(step_norm, std::abs(v) / f_ref);
+      if (fs_dx_.head(nb).cwiseAbs().maxCoeff() <= tol && step_norm <= tol) {
+        pr.r_f = step_norm;
+        return true;
+      }
+    }
+    // Backtracking from the accepted iterate.
+    fs_p_accepted_ = fs_p_;
+    fs_x_accepted_.head(nb) = delta_.segment(n0, nb) / c;
+    const double largest = fs_dx_.head(nb).cwiseAbs().maxCoeff();
+    double lambda = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
+    bool accepted = false;
+    for (int tries = 0; tries < 8 && pr.iterations < budget; ++tries) {
+      fs_p_.segment(n0 + nt, ni) =
+          fs_p_accepted_.segment(n0 + nt, ni) + lambda * p_ref * fs_dp_.head(ni);
+      if (complementarity) {
+        // Projected: a free node does not go below p_cav (the set update then decides).
+        fs_p_.segment(n0 + nt, ni) = fs_p_.segment(n0 + nt, ni).cwiseMax(p_cav);
+      }
+      delta_.segment(n0, nb) = c * (fs_x_accepted_.head(nb) + lambda * fs_dx_.head(nb));
+      const double trial = full_residual(m, s, r_scale, p_ref);
+      ++pr.iterations;
+      if (trial < (1.0 - 1e-4 * lambda) * merit) {
+        merit = trial;
+        accepted = true;
+        break;
+      }
+      lambda *= 0.5;
+    }
+    if (!accepted) {
+      fs_p_ = fs_p_accepted_;
+      delta_.segment(n0, nb) = c * fs_x_accepted_.head(nb);
+      merit = full_residual(m, s, r_scale, p_ref);
+      ++pr.iterations;
+      // A step of GMRES with an earlier factorisation: once more with this iterate's.
+      if (solved) {
+        force_direct = true;
+        continue;
+      }
+      // Free nodes that the full step takes below p_cav were projected in every trial, so
+      // the step was not Newton's: they join the cavitated set (as the primal–dual
+      // active-set method predicts from the linear step), and the iteration goes on.
+      bool predicted = false;
+      if (complementarity) {
+        for (Eigen::Index a = 0; a < ni; ++a) {
+          const int n = static_cast<int>(n0 + nt + a);
+          if (fem_.status(n) == fem::NodeStatus::kFree &&
+              fs_p_accepted_[n] + p_ref * fs_dp_[a] < p_cav) {
+            fem_.set_cavitated(n, true, p_cav);
+            fs_p_[n] = p_cav;
+            predicted = true;
+          }
+        }
+      }
+      if (predicted) {
+        merit = full_residual(m, s, r_scale, p_ref);
+        set_changed = true;
+        predicted_set = true;
+        continue;
+      }
+      return false;
+    }
+    force_direct = false;
+    predicted_set = false;
+  }
+  return false;
+}
+
 void FilmWorkspace::coupled_place(const FilmModel& m, const FilmState& s) {
   if (m.graded_columns_) place_columns(m, s);
   place_rows(m, s);
@@ -417,7 +908,10 @@ bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
     centred.ecc_x = centred.ecc_y = centred.tilt_x = centred.tilt_y = 0.0;
     centred.ecc_x_rate = centred.ecc_y_rate = centred.tilt_x_rate = centred.tilt_y_rate = 0.0;
     coupled_place(m, centred);
-    if (!coupled_newton(m, centred, budget, true, pr)) return false;
+    const bool ok = m.case_.elastic.solver == io::CoupledSolver::kFullSystem
+                        ? coupled_full_newton(m, centred, budget, pr)
+                        : coupled_newton(m, centred, budget, true, pr);
+    if (!ok) return false;
     coupled_warm_ = true;
     save_converged(centred);
   }
@@ -430,8 +924,9 @@ bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
     const FilmState target = next >= 1.0 ? s : states_between(from, s, next);
     coupled_place(m, target);
     ++pr.continuation_steps;
-    if (coupled_newton(m, target, std::min(budget, pr.iterations + kContinuationStepIterations),
-                       true, pr)) {
+    const int step_budget = std::min(budget, pr.iterations + kContinuationStepIterations);
+    const bool ok = coupled_full_newton(m, target, step_budget, pr);
+    if (ok) {
       if (next >= 1.0) return true;
       save_converged(target);
       dtau = 2.0 * (next - tau);
@@ -445,9 +940,11 @@ bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
   return false;
 }
 
-// The coupled solve (docs/theory.md, coupled solver): Newton from the last converged
-// deformation (none on a first solve); if that fails, continuation in the pose from the
-// last converged state; if that fails, Newton from the rigid film. Throws
+// The coupled solve (docs/theory.md, coupled solver), elastic.solver = "auto": Newton on
+// the deformation from the last converged one (none on a first solve); if that fails, the
+// full system from the last converged pressure and deformation; then continuation in the
+// pose (full system) from the last converged state; then Newton on the deformation from
+// the rigid film. "full_system": the full system, then its continuation. Throws
 // pg::RecoverableSolverError with the pose and the residuals if all fail, the last
 // converged deformation kept for the next solve.
 const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmState& s) {
@@ -456,13 +953,22 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   geometry_valid_ = false;
   const int max_iterations = m.case_.elastic.max_iterations;
   const bool warm = coupled_warm_;
+  const bool full = m.case_.elastic.solver == io::CoupledSolver::kFullSystem;
   CoupledProgress pr;
   coupled_place(m, s);
-  bool converged = coupled_newton(m, s, max_iterations, true, pr);
+  bool converged = false;
+  if (!full) converged = coupled_newton(m, s, max_iterations, true, pr);
+  if (!converged && warm) {
+    // The full system from the last converged pressure and deformation.
+    restore_converged();
+    coupled_place(m, s);
+    pr.reynolds_failure.clear();
+    converged = coupled_full_newton(m, s, pr.iterations + max_iterations, pr);
+  }
   if (!converged && !(s.same_geometry(converged_state_) && warm)) {
     converged = coupled_continuation(m, s, pr);
   }
-  if (!converged && warm) {
+  if (!converged && warm && !full) {
     // From the rigid film's high pressures: at edge contact the warm start can sit where
     // the Newton steps are poor (docs/results-ehd.md) while this start is not.
     coupled_place(m, s);
@@ -477,9 +983,12 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   if (!converged) {
     restore_converged();  // the next solve starts from the last converged one
     const std::string how =
-        warm ? " (from the last solve's deformation, by continuation from its pose, then from "
-               "the rigid film)"
-             : " (from the rigid film, then by continuation from the centred piston)";
+        full   ? (warm ? " (by the full system from the last solve, then by continuation from its "
+                         "pose)"
+                       : " (by the full system, by continuation from the centred piston)")
+        : warm ? " (from the last solve's deformation, by the full system from it, by "
+                 "continuation from its pose, then from the rigid film)"
+               : " (from the rigid film, then by continuation from the centred piston)";
     if (!pr.reynolds_failure.empty()) {
       throw RecoverableSolverError(fmt::format("coupled film solve{}, iteration {}: {}", how,
                                                pr.iterations, pr.reynolds_failure));

@@ -188,6 +188,7 @@ double FilmModel::estimated_workspace_bytes() const {
       bytes += n * kSparseFillPerNodeLog * std::log2(std::max(n, 2.0)) * kBytesPerSparseEntry;
     }
   }
+  if (coupled()) bytes += full_system_bytes();
   return bytes;
 }
 

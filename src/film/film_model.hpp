@@ -104,6 +104,12 @@ class FilmModel {
   /// Calibrated on the `film` command's peak memory: within 10 % at 40–320 elements on the
   /// mapped mesh and 40–80 on the snapped one; 2× high (on the safe side) for the snapped
   /// 160 × 160 (docs/user-guide.md, input limits).
+  /// The coupled solve's full-system storage of one workspace (docs/theory.md, coupled
+  /// solver): three dense (n_θ n_rows)² matrices and the LU's copy, in bytes.
+  double full_system_bytes() const {
+    const double n = static_cast<double>(n_theta_) * n_rows_;
+    return 4.0 * n * n * sizeof(double);
+  }
   double estimated_workspace_bytes() const;
   /// Estimated wall time of one film solve on this machine [s], from the measured 1.3 ms at
   /// 40 × 40 and the measured growth with the node count (exponent 1.3 up to 80 × 80, 1.6

@@ -75,7 +75,7 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
   if (m.coupled()) {
     const Eigen::Index n = fem_.num_nodes();
     for (Eigen::VectorXd* v : {&delta_, &response_bore_, &response_piston_, &h_rigid_node_,
-                               &node_load_, &node_area_, &delta_converged_}) {
+                               &node_load_, &node_area_, &delta_converged_, &p_converged_}) {
       *v = Eigen::VectorXd::Zero(n);
     }
     node_sin_.assign(static_cast<std::size_t>(nt), 0.0);
@@ -111,6 +111,21 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       }
     }
     for (Eigen::VectorXd* v : {&x_, &f_, &x_accepted_, &step_}) *v = Eigen::VectorXd::Zero(n);
+    // The full-system Newton's storage (docs/theory.md, coupled solver): dense over the
+    // strip's nodes; the contact's Woodbury factors grow with the largest contact set met.
+    for (Eigen::VectorXd* v :
+         {&fs_p_, &fs_r_, &fs_e_, &fs_dp_, &fs_dx_, &fs_z_, &fs_rhs_, &fs_p_accepted_,
+          &fs_x_accepted_, &fs_t1_, &fs_t2_, &fs_t3_, &fs_gs_}) {
+      *v = Eigen::VectorXd::Zero(n);
+    }
+    for (Eigen::MatrixXd* a : {&fs_c_, &fs_y_, &fs_schur_}) *a = Eigen::MatrixXd::Zero(n, n);
+    fs_krylov_ = Eigen::MatrixXd::Zero(n, kFullGmresIterations + 1);
+    fs_hessenberg_ = Eigen::MatrixXd::Zero(kFullGmresIterations + 1, kFullGmresIterations);
+    fs_cs_ = Eigen::VectorXd::Zero(kFullGmresIterations);
+    fs_sn_ = Eigen::VectorXd::Zero(kFullGmresIterations);
+    fs_g_ = Eigen::VectorXd::Zero(kFullGmresIterations + 1);
+    fs_c_rows_.assign(2 * static_cast<std::size_t>(fem_.n_rows()), 0.0);
+    fs_c_theta_.assign(static_cast<std::size_t>(nt), 0.0);
   }
 }
 
@@ -124,11 +139,13 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   piston_patch_d_ = other.piston_patch_d_;
   coupled_warm_ = true;
   save_converged(other.converged_state_);
+  p_converged_ = other.p_converged_;
 }
 
 void FilmWorkspace::save_converged(const FilmState& s) {
   converged_state_ = s;
   delta_converged_ = delta_;
+  p_converged_ = pressure();
   bore_patch_converged_ = bore_patch_d_;
   piston_patch_converged_ = piston_patch_d_;
 }

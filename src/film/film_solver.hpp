@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/SparseCore>
 #include <array>
 #include <memory>
 #include <optional>
@@ -57,6 +59,10 @@ class FilmWorkspace {
 
   // GMRES of the coupled solve's Newton step: Krylov dimension before a restart.
   static constexpr int kGmresRestart = 30;
+  // GMRES of the full-system Newton's pressure step: iterations and relative tolerance
+  // before the Schur complement is refactorised (docs/theory.md, coupled solver).
+  static constexpr int kFullGmresIterations = 40;
+  static constexpr double kFullGmresTolerance = 1e-3;
 
   // One triangle of the active band and one of its quadrature points (docs/model.md §9).
   struct TriangleView {
@@ -95,6 +101,14 @@ class FilmWorkspace {
   // One damped Newton–Krylov attempt at s from delta_, the geometry placed for s.
   bool coupled_newton(const FilmModel& m, const FilmState& s, int budget, bool stall_exit,
                       CoupledProgress& progress);
+  // Full-system Newton on (p, δ) at s from delta_, the geometry placed for s (docs/theory.md,
+  // coupled solver): the attempt for the piezoviscous, Hertzian films where the iteration on
+  // δ alone fails.
+  bool coupled_full_newton(const FilmModel& m, const FilmState& s, int budget,
+                           CoupledProgress& progress);
+  // Its residuals at (fs_p_, delta_): Reynolds rows fs_r_ (÷ r_scale; cavitated rows
+  // (p − p_cav)/p_ref) and deformation rows fs_e_ [c]; returns the merit |r|² + |e|².
+  double full_residual(const FilmModel& m, const FilmState& s, double r_scale, double p_ref);
   // Continuation in the pose from the last converged state (or the centred piston) to s.
   bool coupled_continuation(const FilmModel& m, const FilmState& s, CoupledProgress& progress);
   // Mesh, rigid film and the first iterate for a coupled solve at s.
@@ -203,12 +217,28 @@ class FilmWorkspace {
   // The last converged solve's deformation: a failed solve restores it,
   // so that the next one (the integrator's retry) starts from there, not from the failed
   // iterate or from δ = 0.
-  Eigen::VectorXd delta_converged_;
+  Eigen::VectorXd delta_converged_, p_converged_;
   std::vector<double> bore_patch_converged_, piston_patch_converged_;
   FilmState converged_state_;  // and its state
   // Newton on the deformation [c]: the iterate, its residual, the last accepted iterate and
   // the step from it.
   Eigen::VectorXd x_, f_, x_accepted_, step_;
+  // Full-system Newton: the nodal pressure iterate [Pa], its residuals and step, the gap's
+  // dense compliance Ĉ = C/c [c/Pa] (gap nodes × gap nodes) and the rows it was built for,
+  // M⁻¹Ĝ, the Schur complement on the pressure and its LU (the GMRES preconditioner, kept
+  // across solves), the Woodbury factors of the contact's stiffness, J_pp and J_px (sparse),
+  // the contact nodes and GMRES storage. Sized for the whole strip at construction.
+  Eigen::VectorXd fs_p_, fs_r_, fs_e_, fs_dp_, fs_dx_, fs_z_, fs_rhs_, fs_p_accepted_,
+      fs_x_accepted_, fs_t1_, fs_t2_, fs_t3_, fs_gs_, fs_cs_, fs_sn_, fs_g_;
+  Eigen::MatrixXd fs_c_, fs_y_, fs_schur_, fs_w_, fs_ws_, fs_u_, fs_krylov_, fs_hessenberg_;
+  std::vector<double> fs_c_rows_, fs_c_theta_;
+  int fs_c_lo_ = -1, fs_c_hi_ = -1;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> fs_jpp_, fs_jpx_;
+  std::vector<Eigen::Triplet<double>> fs_triplets_;
+  std::vector<int> fs_contact_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> fs_lu_, fs_wlu_;
+  Eigen::Index fs_lu_size_ = -1;
+  long fs_factorizations_ = 0, fs_gmres_iterations_ = 0;
   long coupled_solves_ = 0;
   long coupled_iterations_ = 0;
   FilmLoads loads_;

@@ -143,6 +143,8 @@ enum class UserMeshOperator { kDense, kCirculant };
 /// solid meshes and surface grids. Materials are surfaces.*_youngs_modulus / *_poisson.
 enum class ElasticModel { kRigid, kFiniteElement, kLocal };
 enum class PistonRigidMotion { kRemoved, kKept };
+// The coupled film solve's method (docs/theory.md, coupled solver).
+enum class CoupledSolver { kAuto, kFullSystem };
 
 struct ElasticSpec {
   // The gap (docs/model.md §13): rigid bodies (the paper), the finite-element operators of the
@@ -151,8 +153,9 @@ struct ElasticSpec {
   std::optional<double> bore_compliance;    // local k_b [m/Pa]; derived (Lamé) when absent
   std::optional<double> piston_compliance;  // local k_p [m/Pa]; derived when absent
   PistonRigidMotion piston_rigid_motion = PistonRigidMotion::kRemoved;
-  double tolerance = 0;                        // coupled-solve tolerance (relative)
-  int max_iterations = 0;                      // coupled-solve iteration limit
+  double tolerance = 0;    // coupled-solve tolerance (relative)
+  int max_iterations = 0;  // coupled-solve iteration limit
+  CoupledSolver solver = CoupledSolver::kAuto;
   std::optional<double> bushing_outer_radius;  // b [m]; derived R_c + 3 mm when absent
   BushingSupportChoice bushing_support = BushingSupportChoice::kRigidOuter;
   std::optional<double> block_ring_outer_radius;  // [m]; derived b + 10 mm with a block ring

@@ -649,6 +649,16 @@ std::vector<Field> build_schema() {
            "Iteration limit of the coupled film solve; beyond it the solve fails with the "
            "pose and the residual."},
       closed(1, 100000), [](auto& c) -> auto& { return c.elastic.max_iterations; }));
+  f.push_back(choice(
+      Spec{"elastic.solver", P::kDefaulted, "\"auto\"",
+           "Method of the coupled film solve (docs/theory.md, coupled solver). auto: Newton on "
+           "the deformation (a Reynolds solve per evaluation, cheap where it converges), then "
+           "the full-system Newton on pressure and deformation together from the last "
+           "converged solve, then continuation in the pose with the full system, then Newton on "
+           "the deformation from the rigid film. full_system: the full system from the last "
+           "converged solve, then its continuation (for checks, and for runs whose films are "
+           "piezoviscous throughout)."},
+      {"auto", "full_system"}, [](auto& c) -> auto& { return c.elastic.solver; }));
   f.push_back(optional_quantity(
       Spec{"elastic.bushing_outer_radius", P::kOptional, "\"11.015 mm\"",
            "Outer radius b of the bushing (docs/model.md §13); absent: R_c + 3 mm."},

@@ -278,4 +278,31 @@ TEST(ElasticCli, ACockedPoseConvergesByContinuationFromTheCentredPiston) {
   EXPECT_GT(j["solver"]["coupled_continuation_steps"].get<int>(), 0) << j["solver"].dump();
   EXPECT_LE(j["solver"]["coupled_residual"].get<double>(), 1e-6);  // elastic.tolerance
   EXPECT_NE(r.out.find("continuation states"), std::string::npos) << r.out;
+  // The pose itself (τ = 1): the outer edge 6.5 µm into the bore for rigid bodies. Until the
+  // full-system Newton (2026-12-17) no solve converged there (the continuation on the
+  // deformation stalled at τ = 0.906, residual 0.03 c after 400 evaluations). Now the film
+  // is a piezoviscous, Hertzian one: measured p_max 2.64 GPa (above the viscosity's cap at
+  // 703 MPa), MOFT +0.048 µm (the bodies take up the overlap), 665 evaluations over 18
+  // continuation states; elastic.max_iterations 1000 for this cold start.
+  {
+    std::ofstream pose(dir / "pose1.toml");
+    pose << "[pose]\nshaft_angle = \"49.81 deg\"\nouter_edge = \"-0.0023 mm\"\n"
+            "inner_edge = \"33.0 mm\"\naxial_velocity = \"1.02055 m/s\"\n"
+            "chamber_pressure = \"16 MPa\"\neccentricity_x = \"2.4792 um\"\n"
+            "eccentricity_y = \"21.3668 um\"\ntilt_x = \"1.27521e-3 rad\"\n"
+            "tilt_y = \"-0.137221e-3 rad\"\neccentricity_x_rate = \"0.00156833 m/s\"\n"
+            "eccentricity_y_rate = \"-0.0010088 m/s\"\ntilt_x_rate = \"-0.00570801 rad/s\"\n"
+            "tilt_y_rate = \"-0.0940423 rad/s\"\n";
+  }
+  ::setenv("PISTONGAP_CACHE_DIR", cache.c_str(), 1);
+  const auto r1 =
+      run_cli("film " + ehd + " " + quoted(dir / "pose1.toml") +
+                  " --set elastic.max_iterations=1000 --json " + quoted(dir / "r1.json"),
+              dir);
+  ::unsetenv("PISTONGAP_CACHE_DIR");
+  ASSERT_EQ(r1.exit_code, 0) << r1.out << r1.err;
+  const auto j1 = nlohmann::json::parse(read_file(dir / "r1.json"));
+  EXPECT_LE(j1["solver"]["coupled_residual"].get<double>(), 1e-6);
+  EXPECT_GT(j1["results"]["pressure_max"].get<double>(), 703e6) << j1["results"].dump();
+  EXPECT_GT(j1["results"]["moft"].get<double>(), 0.0) << j1["results"].dump();
 }

@@ -349,6 +349,49 @@ TEST(EhdVerification, LocalBedConvergesFromTheRigidDeepestContactPose) {
   EXPECT_GT(r.bore_deformation_max, 0.5e-6);
 }
 
+// docs/theory.md (coupled solver, full system): the full-system Newton on pressure and
+// deformation together solves the same discrete problem as the Newton iteration on the
+// deformation with Reynolds re-solved at every evaluation, so from either method the film
+// must be the same one. Local bed at the example pose (loaded, cavitating, rough) and at the
+// rigid baseline's deepest contact (asperity contact, 103.5°), both with Roelands oil, on a
+// 20 × 20 mesh (the claim holds on any mesh; the dense full system is cheap there);
+// elastic.tolerance 1e-9, so the two films' loads agree to about that (1e-6 leaves room for
+// the tolerance's action on a load 1e3 times the residual's scale, none for a wrong residual
+// or Jacobian: those converge elsewhere, or not at all).
+TEST(EhdVerification, FullSystemNewtonReachesTheFilmOfTheNewtonOnTheDeformation) {
+  for (const bool deepest : {false, true}) {
+    const auto load = [](const char* solver) {
+      return io::load_case(pg::testing::baseline_case(),
+                           {"elastic.model=\"local\"", "fluid.viscosity_law=\"roelands\"",
+                            "elastic.tolerance=1e-9", "elastic.max_iterations=2000",
+                            "film.elements_circumferential=20", "film.elements_axial=20",
+                            std::string("elastic.solver=\"") + solver + "\""})
+          .value;
+    };
+    film::FilmSolver a(load("auto"));
+    film::FilmSolver f(load("full_system"));
+    film::FilmState state = example_state(a.model());
+    if (deepest) {
+      state = a.model().nominal_state(103.5 * kPi / 180.0);
+      state.ecc_x = 4.244772322e-06;
+      state.ecc_y = 8.582749349e-06;
+      state.tilt_x = 7.135131927e-04;
+      state.tilt_y = -4.210927782e-04;
+    }
+    const film::FilmLoads ra = a.solve(state);
+    const film::FilmLoads rf = f.solve(state);
+    const char* what = deepest ? "deepest contact" : "example pose";
+    EXPECT_LE(rf.coupled_residual, 1e-9) << what;
+    expect_same_loads(rf, ra, 1e-6, what);
+    EXPECT_NEAR(rf.moft, ra.moft, 1e-6 * 15e-6) << what;
+    EXPECT_NEAR(rf.contact_force, ra.contact_force, 1e-6 * std::max(1.0, ra.contact_force)) << what;
+    EXPECT_NEAR(rf.pressure_max, ra.pressure_max, 1e-6 * ra.pressure_max) << what;
+    std::printf("VERIFY | full system against Newton on δ, %s: F_y | %.9g | %.9g | %.2e | – |\n",
+                what, ra.force_y, rf.force_y,
+                std::abs(rf.force_y - ra.force_y) / std::abs(ra.force_y));
+  }
+}
+
 // docs/theory.md (piezoviscous limit): with rigid bodies at the rigid baseline's deepest
 // contact (φ = 103.5°, MOFT −2.8 µm) the constant-viscosity film's pressure reaches 3.2 GPa,
 // far beyond Roelands' q(∞) = 58.5 MPa, so the Roelands film's pressure there is the cap's:
