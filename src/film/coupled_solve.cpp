@@ -248,15 +248,15 @@ void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
       z.segment(n0, nb) - (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
 }
 
-// Restarted GMRES with Givens rotations (Saad, Iterative Methods, §6.5), over the gap's nodes,
-// unpreconditioned: J = I − ∂G/∂δ is the identity plus a compact-ish operator (the bodies'
-// smooth response). A diagonal preconditioner from the local film stiffness was tried and
-// made the steps worse in thin-film contact (docs/results-ehd.md); so did the local bed's
-// exact step as a preconditioner of the finite-element step (2026-12-17: 0.15 relative
+// Restarted GMRES (cycles of gmres_right, kGmresRestart iterations each), over the gap's
+// nodes, unpreconditioned: J = I − ∂G/∂δ is the identity plus a compact-ish operator (the
+// bodies' smooth response). A diagonal preconditioner from the local film stiffness was tried
+// and made the steps worse in thin-film contact (docs/results-ehd.md); so did the local
+// bed's exact step as a preconditioner of the finite-element step (2026-12-17: 0.15 relative
 // residual after 90 iterations where the plain iteration reaches 7e−3 in 14). z must not be
-// one of the workspace's nk_ buffers: the basis products use nk_u_ and nk_w_ (until
-// 2026-12-17 z aliased the product buffer, which doubled the step and lost the iterate at a
-// restart). Allocation-free.
+// one of the workspace's nk_ buffers: the products use nk_u_ and nk_w_, the cycles nk_r_,
+// nk_dz_ and nk_t_ (until 2026-12-17 z aliased the product buffer, which doubled the step and
+// lost the iterate at a restart). Allocation-free.
 int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b,
                          Eigen::VectorXd& z, double relative_tolerance) {
   const int n0 = fem_.node(0, fem_.row_lo());
@@ -264,60 +264,59 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
   z.setZero();
   const double b_norm = b.segment(n0, nb).norm();
   if (b_norm == 0.0) return 0;
+  const auto apply = [&](const Eigen::Ref<const Eigen::VectorXd>& v,
+                         Eigen::Ref<Eigen::VectorXd> out) {
+    nk_u_.setZero();
+    nk_u_.segment(n0, nb) = v;
+    newton_operator(m, s, nk_u_, nk_w_);
+    out = nk_w_.segment(n0, nb);
+  };
+  const auto identity = [](const Eigen::Ref<const Eigen::VectorXd>& v,
+                           Eigen::Ref<Eigen::VectorXd> out) { out = v; };
   int total = 0;
   while (total < kGmresMaxIterations) {
-    // r = b − J z
+    // r = b − J z, and a cycle for J dz = r.
     newton_operator(m, s, z, nk_w_);
-    nk_w_.segment(n0, nb) = b.segment(n0, nb) - nk_w_.segment(n0, nb);
-    const double beta = nk_w_.segment(n0, nb).norm();
+    nk_r_.segment(n0, nb) = b.segment(n0, nb) - nk_w_.segment(n0, nb);
+    const double beta = nk_r_.segment(n0, nb).norm();
     if (beta <= relative_tolerance * b_norm) break;
-    krylov_.col(0).segment(n0, nb) = nk_w_.segment(n0, nb) / beta;
-    gmres_g_.setZero();
-    gmres_g_[0] = beta;
-    int k = 0;
-    for (; k < kGmresRestart && total < kGmresMaxIterations; ++k, ++total) {
-      nk_u_.setZero();
-      nk_u_.segment(n0, nb) = krylov_.col(k).segment(n0, nb);
-      newton_operator(m, s, nk_u_, nk_w_);
-      for (int i = 0; i <= k; ++i) {
-        hessenberg_(i, k) = nk_w_.segment(n0, nb).dot(krylov_.col(i).segment(n0, nb));
-        nk_w_.segment(n0, nb) -= hessenberg_(i, k) * krylov_.col(i).segment(n0, nb);
-      }
-      const double h_next = nk_w_.segment(n0, nb).norm();
-      hessenberg_(k + 1, k) = h_next;
-      if (h_next > 0) krylov_.col(k + 1).segment(n0, nb) = nk_w_.segment(n0, nb) / h_next;
-      for (int i = 0; i < k; ++i) {
-        const double t = givens_c_[i] * hessenberg_(i, k) + givens_s_[i] * hessenberg_(i + 1, k);
-        hessenberg_(i + 1, k) =
-            -givens_s_[i] * hessenberg_(i, k) + givens_c_[i] * hessenberg_(i + 1, k);
-        hessenberg_(i, k) = t;
-      }
-      const double r = std::hypot(hessenberg_(k, k), hessenberg_(k + 1, k));
-      givens_c_[k] = r > 0 ? hessenberg_(k, k) / r : 1.0;
-      givens_s_[k] = r > 0 ? hessenberg_(k + 1, k) / r : 0.0;
-      hessenberg_(k, k) = r;
-      hessenberg_(k + 1, k) = 0.0;
-      gmres_g_[k + 1] = -givens_s_[k] * gmres_g_[k];
-      gmres_g_[k] = givens_c_[k] * gmres_g_[k];
-      if (std::abs(gmres_g_[k + 1]) <= relative_tolerance * b_norm || h_next == 0.0) {
-        ++k;
-        ++total;
-        break;
-      }
-    }
-    // y = H⁻¹ g (upper triangular k × k), z += V y.
-    for (int i = k - 1; i >= 0; --i) {
-      double t = gmres_g_[i];
-      for (int j = i + 1; j < k; ++j) t -= hessenberg_(i, j) * gmres_g_[j];
-      gmres_g_[i] = t / hessenberg_(i, i);
-    }
-    for (int i = 0; i < k; ++i) {
-      z.segment(n0, nb) += gmres_g_[i] * krylov_.col(i).segment(n0, nb);
-    }
-    if (k < kGmresRestart) break;  // converged within this cycle
+    const int cycle = std::min(kGmresRestart, kGmresMaxIterations - total);
+    double achieved = 1.0;
+    const int its = gmres_right(apply, identity, nk_r_.segment(n0, nb), nk_dz_.segment(n0, nb),
+                                relative_tolerance * b_norm / beta, cycle, krylov_, hessenberg_,
+                                givens_c_, givens_s_, gmres_g_, nk_t_, nk_q_, achieved);
+    total += its;
+    z.segment(n0, nb) += nk_dz_.segment(n0, nb);
+    if (its < cycle) break;  // converged (or broke down) within this cycle
   }
   krylov_iterations_ += total;
   return total;
+}
+
+// The stop request of a coupled solve, asked once per iteration: throws pg::Interrupted with
+// its reason, the last converged deformation kept for the next solve.
+void FilmWorkspace::check_stop(const CoupledProgress& pr) {
+  if (stop_ == nullptr || !*stop_) return;
+  if (std::string why = (*stop_)(); !why.empty()) {
+    restore_converged();
+    throw Interrupted(
+        fmt::format("{} during a coupled film solve (iteration {})", why, pr.iterations));
+  }
+}
+
+// Assembly and Reynolds solve at the current deformation; a failure ends the attempt with
+// its reason in pr.reynolds_failure.
+bool FilmWorkspace::reynolds_at_iterate(const FilmModel& m, const FilmState& s,
+                                        CoupledProgress& pr) {
+  try {
+    assemble_inputs(m, s, false);
+    fem_.assemble();
+    solve_reynolds(m);
+  } catch (const SolverError& e) {
+    pr.reynolds_failure = e.what();
+    return false;
+  }
+  return true;
 }
 
 // The coupled film problem (docs/theory.md, coupled solver). Unknown: the deformation δ at
@@ -361,21 +360,8 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
   double previous_norm = std::numeric_limits<double>::infinity();
   while (pr.iterations < budget) {
     ++pr.iterations;
-    if (stop_ != nullptr && *stop_) {
-      if (std::string why = (*stop_)(); !why.empty()) {
-        restore_converged();
-        throw Interrupted(
-            fmt::format("{} during a coupled film solve (iteration {})", why, pr.iterations));
-      }
-    }
-    try {
-      assemble_inputs(m, s, false);
-      fem_.assemble();
-      solve_reynolds(m);
-    } catch (const SolverError& e) {
-      pr.reynolds_failure = e.what();
-      return false;
-    }
+    check_stop(pr);
+    if (!reynolds_at_iterate(m, s, pr)) return false;
     const auto& p = pressure();
     // G(x): the bodies' response to this pressure.
     std::array<double, 4> load{};
@@ -540,14 +526,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   // Reynolds at the starting deformation; held below the viscosity's cap (a rigid film at
   // edge contact carries 1e13 Pa, docs/results-ehd.md).
   if (!coupled_warm_) {
-    try {
-      assemble_inputs(m, s, false);
-      fem_.assemble();
-      solve_reynolds(m);
-    } catch (const SolverError& e) {
-      pr.reynolds_failure = e.what();
-      return false;
-    }
+    if (!reynolds_at_iterate(m, s, pr)) return false;
     ++pr.iterations;
   }
   const double p_hold = std::min(m.reduced_.cap_pressure(), 1e9);
@@ -630,13 +609,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     out.noalias() += fs_jpx_ * fs_t1_.head(nb);
   };
   while (pr.iterations < budget) {
-    if (stop_ != nullptr && *stop_) {
-      if (std::string why = (*stop_)(); !why.empty()) {
-        restore_converged();
-        throw Interrupted(
-            fmt::format("{} during a coupled film solve (iteration {})", why, pr.iterations));
-      }
-    }
+    check_stop(pr);
     pr.r_h = fs_e_.head(nb).cwiseAbs().maxCoeff();
     pr.r_f = 0.0;
     for (Eigen::Index a = 0; a < ni; ++a) {

@@ -83,8 +83,9 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
     rows_bore_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
     rows_piston_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
     for (auto* v : {&dax_q_, &day_q_, &dpsi_h_q_, &dpsi_g_q_}) v->assign(n_points, 0.0);
-    for (Eigen::VectorXd* v : {&contact_slope_, &nk_v_, &nk_dr_, &nk_dp_, &nk_load_, &nk_bore_,
-                               &nk_piston_, &nk_step_, &nk_w_, &nk_b_, &nk_u_}) {
+    for (Eigen::VectorXd* v :
+         {&contact_slope_, &nk_v_, &nk_dr_, &nk_dp_, &nk_load_, &nk_bore_, &nk_piston_, &nk_step_,
+          &nk_w_, &nk_b_, &nk_u_, &nk_r_, &nk_dz_, &nk_t_, &nk_q_}) {
       *v = Eigen::VectorXd::Zero(n);
     }
     krylov_ = Eigen::MatrixXd::Zero(n, kGmresRestart + 1);

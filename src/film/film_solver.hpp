@@ -98,6 +98,10 @@ class FilmWorkspace {
     double r_h = 0, r_f = 0;       // the last evaluation's residuals
     std::string reynolds_failure;  // why the last attempt's Reynolds solve failed, if it did
   };
+  // A coupled solve's stop request (throws pg::Interrupted) and its Reynolds solve at the
+  // current deformation (false, with the reason in progress, if it fails).
+  void check_stop(const CoupledProgress& progress);
+  bool reynolds_at_iterate(const FilmModel& m, const FilmState& s, CoupledProgress& progress);
   // One damped Newton–Krylov attempt at s from delta_, the geometry placed for s.
   bool coupled_newton(const FilmModel& m, const FilmState& s, int budget, bool stall_exit,
                       CoupledProgress& progress);
@@ -204,7 +208,7 @@ class FilmWorkspace {
   std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
   Eigen::VectorXd contact_slope_;
   Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_,
-      nk_u_;
+      nk_u_, nk_r_, nk_dz_, nk_t_, nk_q_;
   Eigen::MatrixXd krylov_;      // basis, num_nodes × (restart + 1)
   Eigen::MatrixXd hessenberg_;  // (restart + 1) × restart
   Eigen::VectorXd givens_c_, givens_s_, gmres_g_;
