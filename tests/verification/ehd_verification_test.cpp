@@ -68,6 +68,17 @@ film::FilmState example_state(const film::FilmModel& m) {
   return s;
 }
 
+// The rigid baseline's deepest contact (φ = 103.5°, MOFT −2.8 µm, docs/results-baseline.md):
+// the pose of its converged revolution there, rates 0.
+film::FilmState deepest_contact_state(const film::FilmModel& m) {
+  film::FilmState s = m.nominal_state(103.5 * kPi / 180.0);
+  s.ecc_x = 4.244772322e-06;
+  s.ecc_y = 8.582749349e-06;
+  s.tilt_x = 7.135131927e-04;
+  s.tilt_y = -4.210927782e-04;
+  return s;
+}
+
 void expect_same_loads(const film::FilmLoads& a, const film::FilmLoads& b, double rel,
                        const char* what) {
   const double f = std::hypot(b.force_x, b.force_y);
@@ -337,11 +348,7 @@ TEST(EhdVerification, LocalBedConvergesFromTheRigidDeepestContactPose) {
   const io::Case c1 =
       io::load_case(pg::testing::baseline_case(), {"elastic.model=\"local\""}).value;
   film::FilmSolver s(c1);
-  film::FilmState state = s.model().nominal_state(103.5 * kPi / 180.0);
-  state.ecc_x = 4.244772322e-06;
-  state.ecc_y = 8.582749349e-06;
-  state.tilt_x = 7.135131927e-04;
-  state.tilt_y = -4.210927782e-04;
+  const film::FilmState state = deepest_contact_state(s.model());
   const film::FilmLoads& r = s.solve(state);
   EXPECT_LE(r.coupled_iterations, 40);
   EXPECT_LE(r.coupled_residual, c1.elastic.tolerance);
@@ -371,13 +378,7 @@ TEST(EhdVerification, FullSystemNewtonReachesTheFilmOfTheNewtonOnTheDeformation)
     film::FilmSolver a(load("auto"));
     film::FilmSolver f(load("full_system"));
     film::FilmState state = example_state(a.model());
-    if (deepest) {
-      state = a.model().nominal_state(103.5 * kPi / 180.0);
-      state.ecc_x = 4.244772322e-06;
-      state.ecc_y = 8.582749349e-06;
-      state.tilt_x = 7.135131927e-04;
-      state.tilt_y = -4.210927782e-04;
-    }
+    if (deepest) state = deepest_contact_state(a.model());
     const film::FilmLoads ra = a.solve(state);
     const film::FilmLoads rf = f.solve(state);
     const char* what = deepest ? "deepest contact" : "example pose";
@@ -405,11 +406,7 @@ TEST(EhdVerification, RigidRoelandsFilmAtEdgeContactReportsTheCappedViscosity) {
                                      {std::string("fluid.viscosity_law=\"") + l + "\""})
                            .value;
     film::FilmSolver s(c);
-    deepest = s.model().nominal_state(103.5 * kPi / 180.0);
-    deepest.ecc_x = 4.244772322e-06;
-    deepest.ecc_y = 8.582749349e-06;
-    deepest.tilt_x = 7.135131927e-04;
-    deepest.tilt_y = -4.210927782e-04;
+    deepest = deepest_contact_state(s.model());
     const film::FilmLoads deep = s.solve(deepest);
     const film::FilmLoads calm = s.solve(example_state(s.model()));
     EXPECT_EQ(calm.viscosity_capped_area_fraction, 0.0) << l;
