@@ -293,6 +293,21 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
   return total;
 }
 
+// At gap node n with film pressure p: node_load_ = p + p_c(h) and contact_slope_ = ∂p_c/∂h
+// ≤ 0 by a central difference (Greenwood–Tripp is smooth), h = h_rigid + δ. Returns the load.
+// Both coupled iterations use it (the full system's contact stiffness is D = −contact_slope_).
+double FilmWorkspace::nodal_contact(const FilmModel& m, int n, double p) {
+  const double ke = m.case_.surfaces.contact_modulus;
+  const auto f52 = m.case_.surfaces.f52;
+  const double h = h_rigid_node_[n] + delta_[n];
+  node_load_[n] = p + tribology::asperity_pressure(h, m.sigma_, ke, f52);
+  const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * m.clearance_);
+  contact_slope_[n] = -((tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
+                         tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
+                        (2.0 * eps));
+  return node_load_[n];
+}
+
 // The stop request of a coupled solve, asked once per iteration: throws pg::Interrupted with
 // its reason, the last converged deformation kept for the next solve.
 void FilmWorkspace::check_stop(const CoupledProgress& pr) {
@@ -343,8 +358,6 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
   const double p_ref = std::max({s.chamber_pressure, s.case_pressure, 1e6});
   const double length = s.inner_edge - s.outer_edge;
   const double tol = m.case_.elastic.tolerance;
-  const double ke = m.case_.surfaces.contact_modulus;
-  const auto f52 = m.case_.surfaces.f52;
 
   auto x = x_.head(nb);
   auto f = f_.head(nb);
@@ -369,20 +382,11 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
       const double zeta = fem_.row_y()[static_cast<std::size_t>(j)];
       for (int i = 0; i < nt; ++i) {
         const int n = fem_.node(i, j);
-        const double h = h_rigid_node_[n] + delta_[n];
-        const double total = p[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
-        node_load_[n] = total;
-        const double w = node_area_[n] * total;
+        const double w = node_area_[n] * nodal_contact(m, n, p[n]);
         load[0] -= w * node_sin_[static_cast<std::size_t>(i)];
         load[1] -= w * node_cos_[static_cast<std::size_t>(i)];
         load[2] += w * zeta * node_cos_[static_cast<std::size_t>(i)] / length;
         load[3] -= w * zeta * node_sin_[static_cast<std::size_t>(i)] / length;
-        // ∂p_c/∂h by a central difference (Greenwood–Tripp is smooth).
-        const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
-        const double slope = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
-                              tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
-                             (2.0 * eps);
-        contact_slope_[n] = -slope;  // ∂p_c/∂h ≤ 0
       }
     }
     elastic_response(m, s);
@@ -456,8 +460,6 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
   const Eigen::Index ni = nb - 2 * static_cast<Eigen::Index>(nt);
   const double c = m.clearance_;
-  const double ke = m.case_.surfaces.contact_modulus;
-  const auto f52 = m.case_.surfaces.f52;
   const double p_cav = m.case_.film.cavitation_pressure;
   assemble_inputs(m, s, false);
   fem_.assemble();
@@ -475,14 +477,9 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
     fs_r_[a] = fem_.status(n) == fem::NodeStatus::kCavitated ? (fs_p_[n] - p_cav) / p_ref
                                                              : fem_.node_residual(n) / r_scale;
   }
-  const double eps = 1e-3 * std::max(m.sigma_, 1e-3 * c);
   for (Eigen::Index b = 0; b < nb; ++b) {
-    const auto n = static_cast<Eigen::Index>(n0) + b;
-    const double h = h_rigid_node_[n] + delta_[n];
-    node_load_[n] = fs_p_[n] + tribology::asperity_pressure(h, m.sigma_, ke, f52);
-    contact_slope_[n] = (tribology::asperity_pressure(h - eps, m.sigma_, ke, f52) -
-                         tribology::asperity_pressure(h + eps, m.sigma_, ke, f52)) /
-                        (2.0 * eps);  // −∂p_c/∂h ≥ 0
+    const int n = static_cast<int>(n0 + b);
+    nodal_contact(m, n, fs_p_[n]);
   }
   elastic_response(m, s);
   fs_e_.head(nb) = delta_.segment(n0, nb) / c -
@@ -693,7 +690,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     // The contact nodes, U = Ĉ_{:,S} d_S and W = I + Ĉ_SS d_S (d = D c).
     fs_contact_.clear();
     for (Eigen::Index b = 0; b < nb; ++b) {
-      if (contact_slope_[n0 + b] > 0) fs_contact_.push_back(static_cast<int>(b));
+      if (contact_slope_[n0 + b] < 0) fs_contact_.push_back(static_cast<int>(b));
     }
     ns = static_cast<Eigen::Index>(fs_contact_.size());
     if (fs_u_.cols() < ns || fs_u_.rows() < nb) {
@@ -706,7 +703,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     if (ns > 0) {
       for (Eigen::Index u = 0; u < ns; ++u) {
         const auto col = static_cast<Eigen::Index>(fs_contact_[static_cast<std::size_t>(u)]);
-        fs_u_.col(u).head(nb) = contact_slope_[n0 + col] * c * fs_c_.col(col).head(nb);
+        fs_u_.col(u).head(nb) = -contact_slope_[n0 + col] * c * fs_c_.col(col).head(nb);
         for (Eigen::Index v = 0; v < ns; ++v) {
           fs_w_(v, u) = fs_u_(fs_contact_[static_cast<std::size_t>(v)], u);
         }
@@ -777,7 +774,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         for (int i = 0; i < nt; ++i) {
           const int n = fem_.node(i, j);
           const Eigen::Index b = n - n0;
-          double dp = -contact_slope_[n] * c * fs_dx_[b];
+          double dp = contact_slope_[n] * c * fs_dx_[b];
           if (j > lo && j < hi) dp += p_ref * fs_dp_[b - nt];
           const double sn = node_sin_[static_cast<std::size_t>(i)];
           const double cs = node_cos_[static_cast<std::size_t>(i)];

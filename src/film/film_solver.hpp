@@ -101,6 +101,8 @@ class FilmWorkspace {
   // A coupled solve's stop request (throws pg::Interrupted) and its Reynolds solve at the
   // current deformation (false, with the reason in progress, if it fails).
   void check_stop(const CoupledProgress& progress);
+  // node_load_ = p + p_c(h) and contact_slope_ = ∂p_c/∂h at gap node n; returns the load.
+  double nodal_contact(const FilmModel& m, int n, double p);
   bool reynolds_at_iterate(const FilmModel& m, const FilmState& s, CoupledProgress& progress);
   // One damped Newton–Krylov attempt at s from delta_, the geometry placed for s.
   bool coupled_newton(const FilmModel& m, const FilmState& s, int budget, bool stall_exit,
@@ -204,7 +206,7 @@ class FilmWorkspace {
   Eigen::VectorXd response_bore_, response_piston_;  // δ of the last pressure [m]
   Eigen::VectorXd h_rigid_node_, node_load_, node_area_;
   // Newton–Krylov: per-point derivatives (∂a_x/∂h, ∂a_y/∂h, ψ's c_h and c_g), the nodal
-  // contact stiffness −∂p_c/∂h, and GMRES work.
+  // contact slope ∂p_c/∂h (≤ 0), and GMRES work.
   std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
   Eigen::VectorXd contact_slope_;
   Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_,
