@@ -42,6 +42,10 @@ class QuasistaticModel final : public MicroMotionModel {
   void state_scales(double* scale) const override;
   std::array<double, 4> micro_position(double t, const double* y) const override;
   std::optional<std::array<double, 4>> micro_velocity(double t, const double* y) const override;
+  /// A coupled film: ∂v/∂e by forward differences of force balances at steps of 1e−3 of
+  /// the state scales; a rigid film: none (the integrator differences rhs itself).
+  bool has_jacobian() const override;
+  void jacobian(double t, const double* y, double* jac, MotionWorkspace& ws) const override;
 
  private:
   int position_count() const override { return 4; }

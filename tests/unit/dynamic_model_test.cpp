@@ -11,6 +11,7 @@
 #include <random>
 
 #include "dynamics/dynamic_model.hpp"
+#include "dynamics/quasistatic_model.hpp"
 #include "film/film_solver.hpp"
 #include "io/loader.hpp"
 #include "test_support.hpp"
@@ -148,4 +149,57 @@ TEST(DynamicModel, CoupledFilmJacobianMatchesFiniteDifferencesOfTheRightHandSide
   // central ones (1e−3): they agree to the loads' curvature over the step, 1e−3 of the
   // column as in the rigid test (the rates' columns measured within 9e−4).
   check_jacobian(model, *ws, t, y, 1e-3);
+}
+
+// The quasistatic model with a coupled film gives the integrator its own Jacobian ∂v/∂e
+// (forward differences of force balances at steps of 1e−3 of the state scales), because
+// the integrator's difference steps of √ε |e| are below a coupled film's load noise
+// (docs/theory.md, quasistatic model with a coupled film). Against central differences
+// of the right-hand side (steps 1e−4): local bodies of 40 nm/MPa and a Barus oil, the
+// coupled solves and the balance converged far below the steps (elastic.tolerance 1e−10).
+TEST(QuasistaticModel, CoupledFilmJacobianMatchesCentralDifferencesOfTheRightHandSide) {
+  const pg::io::Case c =
+      pg::io::load_case(
+          pg::testing::baseline_case(),
+          {"film.elements_circumferential=16", "film.elements_axial=12", "elastic.model=\"local\"",
+           "elastic.bore_compliance=40 nm/MPa", "elastic.piston_compliance=40 nm/MPa",
+           "elastic.tolerance=1e-10", "fluid.viscosity_law=\"barus\"",
+           "dynamics.model=\"quasistatic\""})
+          .value;
+  const dyn::QuasistaticModel model(c, std::make_shared<const pg::film::FilmModel>(c));
+  ASSERT_TRUE(model.has_jacobian());
+  const auto ws = model.make_workspace();
+  const double t = 60.0 * std::numbers::pi / 180.0 / model.omega();
+  const std::array<double, 4> y = {1.5e-6, -2.5e-6, 3e-5, -2e-5};
+  const auto& base = model.evaluate(t, y.data(), *ws);
+  ASSERT_GT(base.loads.coupled_iterations, 1);
+  std::array<double, 16> jac{};
+  model.jacobian(t, y.data(), jac.data(), *ws);
+  std::array<double, 4> scale{};
+  model.state_scales(scale.data());
+  for (int j = 0; j < 4; ++j) {
+    const double h = 1e-4 * scale[static_cast<std::size_t>(j)];
+    std::array<double, 4> yp = y;
+    std::array<double, 4> ym = y;
+    yp[static_cast<std::size_t>(j)] += h;
+    ym[static_cast<std::size_t>(j)] -= h;
+    std::array<double, 4> fp{};
+    std::array<double, 4> fm{};
+    model.rhs(t, yp.data(), fp.data(), *ws);
+    model.rhs(t, ym.data(), fm.data(), *ws);
+    double norm = 0.0;
+    double err = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const double fd = (fp[ii] - fm[ii]) / (2 * h);
+      norm = std::max(norm, std::abs(fd));
+      err = std::max(err, std::abs(fd - jac[static_cast<std::size_t>(i + 4 * j)]));
+    }
+    // The forward step's truncation error: v(e) is curved near contact (measured 1.4 % and
+    // 1.6 % of the e_x and e_y columns, 9e−4 of the tilts; it scales with the step, 0.15 %
+    // at 1e−4), so 3 % of the column; a Jacobian of the frozen film or of the wrong sign
+    // is off by O(1).
+    EXPECT_LE(err, 3e-2 * norm) << "column " << j << ": max |FD| " << norm;
+    std::printf("column %d: error %.2e of %.3e\n", j, err / norm, norm);
+  }
 }
