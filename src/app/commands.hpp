@@ -55,7 +55,7 @@ struct RunOptions {
 
 /// `pistongap run`: revolutions until periodic; time series, summary, snapshots, written
 /// into a staging folder and renamed into place (io/result_folder.hpp). SIGINT/SIGTERM end
-/// it with status "interrupted" and exit code 130/143.
+/// it with status "interrupted" and exit code 130/143/129.
 int run_simulation(const RunOptions& options);
 
 /// `pistongap bench`: times one whole run of a case (no files) and prints steps and film

@@ -222,7 +222,8 @@ int run_elastic(const ElasticOptions& options) {
                    "error: the finite-element helper ended by signal {}; the bodies "
                    "built before it stay in the cache\n",
                    code - 128);
-        return code == 128 + SIGTERM ? kExitTerminated : kExitInterrupted;
+        if (code == 128 + SIGTERM) return kExitTerminated;
+        return code == 128 + SIGHUP ? kExitHangup : kExitInterrupted;
       }
       fmt::print(stderr,
                  "error: the finite-element helper failed (exit {}); nothing written "

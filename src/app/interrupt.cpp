@@ -55,6 +55,9 @@ void install_interrupt_handlers() {
   action.sa_flags = 0;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A closed terminal or a lost ssh session: without it a long run died at once with its
+  // staging folder left (measured 2026-12-22, a run under `script` that was stopped).
+  sigaction(SIGHUP, &action, nullptr);
 }
 
 int interrupt_signal() { return g_signal.load(); }
@@ -67,6 +70,8 @@ std::string interrupt_reason() {
       return "interrupted by SIGINT";
     case SIGTERM:
       return "interrupted by SIGTERM";
+    case SIGHUP:
+      return "interrupted by SIGHUP";
     default:
       return fmt::format("interrupted by signal {}", interrupt_signal());
   }
@@ -75,6 +80,7 @@ std::string interrupt_reason() {
 int interrupt_exit_code() { return 128 + interrupt_signal(); }
 
 // The documented codes (core/error.hpp, docs/outputs.md) are these.
-static_assert(kExitInterrupted == 128 + SIGINT && kExitTerminated == 128 + SIGTERM);
+static_assert(kExitInterrupted == 128 + SIGINT && kExitTerminated == 128 + SIGTERM &&
+              kExitHangup == 128 + SIGHUP);
 
 }  // namespace pg::app

@@ -1,4 +1,4 @@
-// SIGINT and SIGTERM end a run or a sweep cleanly (docs/user-guide.md, "Exit codes"): the
+// SIGINT, SIGTERM and SIGHUP end a run or a sweep cleanly (docs/user-guide.md, "Exit codes"): the
 // first one is recorded here and the work stops at its next check; a second one more than a
 // second later ends the process at once (one within the second is the same request delivered
 // twice, as `timeout` and a terminal's process group do).
@@ -8,16 +8,16 @@
 
 namespace pg::app {
 
-/// Installs the handlers for SIGINT and SIGTERM (idempotent).
+/// Installs the handlers for SIGINT, SIGTERM and SIGHUP (idempotent).
 void install_interrupt_handlers();
 
-/// The signal received (SIGINT, SIGTERM), or 0.
+/// The signal received (SIGINT, SIGTERM, SIGHUP), or 0.
 int interrupt_signal();
 
 /// "SIGINT" / "SIGTERM" received, as the reason of an interrupted run; "" when none was.
 std::string interrupt_reason();
 
-/// The exit code for a run ended by the received signal: 128 + its number (130, 143).
+/// The exit code for a run ended by the received signal: 128 + its number (130, 143, 129).
 int interrupt_exit_code();
 
 }  // namespace pg::app

@@ -47,6 +47,7 @@ enum ExitCode : int {
   kExitInvalidInput = 3,   // the case or another input file is invalid, or --out cannot be used
   kExitInterrupted = 130,  // SIGINT (128 + 2); SIGTERM gives 143 (128 + 15)
   kExitTerminated = 143,
+  kExitHangup = 129,  // SIGHUP (128 + 1): the terminal closed
 };
 
 }  // namespace pg

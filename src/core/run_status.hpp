@@ -9,7 +9,7 @@
 namespace pg {
 
 /// kInvalid is a sweep case whose input was invalid (exit code 3); a run never writes it.
-/// kInterrupted is a run stopped by SIGINT or SIGTERM (exit code 130 or 143).
+/// kInterrupted is a run stopped by SIGINT, SIGTERM or SIGHUP (exit code 130, 143 or 129).
 /// kPeriodicUnstable is a converged periodic orbit whose largest Floquet multiplier lies
 /// above 1 + 0.01 (docs/theory.md "Periodic orbits"): a result, exit code 0.
 enum class RunStatus {

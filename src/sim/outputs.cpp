@@ -117,6 +117,9 @@ constexpr std::array kExitCodes = {
                  "stopped by SIGINT; the result folder says \"interrupted\""},
     ExitCodeInfo{"terminated", kExitTerminated,
                  "stopped by SIGTERM; the result folder says \"interrupted\""},
+    ExitCodeInfo{"hangup", kExitHangup,
+                 "stopped by SIGHUP (the terminal or ssh session closed); the result folder "
+                 "says \"interrupted\""},
 };
 
 }  // namespace

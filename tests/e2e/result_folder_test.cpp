@@ -172,8 +172,11 @@ TEST(ResultFolder, ASecondWriterIsRefusedAtOnce) {
 
 // Issue 15, defect 4: SIGINT and SIGTERM end the run cleanly: what was computed is written
 // with status "interrupted", the reason and how far it got; exit code 128 + the signal.
+// SIGHUP too (a closed terminal): until 2026-12-22 it killed the run and left the staging
+// folder and the lock.
 TEST(ResultFolder, SigintAndSigtermMarkTheFolderInterrupted) {
-  for (const auto& [sig, name] : {std::pair{SIGINT, "SIGINT"}, std::pair{SIGTERM, "SIGTERM"}}) {
+  for (const auto& [sig, name] :
+       {std::pair{SIGINT, "SIGINT"}, std::pair{SIGTERM, "SIGTERM"}, std::pair{SIGHUP, "SIGHUP"}}) {
     const auto dir = scratch_dir(std::string("rf-") + name);
     const auto out = dir / "out";
     const Background run = spawn_cli(run_args(out, kLong), dir, "run");
