@@ -247,7 +247,8 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
             phi * 180 / std::numbers::pi, r_norm, kQuasistaticMaxIterations, tolerance));
       }
       const Eigen::Vector4d v_base = v;
-      const Eigen::Vector4d r_base = r;
+      // A copy: evaluate_at overwrites r.
+      const Eigen::Vector4d r_base = r;  // NOLINT(performance-unnecessary-copy-initialization)
       const double norm_base = r_norm;
       const double merit_base = merit(r);
       bool marquardt_tried = false;

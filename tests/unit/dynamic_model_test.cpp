@@ -159,12 +159,11 @@ TEST(DynamicModel, CoupledFilmJacobianMatchesFiniteDifferencesOfTheRightHandSide
 // coupled solves and the balance converged far below the steps (elastic.tolerance 1e−10).
 TEST(QuasistaticModel, CoupledFilmJacobianMatchesCentralDifferencesOfTheRightHandSide) {
   const pg::io::Case c =
-      pg::io::load_case(
-          pg::testing::baseline_case(),
-          {"film.elements_circumferential=16", "film.elements_axial=12", "elastic.model=\"local\"",
-           "elastic.bore_compliance=40 nm/MPa", "elastic.piston_compliance=40 nm/MPa",
-           "elastic.tolerance=1e-10", "fluid.viscosity_law=\"barus\"",
-           "dynamics.model=\"quasistatic\""})
+      pg::io::load_case(pg::testing::baseline_case(),
+                        {"film.elements_circumferential=16", "film.elements_axial=12",
+                         "elastic.model=\"local\"", "elastic.bore_compliance=40 nm/MPa",
+                         "elastic.piston_compliance=40 nm/MPa", "elastic.tolerance=1e-10",
+                         "fluid.viscosity_law=\"barus\"", "dynamics.model=\"quasistatic\""})
           .value;
   const dyn::QuasistaticModel model(c, std::make_shared<const pg::film::FilmModel>(c));
   ASSERT_TRUE(model.has_jacobian());
