@@ -67,36 +67,37 @@ TEST(DynamicModel, ConstraintJacobianMatchesFiniteDifferences) {
   EXPECT_NEAR(f[1], 0.0, 1e-15);  // rad
 }
 
-// The Jacobian at (t, y) against central differences (steps 1e−3 of the state scales) of
+// The Jacobian at (t, y) against central differences (steps `step` of the state scales) of
 // the right-hand side: per column, the largest difference relative to the column's largest
-// entry must stay within `tolerance`. Returns the worst such ratio.
+// entry must stay within `tolerance`. Returns the worst such ratio. N: the state's size.
 namespace {
-double check_jacobian(const dyn::DynamicModel& model, dyn::MotionWorkspace& ws, double t,
-                      const std::array<double, 12>& y, double tolerance) {
-  std::array<double, 144> jac{};
+template <std::size_t N>
+double check_jacobian(const dyn::MicroMotionModel& model, dyn::MotionWorkspace& ws, double t,
+                      const std::array<double, N>& y, double tolerance, double step = 1e-3) {
+  std::array<double, N * N> jac{};
   model.jacobian(t, y.data(), jac.data(), ws);
-  std::array<double, 12> scale{};
+  std::array<double, N> scale{};
   model.state_scales(scale.data());
   double worst = 0.0;
-  for (int j = 0; j < 12; ++j) {
-    const double h = 1e-3 * scale[static_cast<std::size_t>(j)];
-    std::array<double, 12> yp = y;
-    std::array<double, 12> ym = y;
-    yp[static_cast<std::size_t>(j)] += h;
-    ym[static_cast<std::size_t>(j)] -= h;
-    std::array<double, 12> fp{};
-    std::array<double, 12> fm{};
+  for (std::size_t j = 0; j < N; ++j) {
+    const double h = step * scale[j];
+    std::array<double, N> yp = y;
+    std::array<double, N> ym = y;
+    yp[j] += h;
+    ym[j] -= h;
+    std::array<double, N> fp{};
+    std::array<double, N> fm{};
     model.rhs(t, yp.data(), fp.data(), ws);
     model.rhs(t, ym.data(), fm.data(), ws);
     double norm = 0.0;
     double err = 0.0;
-    for (int i = 0; i < 12; ++i) {
-      const double fd =
-          (fp[static_cast<std::size_t>(i)] - fm[static_cast<std::size_t>(i)]) / (2 * h);
+    for (std::size_t i = 0; i < N; ++i) {
+      const double fd = (fp[i] - fm[i]) / (2 * h);
       norm = std::max(norm, std::abs(fd));
-      err = std::max(err, std::abs(fd - jac[static_cast<std::size_t>(i + 12 * j)]));
+      err = std::max(err, std::abs(fd - jac[i + N * j]));
     }
     EXPECT_LE(err, tolerance * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
+    std::printf("column %zu: error %.2e of the column's %.3e\n", j, err / (norm + 1e-300), norm);
     worst = std::max(worst, err / (norm + 1e-300));
   }
   return worst;
@@ -172,33 +173,9 @@ TEST(QuasistaticModel, CoupledFilmJacobianMatchesCentralDifferencesOfTheRightHan
   const std::array<double, 4> y = {1.5e-6, -2.5e-6, 3e-5, -2e-5};
   const auto& base = model.evaluate(t, y.data(), *ws);
   ASSERT_GT(base.loads.coupled_iterations, 1);
-  std::array<double, 16> jac{};
-  model.jacobian(t, y.data(), jac.data(), *ws);
-  std::array<double, 4> scale{};
-  model.state_scales(scale.data());
-  for (int j = 0; j < 4; ++j) {
-    const double h = 1e-4 * scale[static_cast<std::size_t>(j)];
-    std::array<double, 4> yp = y;
-    std::array<double, 4> ym = y;
-    yp[static_cast<std::size_t>(j)] += h;
-    ym[static_cast<std::size_t>(j)] -= h;
-    std::array<double, 4> fp{};
-    std::array<double, 4> fm{};
-    model.rhs(t, yp.data(), fp.data(), *ws);
-    model.rhs(t, ym.data(), fm.data(), *ws);
-    double norm = 0.0;
-    double err = 0.0;
-    for (int i = 0; i < 4; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      const double fd = (fp[ii] - fm[ii]) / (2 * h);
-      norm = std::max(norm, std::abs(fd));
-      err = std::max(err, std::abs(fd - jac[static_cast<std::size_t>(i + 4 * j)]));
-    }
-    // The forward step's truncation error: v(e) is curved near contact (measured 1.4 % and
-    // 1.6 % of the e_x and e_y columns, 9e−4 of the tilts; it scales with the step, 0.15 %
-    // at 1e−4), so 3 % of the column; a Jacobian of the frozen film or of the wrong sign
-    // is off by O(1).
-    EXPECT_LE(err, 3e-2 * norm) << "column " << j << ": max |FD| " << norm;
-    std::printf("column %d: error %.2e of %.3e\n", j, err / norm, norm);
-  }
+  // The forward step's truncation error against central differences at 1e−4: v(e) is
+  // curved near contact (measured 1.4 % and 1.6 % of the e_x and e_y columns, 9e−4 of the
+  // tilts; it scales with the step, 0.15 % at 1e−4), so 3 % of the column; a Jacobian of
+  // the frozen film or of the wrong sign is off by O(1).
+  check_jacobian(model, *ws, t, y, 3e-2, 1e-4);
 }
