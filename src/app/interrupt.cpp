@@ -55,8 +55,10 @@ void install_interrupt_handlers() {
   action.sa_flags = 0;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
-  // A closed terminal or a lost ssh session: without it a long run died at once with its
-  // staging folder left (measured 2026-12-22, a run under `script` that was stopped).
+  // A closed terminal or a lost ssh session: SIGHUP's default action ends the process at
+  // once, with its staging folder and lock left. (A `script` that is itself stopped sends
+  // its command SIGTERM and then SIGKILL within a second, which no handler survives:
+  // measured 2026-12-22 with strace.)
   sigaction(SIGHUP, &action, nullptr);
 }
 
