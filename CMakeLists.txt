@@ -27,7 +27,9 @@ if(PISTONGAP_FUZZ)
   add_link_options(-fsanitize=address,undefined)
   find_package(tomlplusplus REQUIRED)
   find_package(fmt REQUIRED)
-  set(PISTONGAP_GIT_COMMIT "fuzz")
+  execute_process(COMMAND ${CMAKE_COMMAND} -DCOMMIT=fuzz
+                          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/pistongap/git_commit.hpp
+                          -P ${CMAKE_SOURCE_DIR}/cmake/GitCommit.cmake)
   configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/pistongap/version.hpp @ONLY)
   add_subdirectory(src/core)
   add_subdirectory(src/tribology)
@@ -59,14 +61,17 @@ if(NOT PISTONGAP_MPI STREQUAL "OFF")
 endif()
 message(STATUS "pistongap: MPI sweeps ${PISTONGAP_WITH_MPI}")
 
-# Version header: project version plus the git commit the build came from.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE PISTONGAP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT PISTONGAP_GIT_COMMIT)
-  set(PISTONGAP_GIT_COMMIT "unknown")
-endif()
+# Version header: the project version (version.hpp, at configure) and the git commit the
+# sources are at (git_commit.hpp, rewritten at every build by the pg_git_commit target when
+# the commit changed; cmake/GitCommit.cmake).
+set(PISTONGAP_GIT_COMMIT_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DOUTPUT=${CMAKE_BINARY_DIR}/generated/pistongap/git_commit.hpp
+    -P ${CMAKE_SOURCE_DIR}/cmake/GitCommit.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${PISTONGAP_GIT_COMMIT_ARGS})
+add_custom_target(pg_git_commit
+                  COMMAND ${CMAKE_COMMAND} ${PISTONGAP_GIT_COMMIT_ARGS}
+                  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/pistongap/git_commit.hpp
+                  COMMENT "pistongap: the git commit for the version header")
 # The Python package (python/pistongap: the API, and pistongap.plot, which `pistongap plot`
 # runs): its compiled module pistongap._core (pybind11, src/python) for Debian's
 # /usr/bin/python3, not in the sanitizer build (the interpreter is not instrumented).
