@@ -14,7 +14,7 @@ void install_interrupt_handlers();
 /// The signal received (SIGINT, SIGTERM, SIGHUP), or 0.
 int interrupt_signal();
 
-/// "SIGINT" / "SIGTERM" received, as the reason of an interrupted run; "" when none was.
+/// "interrupted by SIGINT" (SIGTERM, SIGHUP), the reason of an interrupted run; "" when none was.
 std::string interrupt_reason();
 
 /// The exit code for a run ended by the received signal: 128 + its number (130, 143, 129).

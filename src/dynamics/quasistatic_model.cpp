@@ -76,8 +76,9 @@ void QuasistaticModel::jacobian(double t, const double* y, double* jac,
       jac[i + 4 * j] = (ws.velocity[ii] - base[ii]) / h;
     }
   }
-  // The workspace is left at the base state (its velocities start the next balance).
-  solve_balance(t, y, ws);
+  // The next balance starts from the base's velocities (not re-solved there: every rhs and
+  // evaluate solves its own balance, so only the starting point matters).
+  ws.velocity = base;
 }
 
 std::array<double, 4> QuasistaticModel::micro_position(double, const double* y) const {
@@ -138,34 +139,6 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
   const double balance_tolerance = std::max(kQuasistaticTolerance, film().load_tolerance());
   double lambda1 = 0.0;
   Eigen::Vector4d r;
-  // The residual is affine in v only while the cavitated set stays the same; across a
-  // change of the set Newton can overshoot and cycle, so a step that does not reduce the
-  // residual is halved (backtracking from the last accepted point).
-  Eigen::Vector4d v_accepted = v;
-  Eigen::Vector4d step_accepted = Eigen::Vector4d::Zero();
-  double r_accepted = std::numeric_limits<double>::infinity();
-  double damping = 1.0;
-  // ∂r/∂v from the film's velocity sensitivities at its last solve.
-  auto velocity_jacobian = [&] {
-    const auto& d = film::velocity_derivatives(film(), ws.film);
-    const Vec6 dv = generalised_force_derivative(d[film::kAxialVelocity]);
-    Vec6 cols[4] = {generalised_force_derivative(d[film::kEccXRate]),
-                    generalised_force_derivative(d[film::kEccYRate]),
-                    generalised_force_derivative(d[film::kTiltXRate]),
-                    generalised_force_derivative(d[film::kTiltYRate])};
-    for (int i = 0; i < 6; ++i) {
-      cols[1][static_cast<std::size_t>(i)] += -tan_tilt * dv[static_cast<std::size_t>(i)];
-      cols[2][static_cast<std::size_t>(i)] += -l_hc * tan_tilt * dv[static_cast<std::size_t>(i)];
-    }
-    Eigen::Matrix4d j;
-    for (int k = 0; k < 4; ++k) {
-      const Vec6& dq = cols[k];
-      j.col(k) << dq[0], dq[1] - dq[2] * tan_tilt, dq[3] - dq[2] * l_hc * tan_tilt, dq[4];
-    }
-    return j;
-  };
-  Eigen::Matrix4d jr = Eigen::Matrix4d::Zero();
-  long jacobian_factorization = -1;  // the factorisation jr was computed with
   const auto set_rates = [&](const Eigen::Vector4d& rates, film::FilmState& state) {
     state.ecc_x_rate = rates[0];
     state.ecc_y_rate = rates[1];
@@ -327,6 +300,34 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
       }
     }
   } else {
+    // The residual is affine in v only while the cavitated set stays the same; across a
+    // change of the set Newton can overshoot and cycle, so a step that does not reduce the
+    // residual is halved (backtracking from the last accepted point).
+    Eigen::Vector4d v_accepted = v;
+    Eigen::Vector4d step_accepted = Eigen::Vector4d::Zero();
+    double r_accepted = std::numeric_limits<double>::infinity();
+    double damping = 1.0;
+    // ∂r/∂v from the film's velocity sensitivities at its last solve.
+    auto velocity_jacobian = [&] {
+      const auto& d = film::velocity_derivatives(film(), ws.film);
+      const Vec6 dv = generalised_force_derivative(d[film::kAxialVelocity]);
+      Vec6 cols[4] = {generalised_force_derivative(d[film::kEccXRate]),
+                      generalised_force_derivative(d[film::kEccYRate]),
+                      generalised_force_derivative(d[film::kTiltXRate]),
+                      generalised_force_derivative(d[film::kTiltYRate])};
+      for (int i = 0; i < 6; ++i) {
+        cols[1][static_cast<std::size_t>(i)] += -tan_tilt * dv[static_cast<std::size_t>(i)];
+        cols[2][static_cast<std::size_t>(i)] += -l_hc * tan_tilt * dv[static_cast<std::size_t>(i)];
+      }
+      Eigen::Matrix4d j;
+      for (int k = 0; k < 4; ++k) {
+        const Vec6& dq = cols[k];
+        j.col(k) << dq[0], dq[1] - dq[2] * tan_tilt, dq[3] - dq[2] * l_hc * tan_tilt, dq[4];
+      }
+      return j;
+    };
+    Eigen::Matrix4d jr = Eigen::Matrix4d::Zero();
+    long jacobian_factorization = -1;  // the factorisation jr was computed with
     for (int iter = 0; iter < kQuasistaticMaxIterations; ++iter) {
       set_rates(v, s);
       const film::FilmLoads& loads = film::solve(film(), ws.film, s);
