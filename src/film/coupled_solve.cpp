@@ -34,6 +34,8 @@ constexpr double kMinContinuationStep = 1.0 / 64;
 // Full-system Newton: the Reynolds rows' residual, in elastic.tolerance, below which a Newton
 // step below the tolerance counts as converged.
 constexpr double kFullStepResidualBound = 1e3;
+// The floor of the Reynolds rows' scale, in fluxes that p_ref drives through a row.
+constexpr double kFullResidualScaleFloor = 1e-3;
 // Full-system Newton: steps of iterative refinement after a direct solve.
 constexpr int kFullRefinements = 2;
 // GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
@@ -396,6 +398,7 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
                                    p_ref * 2.0 * m.radius_ * length});
     const double norm = f.norm();
     pr.r_f = std::numeric_limits<double>::infinity();
+    pr.r_f_reynolds = false;
     if (have_prev) {
       // The load's remaining error, estimated as its change over the last step scaled by
       // the step's reduction of the residual (the next step changes the load by about as
@@ -577,10 +580,18 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   // The Reynolds rows' scale: the largest element load at the first iterate.
   assemble_inputs(m, s, false);
   fem_.assemble();
+  // At least kFullResidualScaleFloor of the flux that p_ref drives through a row (the
+  // diagonal of K): a film without sources (the piston at rest, centred, equal boundary
+  // pressures) has round-off loads, and the Reynolds rows would be scaled by round-off.
   double r_scale = 0.0;
+  double k_scale = 0.0;
   for (Eigen::Index a = 0; a < ni; ++a) {
-    r_scale = std::max(r_scale, std::abs(fem_.load_vector()[n0 + nt + a]));
+    const int n = static_cast<int>(n0 + nt + a);
+    r_scale = std::max(r_scale, std::abs(fem_.load_vector()[n]));
+    k_scale = std::max(k_scale, std::abs(fem_.stiffness().coeff(n, n)) /
+                                    m.reduced_.slope(m.reduced_.reduced(fs_p_[n])));
   }
+  r_scale = std::max(r_scale, kFullResidualScaleFloor * p_ref * k_scale);
   if (!(r_scale > 0)) r_scale = 1.0;
   double merit = full_residual(m, s, r_scale, p_ref);
   ++pr.iterations;
@@ -609,6 +620,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     check_stop(pr);
     pr.r_h = fs_e_.head(nb).cwiseAbs().maxCoeff();
     pr.r_f = 0.0;
+    pr.r_f_reynolds = true;
     for (Eigen::Index a = 0; a < ni; ++a) {
       if (fem_.status(static_cast<int>(n0 + nt + a)) == fem::NodeStatus::kFree) {
         pr.r_f = std::max(pr.r_f, std::abs(fs_r_[a]));
@@ -793,6 +805,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
       for (const double v : step_load) step_norm = std::max(step_norm, std::abs(v) / f_ref);
       if (fs_dx_.head(nb).cwiseAbs().maxCoeff() <= tol && step_norm <= tol) {
         pr.r_f = step_norm;
+        pr.r_f_reynolds = false;
         return true;
       }
     }
@@ -967,11 +980,13 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
         "coupled film solve (elastic.model) did not converge in {} iterations{} at ζ_OLE = "
         "{:.4f} mm, ζ_ILE = {:.4f} mm, e = ({:.4f}, {:.4f}) µm, tilt = ({:.6g}, {:.6g}) mrad, "
         "rates ė = ({:.6g}, {:.6g}) m/s, θ̇ = ({:.6g}, {:.6g}) rad/s, v_p = {:.6g} m/s, p_DC = "
-        "{:.3f} MPa: residuals deformation {:.3g} c, load {:.3g} F_ref (elastic.tolerance = "
+        "{:.3f} MPa: residuals deformation {:.3g} c, {} {:.3g} (elastic.tolerance = "
         "{:g}); a larger elastic.max_iterations may help",
         pr.iterations, how, s.outer_edge * 1e3, s.inner_edge * 1e3, s.ecc_x * 1e6, s.ecc_y * 1e6,
         s.tilt_x * 1e3, s.tilt_y * 1e3, s.ecc_x_rate, s.ecc_y_rate, s.tilt_x_rate, s.tilt_y_rate,
-        s.axial_velocity, s.chamber_pressure * 1e-6, pr.r_h, pr.r_f, m.case_.elastic.tolerance));
+        s.axial_velocity, s.chamber_pressure * 1e-6, pr.r_h,
+        pr.r_f_reynolds ? "Reynolds rows (scaled)" : "load (in F_ref)", pr.r_f,
+        m.case_.elastic.tolerance));
   }
   coupled_warm_ = true;
   save_converged(s);

@@ -96,6 +96,7 @@ class FilmWorkspace {
     int iterations = 0;            // Reynolds solves (evaluations)
     int continuation_steps = 0;    // states of the pose continuation tried
     double r_h = 0, r_f = 0;       // the last evaluation's residuals
+    bool r_f_reynolds = false;     // r_f is the full system's Reynolds rows, not the load
     std::string reynolds_failure;  // why the last attempt's Reynolds solve failed, if it did
   };
   // A coupled solve's stop request (throws pg::Interrupted) and its Reynolds solve at the

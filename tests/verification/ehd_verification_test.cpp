@@ -393,6 +393,28 @@ TEST(EhdVerification, FullSystemNewtonReachesTheFilmOfTheNewtonOnTheDeformation)
   }
 }
 
+// docs/theory.md (coupled solver, full system): at the start of a run (φ = 0: the piston
+// centred and at rest, the chamber at the case pressure) the film has no sources, so its
+// Reynolds rows' loads are round-off; they were the rows' scale, and the full system (the
+// only method of elastic.solver = "full_system") failed there with a "load residual" of 13.8
+// (a run stopped at t = 0). The scale now has a floor (the flux p_ref drives through a
+// row): the solve converges at once, to a film without loads (1e-9 N: round-off of
+// pressures of 0.1 MPa over the gap's 1.5e-3 m²).
+TEST(EhdVerification, FullSystemConvergesForAFilmWithoutSources) {
+  const io::Case c = io::load_case(pg::testing::baseline_case(),
+                                   {"elastic.model=\"local\"", "fluid.viscosity_law=\"roelands\"",
+                                    "elastic.solver=\"full_system\""})
+                         .value;
+  film::FilmSolver f(c);
+  const film::FilmState rest = f.model().nominal_state(0.0);
+  ASSERT_NEAR(rest.axial_velocity, 0.0, 1e-12);
+  const film::FilmLoads& r = f.solve(rest);
+  EXPECT_LE(r.coupled_residual, c.elastic.tolerance);
+  EXPECT_LE(r.coupled_iterations, 5);
+  EXPECT_NEAR(r.force_x, 0.0, 1e-9);
+  EXPECT_NEAR(r.force_y, 0.0, 1e-9);
+}
+
 // docs/theory.md (piezoviscous limit): with rigid bodies at the rigid baseline's deepest
 // contact (φ = 103.5°, MOFT −2.8 µm) the constant-viscosity film's pressure reaches 3.2 GPa,
 // far beyond Roelands' q(∞) = 58.5 MPa, so the Roelands film's pressure there is the cap's:
