@@ -35,7 +35,7 @@ constexpr double kMinContinuationStep = 1.0 / 64;
 // step below the tolerance counts as converged.
 constexpr double kFullStepResidualBound = 1e3;
 // The floor of the Reynolds rows' scale, in fluxes that p_ref drives through a row.
-constexpr double kFullResidualScaleFloor = 1e-3;
+constexpr double kFullResidualScaleFloor = 1e-4;
 // Full-system Newton: steps of iterative refinement after a direct solve.
 constexpr int kFullRefinements = 2;
 // GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
@@ -580,7 +580,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   // The Reynolds rows' scale: the largest element load at the first iterate.
   assemble_inputs(m, s, false);
   fem_.assemble();
-  // At least kFullResidualScaleFloor of the flux that p_ref drives through a row (the
+  // At least kFullResidualScaleFloor of the flux that p_ref drives through a free row (the
   // diagonal of K): a film without sources (the piston at rest, centred, equal boundary
   // pressures) has round-off loads, and the Reynolds rows would be scaled by round-off.
   double r_scale = 0.0;
@@ -588,6 +588,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   for (Eigen::Index a = 0; a < ni; ++a) {
     const int n = static_cast<int>(n0 + nt + a);
     r_scale = std::max(r_scale, std::abs(fem_.load_vector()[n]));
+    if (fem_.status(n) != fem::NodeStatus::kFree) continue;  // a cavitated row is no flux
     k_scale = std::max(k_scale, std::abs(fem_.stiffness().coeff(n, n)) /
                                     m.reduced_.slope(m.reduced_.reduced(fs_p_[n])));
   }
