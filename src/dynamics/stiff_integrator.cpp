@@ -377,7 +377,8 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
       m.last_message.clear();
       continue;
     }
-    const bool restartable = flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE || creeping;
+    const bool restartable = flag == CV_CONV_FAILURE || flag == CV_ERR_FAILURE ||
+                             flag == CV_REPTD_RHSFUNC_ERR || creeping;
     if (!restartable || restarts >= m.max_restarts) {
       if (restartable && m.max_restarts > 0) {
         reason += fmt::format(" (after {} restart(s), the allowed maximum)", restarts);

@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "core/error.hpp"
@@ -194,6 +195,61 @@ TEST(StiffIntegrator, RestartsAfterAFailedStepAndKeepsTheSolutionAndCounters) {
   EXPECT_GT(s.steps, 10);
   std::printf("%zu restarts, %ld steps, %ld corrector and %ld error-test failures\n",
               s.restarts.size(), s.steps, s.nonlinear_failures, s.error_test_failures);
+}
+
+// A right-hand side that fails recoverably (as a coupled film solve that does not converge
+// at a trial state) at every evaluation beyond the last reached state once a step has
+// crossed t = 0.5, so that no smaller step escapes it: CVODE retries at smaller steps and,
+// after ten failures in a row, gives up with CV_REPTD_RHSFUNC_ERR (the EHD baseline's
+// dynamic run at 57°, docs/results-ehd.md). Like a failed corrector, that is restarted
+// from the last reached state (whose evaluation, the restart's first, ends the failures
+// here); without restarts it is final and names the failed evaluation.
+TEST(StiffIntegrator, RepeatedRecoverableFailuresAreRestartedFromTheLastReachedState) {
+  for (const int max_restarts : {0, 10}) {
+    double t_ok = 0.0;  // the latest time of a successful evaluation
+    double barrier = std::numeric_limits<double>::infinity();
+    bool done = false;  // the failures are over
+    int failures = 0;
+    dyn::IntegratorOptions o;
+    o.relative_tolerance = 1e-8;
+    o.absolute_tolerance = {1e-10};
+    o.max_restarts = max_restarts;
+    dyn::StiffIntegrator integ(
+        1,
+        [&](double t, const double* y, double* f) {
+          if (!done && t > 0.5 && barrier > t_ok) barrier = t_ok;
+          if (!done && t > barrier) {
+            ++failures;
+            throw pg::RecoverableSolverError("the film solve did not converge");
+          }
+          if (t <= barrier && failures > 0) done = true;  // the restart's first evaluation
+          t_ok = std::max(t_ok, t);
+          f[0] = -y[0];
+        },
+        [](double, const double*, const double*, double* j) { j[0] = -1.0; }, o);
+    const double y0[1] = {1.0};
+    integ.reset(0.0, y0);
+    double y[1];
+    if (max_restarts == 0) {
+      try {
+        integ.advance_to(1.0, y);
+        FAIL() << "expected a failure";
+      } catch (const pg::SolverError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("CV_REPTD_RHSFUNC_ERR"), std::string::npos) << what;
+        EXPECT_NE(what.find("the film solve did not converge"), std::string::npos) << what;
+      }
+      continue;
+    }
+    integ.advance_to(1.0, y);
+    EXPECT_TRUE(done);
+    const auto s = integ.stats();
+    ASSERT_EQ(s.restarts.size(), 1u);
+    EXPECT_EQ(s.restarts[0].reason, "CV_REPTD_RHSFUNC_ERR");
+    EXPECT_EQ(s.restarts[0].time, barrier);  // the last reached state
+    // rtol 1e-8 on e^−t, restarted once at order 1: 1e-7 absolute.
+    EXPECT_NEAR(y[0], std::exp(-1.0), 1e-7);
+  }
 }
 
 TEST(StiffIntegrator, CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp) {
