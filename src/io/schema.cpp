@@ -505,7 +505,8 @@ std::vector<Field> build_schema() {
       Spec{"dynamics.max_restarts", P::kDefaulted, "10",
            "Restarts of the BDF method allowed in a run after a failed step (CVODE's "
            "corrector or error test failing repeatedly at a non-smooth point of the film "
-           "loads, or the film solve failing at every trial state of a step): the integrator is reinitialised at the last reached state (order 1, new "
+           "loads, or the film solve failing at every trial state of a step): the integrator is "
+           "reinitialised at the last reached state (order 1, new "
            "Jacobian) and continues. Each restart is listed in summary.json; 0 makes the "
            "first such failure final."},
       closed(0, 10000), [](auto& c) -> auto& { return c.dynamics.max_restarts; }));
