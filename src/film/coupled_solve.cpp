@@ -34,7 +34,8 @@ constexpr double kMinContinuationStep = 1.0 / 64;
 // Full-system Newton: the Reynolds rows' residual, in elastic.tolerance, below which a Newton
 // step below the tolerance counts as converged.
 constexpr double kFullStepResidualBound = 1e3;
-// The floor of the Reynolds rows' scale, in fluxes that p_ref drives through a row.
+// Full-system Newton: the floor of the Reynolds rows' scale, in the largest flux that p_ref
+// drives through a free row.
 constexpr double kFullResidualScaleFloor = 1e-4;
 // Full-system Newton: steps of iterative refinement after a direct solve.
 constexpr int kFullRefinements = 2;
@@ -551,7 +552,11 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     same_rows = fs_c_theta_[static_cast<std::size_t>(i)] == theta_[static_cast<std::size_t>(i)];
   }
   if (!same_rows) {
+    // nb operator applications (seconds at 40 × 40): a stop request is honoured between
+    // them, and Ĉ counts as unbuilt until the last.
+    fs_c_lo_ = -1;
     for (Eigen::Index j = 0; j < nb; ++j) {
+      if (j % nt == 0) check_stop(pr);
       nk_load_.setZero();
       nk_load_[n0 + j] = 1.0;
       compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_);
@@ -577,12 +582,12 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
       break;
     }
   }
-  // The Reynolds rows' scale: the largest element load at the first iterate.
+  // The Reynolds rows' scale: the largest element load at the first iterate, at least
+  // kFullResidualScaleFloor of the flux p_ref drives through a free row (the diagonal of K):
+  // a film without sources (the piston at rest, centred, equal boundary pressures) has
+  // round-off loads, and the rows would be scaled by round-off.
   assemble_inputs(m, s, false);
   fem_.assemble();
-  // At least kFullResidualScaleFloor of the flux that p_ref drives through a free row (the
-  // diagonal of K): a film without sources (the piston at rest, centred, equal boundary
-  // pressures) has round-off loads, and the Reynolds rows would be scaled by round-off.
   double r_scale = 0.0;
   double k_scale = 0.0;
   for (Eigen::Index a = 0; a < ni; ++a) {
