@@ -193,6 +193,26 @@ void PeriodicStripFem::copy_cavitation(const PeriodicStripFem& from) {
   }
 }
 
+void PeriodicStripFem::save_cavitation(std::vector<char>& set) const {
+  set.resize(status_.size());
+  for (std::size_t i = 0; i < status_.size(); ++i) {
+    set[i] = status_[i] == NodeStatus::kCavitated ? 1 : 0;
+  }
+}
+
+void PeriodicStripFem::restore_cavitation(const std::vector<char>& set) {
+  if (set.size() != status_.size()) {
+    throw SolverError("a saved cavitated set of another strip size cannot be restored");
+  }
+  for (std::size_t i = 0; i < status_.size(); ++i) {
+    if (set[i] != 0) {
+      status_[i] = NodeStatus::kCavitated;
+    } else if (status_[i] == NodeStatus::kCavitated) {
+      status_[i] = NodeStatus::kFree;
+    }
+  }
+}
+
 void PeriodicStripFem::assemble() {
   double* values = k_full_.valuePtr();
   std::fill(values, values + k_full_.nonZeros(), 0.0);

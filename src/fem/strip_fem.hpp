@@ -86,6 +86,10 @@ class PeriodicStripFem {
   /// Takes the cavitated set of another strip of the same size as this one's warm start.
   /// Allocation-free.
   void copy_cavitation(const PeriodicStripFem& from);
+  /// The cavitated set, one flag per node, into `set` (resized to the node count: allocates
+  /// only on first use), and back as the warm start (as copy_cavitation(); allocation-free).
+  void save_cavitation(std::vector<char>& set) const;
+  void restore_cavitation(const std::vector<char>& set);
   int row_lo() const { return row_lo_; }
   int row_hi() const { return row_hi_; }
 

@@ -532,7 +532,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   }
   const double p_hold = std::min(m.reduced_.cap_pressure(), 1e9);
   {
-    const auto& p = coupled_warm_ ? p_converged_ : pressure();
+    const auto& p = coupled_warm_ ? converged_.p : pressure();
     for (Eigen::Index b = 0; b < nb; ++b) {
       const auto n = static_cast<Eigen::Index>(n0) + b;
       fs_p_[n] = std::min(p[n], p_hold);
@@ -905,7 +905,7 @@ bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
     save_converged(centred);
   }
   restore_converged();
-  const FilmState from = converged_state_;
+  const FilmState from = converged_.state;
   double tau = 0.0;
   double dtau = 0.5;
   while (pr.iterations < budget) {
@@ -954,7 +954,7 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     pr.reynolds_failure.clear();
     converged = coupled_full_newton(m, s, pr.iterations + max_iterations, pr);
   }
-  if (!converged && !(s.same_geometry(converged_state_) && warm)) {
+  if (!converged && !(s.same_geometry(converged_.state) && warm)) {
     converged = coupled_continuation(m, s, pr);
   }
   if (!converged && warm && !full) {

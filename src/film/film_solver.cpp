@@ -75,9 +75,10 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
   if (m.coupled()) {
     const Eigen::Index n = fem_.num_nodes();
     for (Eigen::VectorXd* v : {&delta_, &response_bore_, &response_piston_, &h_rigid_node_,
-                               &node_load_, &node_area_, &delta_converged_, &p_converged_}) {
+                               &node_load_, &node_area_, &converged_.delta, &converged_.p}) {
       *v = Eigen::VectorXd::Zero(n);
     }
+    converged_.cavitation.assign(static_cast<std::size_t>(n), 0);
     node_sin_.assign(static_cast<std::size_t>(nt), 0.0);
     node_cos_.assign(static_cast<std::size_t>(nt), 0.0);
     rows_bore_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
@@ -103,8 +104,8 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       bore_patch_d_.assign(bore_patch_p_.size(), 0.0);
       piston_patch_p_.assign(static_cast<std::size_t>(el->piston->grid.size()), 0.0);
       piston_patch_d_.assign(piston_patch_p_.size(), 0.0);
-      bore_patch_converged_.assign(bore_patch_d_.size(), 0.0);
-      piston_patch_converged_.assign(piston_patch_d_.size(), 0.0);
+      converged_.bore_patch.assign(bore_patch_d_.size(), 0.0);
+      converged_.piston_patch.assign(piston_patch_d_.size(), 0.0);
       const auto& g = el->piston->grid;
       for (int k = 0; k < g.n_theta; ++k) {
         ring_cos_.push_back(std::cos(g.theta_centre(k)));
@@ -139,23 +140,25 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   bore_patch_d_ = other.bore_patch_d_;
   piston_patch_d_ = other.piston_patch_d_;
   coupled_warm_ = true;
-  save_converged(other.converged_state_);
-  p_converged_ = other.p_converged_;
+  save_converged(other.converged_.state);
+  converged_.p = other.converged_.p;
 }
 
 void FilmWorkspace::save_converged(const FilmState& s) {
-  converged_state_ = s;
-  delta_converged_ = delta_;
-  p_converged_ = pressure();
-  bore_patch_converged_ = bore_patch_d_;
-  piston_patch_converged_ = piston_patch_d_;
+  converged_.state = s;
+  converged_.delta = delta_;
+  converged_.p = pressure();
+  converged_.bore_patch = bore_patch_d_;
+  converged_.piston_patch = piston_patch_d_;
+  fem_.save_cavitation(converged_.cavitation);
 }
 
 void FilmWorkspace::restore_converged() {
   if (!coupled_warm_) return;  // nothing converged yet: the next solve starts from δ = 0
-  delta_ = delta_converged_;
-  bore_patch_d_ = bore_patch_converged_;
-  piston_patch_d_ = piston_patch_converged_;
+  delta_ = converged_.delta;
+  bore_patch_d_ = converged_.bore_patch;
+  piston_patch_d_ = converged_.piston_patch;
+  fem_.restore_cavitation(converged_.cavitation);
 }
 
 void FilmWorkspace::check_model(const FilmModel& m) const {

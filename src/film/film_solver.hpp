@@ -221,12 +221,17 @@ class FilmWorkspace {
   std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]
   std::vector<double> ring_cos_, ring_sin_;      // piston grid's patch columns
   bool coupled_warm_ = false;                    // the coupled fields hold a converged solve
-  // The last converged solve's deformation: a failed solve restores it,
-  // so that the next one (the integrator's retry) starts from there, not from the failed
-  // iterate or from δ = 0.
-  Eigen::VectorXd delta_converged_, p_converged_;
-  std::vector<double> bore_patch_converged_, piston_patch_converged_;
-  FilmState converged_state_;  // and its state
+  // A converged coupled solve: its deformation (nodal, and the bodies' patch fields), nodal
+  // pressure, cavitated set and state.
+  struct ConvergedFilm {
+    Eigen::VectorXd delta, p;
+    std::vector<double> bore_patch, piston_patch;
+    std::vector<char> cavitation;
+    FilmState state;
+  };
+  // The last converged solve: a failed solve restores it, so that the next one (the
+  // integrator's retry) starts from there, not from the failed iterate or from δ = 0.
+  ConvergedFilm converged_;
   // Newton on the deformation [c]: the iterate, its residual, the last accepted iterate and
   // the step from it.
   Eigen::VectorXd x_, f_, x_accepted_, step_;

@@ -338,6 +338,50 @@ TEST(EhdVerification, UnconvergedSolveFailsWithThePoseAndTheResiduals) {
   }
 }
 
+// A failed coupled solve leaves the workspace where its last converged solve left it (docs/
+// theory.md, coupled solver): the deformation, the pressure and the cavitated set of that
+// solve, not those of the failed attempts, so that the integrator's retry starts from there.
+// Two models of one case, one with elastic.max_iterations = 2 so that its solve at the
+// deepest-contact pose fails; it starts from the other's converged film at a cavitated pose
+// of the suction stroke. Afterwards its cavitated set is that film's (before 2026-12-22 the
+// failed attempts' set was kept: measured 536 of its nodes apart), and a solve at that pose
+// converges in two evaluations from it (the residual, then the load's change over one step).
+TEST(EhdVerification, AFailedSolveLeavesTheLastConvergedFilmAsTheWarmStart) {
+  const io::Case generous =
+      io::load_case(pg::testing::baseline_case(), {"elastic.model=\"local\""}).value;
+  const io::Case tight = io::load_case(pg::testing::baseline_case(),
+                                       {"elastic.model=\"local\"", "elastic.max_iterations=2"})
+                             .value;
+  film::FilmSolver a(generous);
+  film::FilmSolver b(tight);
+  // The suction stroke (p_DC = p_low), piston eccentric and tilted: a cavitated film.
+  film::FilmState at_example = a.model().nominal_state(250.0 * kPi / 180.0);
+  at_example.ecc_x = 4e-6;
+  at_example.ecc_y = -6e-6;
+  at_example.tilt_x = 2e-4;
+  at_example.ecc_y_rate = 2e-3;
+  const film::FilmLoads converged = a.solve(at_example);
+  std::vector<char> set(static_cast<std::size_t>(a.fem().num_nodes()));
+  int cavitated = 0;
+  for (int n = 0; n < a.fem().num_nodes(); ++n) {
+    set[static_cast<std::size_t>(n)] = a.fem().status(n) == pg::fem::NodeStatus::kCavitated;
+    cavitated += set[static_cast<std::size_t>(n)];
+  }
+  ASSERT_GT(cavitated, 0);
+  b.workspace().warm_start_from(a.workspace());
+  EXPECT_THROW(b.solve(deepest_contact_state(b.model())), pg::RecoverableSolverError);
+  int differing = 0;
+  for (int n = 0; n < b.fem().num_nodes(); ++n) {
+    const bool c = b.fem().status(n) == pg::fem::NodeStatus::kCavitated;
+    differing += c != (set[static_cast<std::size_t>(n)] != 0);
+  }
+  EXPECT_EQ(differing, 0);
+  const film::FilmLoads& again = b.solve(at_example);
+  EXPECT_EQ(again.coupled_iterations, 2);
+  // The same film to the coupled tolerance (1e−6 of the load scale; the force is of order it).
+  EXPECT_NEAR(again.force_y, converged.force_y, 1e-5 * std::abs(converged.force_y));
+}
+
 // docs/theory.md (coupled solver): from the rigid solution at the rigid baseline's deepest
 // contact (φ = 103.5°, MOFT −2.8 µm, docs/results-baseline.md; the pose of its converged
 // revolution, rates 0) the local bed's Newton iteration converges, to a film that no longer
