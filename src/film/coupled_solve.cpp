@@ -524,13 +524,17 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   const bool complementarity = m.case_.film.cavitation == io::Cavitation::kReynolds;
   if (m.case_.film.cavitation == io::Cavitation::kClip) return false;
   // The first pressure: the last converged one where there is one (the pose is near), else
-  // Reynolds at the starting deformation; held below the viscosity's cap (a rigid film at
-  // edge contact carries 1e13 Pa, docs/results-ehd.md).
+  // Reynolds at the starting deformation, held below the viscosity's cap (a rigid film at
+  // edge contact carries 1e13 Pa, docs/results-ehd.md). A converged pressure is not held:
+  // an elastohydrodynamic film's peak is a few GPa, and held at 1 GPa (until 2026-12-22)
+  // the restart from the last converged state itself had a deformation residual of 0.05 c,
+  // so that continuation steps of 1e−11 m in the pose failed where the piston is cocked.
   if (!coupled_warm_) {
     if (!reynolds_at_iterate(m, s, pr)) return false;
     ++pr.iterations;
   }
-  const double p_hold = std::min(m.reduced_.cap_pressure(), 1e9);
+  const double p_hold = coupled_warm_ ? std::numeric_limits<double>::infinity()
+                                      : std::min(m.reduced_.cap_pressure(), 1e9);
   {
     const auto& p = coupled_warm_ ? converged_.p : pressure();
     for (Eigen::Index b = 0; b < nb; ++b) {

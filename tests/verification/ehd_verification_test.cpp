@@ -382,6 +382,33 @@ TEST(EhdVerification, AFailedSolveLeavesTheLastConvergedFilmAsTheWarmStart) {
   EXPECT_NEAR(again.force_y, converged.force_y, 1e-5 * std::abs(converged.force_y));
 }
 
+// The full system restarted from its own converged film (docs/theory.md, coupled solver):
+// the pressure it starts from is the converged one, not one held at 1 GPa as a rigid film's
+// start is. A stiff local bed (1 nm/MPa per body) and a Roelands oil at the rigid
+// baseline's deepest contact give a peak of 1.25 GPa (`pistongap film`); solving the same
+// state again converges at its first evaluation. With the converged peak held at 1 GPa
+// (before 2026-12-22) the restart's deformation residual was far above the tolerance and the
+// solve took further Newton steps (on the EHD baseline's cocked pose the residual of such a
+// restart was 0.05 c, and continuation steps of 1e−11 m in the pose failed).
+TEST(EhdVerification, FullSystemRestartedFromItsConvergedGigapascalFilmConvergesAtOnce) {
+  const io::Case c1 =
+      io::load_case(pg::testing::baseline_case(),
+                    {"elastic.model=\"local\"", "elastic.bore_compliance=1 nm/MPa",
+                     "elastic.piston_compliance=1 nm/MPa", "fluid.viscosity_law=\"roelands\"",
+                     "fluid.roelands_reference_pressure=1.96e8 Pa", "fluid.roelands_index=0.6",
+                     "elastic.solver=\"full_system\""})
+          .value;
+  film::FilmSolver s(c1);
+  const film::FilmState state = deepest_contact_state(s.model());
+  const film::FilmLoads first = s.solve(state);
+  ASSERT_GT(first.pressure_max, 1.1e9);  // above the 1 GPa hold of a rigid start
+  const film::FilmLoads& again = s.solve(state);
+  EXPECT_EQ(again.coupled_iterations, 1);
+  EXPECT_EQ(again.coupled_continuation_steps, 0);
+  // The same film: the restart's only evaluation is at the converged iterate.
+  EXPECT_NEAR(again.force_y, first.force_y, 1e-9 * std::abs(first.force_y));
+}
+
 // docs/theory.md (coupled solver): from the rigid solution at the rigid baseline's deepest
 // contact (φ = 103.5°, MOFT −2.8 µm, docs/results-baseline.md; the pose of its converged
 // revolution, rates 0) the local bed's Newton iteration converges, to a film that no longer
