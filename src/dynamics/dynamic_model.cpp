@@ -178,12 +178,13 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
   for (int i = 0; i < 6; ++i) jac[i + n * (6 + i)] = 1.0;  // d(δq)/dt = δq̇
   // Base evaluation and the film's velocity sensitivities at it.
   const PistonSnapshot base = evaluate(t, y, ws);
+  const bool coupled = film().coupled();
+  const double r = pump().pitch_radius();
+  const double sp = std::sin(base.q[5]);
+  const double cp = std::cos(base.q[5]);
   std::array<Vec6, 6> dq_dqdot{};
-  if (!film().coupled()) {
+  if (!coupled) {
     const auto& d = film::velocity_derivatives(film(), ws.film);
-    const double r = pump().pitch_radius();
-    const double sp = std::sin(base.q[5]);
-    const double cp = std::cos(base.q[5]);
     dq_dqdot[0] = generalised_force_derivative(d[film::kEccXRate]);
     dq_dqdot[1] = generalised_force_derivative(d[film::kEccYRate]);
     dq_dqdot[2] = generalised_force_derivative(d[film::kAxialVelocity]);
@@ -196,27 +197,36 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
   }
   const Vec6 Q0 = generalised_forces(base.loads, base.film.chamber_pressure);
   const double c = clearance_;
-  if (film().coupled()) {
-    // A coupled film (deformation, μ(p)): the film's back-substitutions would hold the
-    // deformation and the viscosity fixed, so the velocity columns are forward differences
-    // of coupled solves instead, each started from the base solve (docs/theory.md, coupled solver).
-    // Steps of 1e−3 of the rates' scales: at 1e−4 the coupled solve's tolerance (1e−6 of the
-    // deformation) shows in the differences (measured 0.5 % against central differences).
+  // A coupled film (deformation, μ(p)): the film's back-substitutions would hold the
+  // deformation and the viscosity fixed, so the velocity columns are forward differences of
+  // coupled solves instead, each started from the base solve (docs/theory.md, coupled solver).
+  // Steps of 1e−3 of the rates' scales: at 1e−4 the coupled solve's tolerance (1e−6 of the
+  // deformation) shows in the differences (measured 0.5 % against central differences).
+  // Only the four micro-motion coordinates (e_x, e_y, θ_x, θ_y) are differenced: the film
+  // sees φ (and φ̇) through them by the chain rule below, and z (ż) only through the gap's
+  // length and the Couette velocity, O(c/L) of the eccentricities' effect, while both are
+  // held by the constraints' Baumgarte terms; 8 coupled solves per Jacobian instead of 12.
+  if (coupled) {
+    constexpr std::array<int, 4> kMicro = {0, 1, 3, 4};
     double scales[12];
     state_scales(scales);
-    double vsteps[6];
-    for (int j = 0; j < 6; ++j) vsteps[j] = 1e-3 * scales[6 + j];
-    for (int j = 0; j < 6; ++j) {
+    for (const int j : kMicro) {
+      const double vstep = 1e-3 * scales[6 + j];
       Vec6 qdot = base.qdot;
-      qdot[static_cast<std::size_t>(j)] += vsteps[j];
+      qdot[static_cast<std::size_t>(j)] += vstep;
       film::FilmState s;
       film_state(base.q.data(), qdot.data(), s);
       ws.probe.warm_start_from(ws.film);
       const Vec6 Q = generalised_forces(film::solve(film(), ws.probe, s), s.chamber_pressure);
       for (int i = 0; i < 6; ++i) {
         const auto ii = static_cast<std::size_t>(i);
-        dq_dqdot[static_cast<std::size_t>(j)][ii] = (Q[ii] - Q0[ii]) / vsteps[j];
+        dq_dqdot[static_cast<std::size_t>(j)][ii] = (Q[ii] - Q0[ii]) / vstep;
       }
+    }
+    // ė_x = ẋ_O − R φ̇ cos φ, ė_y = ẏ_O + R φ̇ sin φ.
+    for (int i = 0; i < 6; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
     }
   }
   // Position columns by forward differences of film solves, in the probe workspace.
@@ -224,6 +234,7 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
       1e-4 * c, 1e-4 * c, 1e-4 * c, 1e-4 * c / piston_length_, 1e-4 * c / piston_length_, 1e-7};
   std::array<Vec6, 6> dq_dq{};
   for (int j = 0; j < 6; ++j) {
+    if (coupled && (j == 2 || j == 5)) continue;  // see the velocity columns
     Vec6 q = base.q;
     q[static_cast<std::size_t>(j)] += steps[j];
     film::FilmState s;
@@ -233,6 +244,15 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
     for (int i = 0; i < 6; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       dq_dq[static_cast<std::size_t>(j)][ii] = (Q[ii] - Q0[ii]) / steps[j];
+    }
+  }
+  if (coupled) {
+    // e_x = x_O − R sin φ, e_y = y_O − R cos φ and their rates (above) depend on φ.
+    const double phidot = base.qdot[5];
+    for (int i = 0; i < 6; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      dq_dq[5][ii] = -r * cp * dq_dq[0][ii] + r * sp * dq_dq[1][ii] +
+                     r * phidot * sp * dq_dqdot[0][ii] + r * phidot * cp * dq_dqdot[1][ii];
     }
   }
   for (int j = 0; j < 6; ++j) {

@@ -69,16 +69,21 @@ TEST(DynamicModel, ConstraintJacobianMatchesFiniteDifferences) {
 
 // The Jacobian at (t, y) against central differences (steps `step` of the state scales) of
 // the right-hand side: per column, the largest difference relative to the column's largest
-// entry must stay within `tolerance`. Returns the worst such ratio. N: the state's size.
+// entry must stay within `tolerance`. Columns in `neglected` (a model's deliberately
+// approximated ones) are held to `tolerance` of the Jacobian's largest column instead, both
+// scaled by their state scales (the effect on ẏ of a perturbation of one scale). Returns the
+// worst ratio over the other columns. N: the state's size.
 namespace {
 template <std::size_t N>
 double check_jacobian(const dyn::MicroMotionModel& model, dyn::MotionWorkspace& ws, double t,
-                      const std::array<double, N>& y, double tolerance, double step = 1e-3) {
+                      const std::array<double, N>& y, double tolerance, double step = 1e-3,
+                      std::initializer_list<std::size_t> neglected = {}) {
   std::array<double, N * N> jac{};
   model.jacobian(t, y.data(), jac.data(), ws);
   std::array<double, N> scale{};
   model.state_scales(scale.data());
-  double worst = 0.0;
+  std::array<double, N> norm{};
+  std::array<double, N> err{};
   for (std::size_t j = 0; j < N; ++j) {
     const double h = step * scale[j];
     std::array<double, N> yp = y;
@@ -89,16 +94,26 @@ double check_jacobian(const dyn::MicroMotionModel& model, dyn::MotionWorkspace& 
     std::array<double, N> fm{};
     model.rhs(t, yp.data(), fp.data(), ws);
     model.rhs(t, ym.data(), fm.data(), ws);
-    double norm = 0.0;
-    double err = 0.0;
     for (std::size_t i = 0; i < N; ++i) {
       const double fd = (fp[i] - fm[i]) / (2 * h);
-      norm = std::max(norm, std::abs(fd));
-      err = std::max(err, std::abs(fd - jac[i + N * j]));
+      norm[j] = std::max(norm[j], std::abs(fd));
+      err[j] = std::max(err[j], std::abs(fd - jac[i + N * j]));
     }
-    EXPECT_LE(err, tolerance * norm + 1e-12) << "column " << j << ": max |FD| " << norm;
-    std::printf("column %zu: error %.2e of the column's %.3e\n", j, err / (norm + 1e-300), norm);
-    worst = std::max(worst, err / (norm + 1e-300));
+  }
+  double largest = 0.0;
+  for (std::size_t j = 0; j < N; ++j) largest = std::max(largest, norm[j] * scale[j]);
+  double worst = 0.0;
+  for (std::size_t j = 0; j < N; ++j) {
+    if (std::find(neglected.begin(), neglected.end(), j) != neglected.end()) {
+      EXPECT_LE(err[j] * scale[j], tolerance * largest) << "neglected column " << j;
+      std::printf("column %zu (approximated): error %.2e of the largest scaled column\n", j,
+                  err[j] * scale[j] / largest);
+      continue;
+    }
+    EXPECT_LE(err[j], tolerance * norm[j] + 1e-12) << "column " << j << ": max |FD| " << norm[j];
+    std::printf("column %zu: error %.2e of the column's %.3e\n", j, err[j] / (norm[j] + 1e-300),
+                norm[j]);
+    worst = std::max(worst, err[j] / (norm[j] + 1e-300));
   }
   return worst;
 }
@@ -148,8 +163,12 @@ TEST(DynamicModel, CoupledFilmJacobianMatchesFiniteDifferencesOfTheRightHandSide
   ASSERT_GT(base.loads.coupled_iterations, 1);
   // Forward differences (steps 1e−4 of the scale for positions, 1e−3 for rates) against
   // central ones (1e−3): they agree to the loads' curvature over the step, 1e−3 of the
-  // column as in the rigid test (the rates' columns measured within 9e−4).
-  check_jacobian(model, *ws, t, y, 1e-3);
+  // column as in the rigid test (the rates' columns measured within 9e−4). The φ columns
+  // come from the eccentricities' by the chain rule (measured 7.6e−5 and 4.1e−5); the film's
+  // dependence on z and ż is neglected (docs/theory.md): within 1e−3 of the largest scaled
+  // column (measured 4.8e−5 and 1.2e−5; the film's share of those columns is 0.43 and 0.65
+  // of them, so a test that held them to their own size would fail).
+  check_jacobian(model, *ws, t, y, 1e-3, 1e-3, {2, 8});
 }
 
 // The quasistatic model with a coupled film gives the integrator its own Jacobian ∂v/∂e
