@@ -514,3 +514,33 @@ TEST(EhdVerification, RigidRoelandsFilmAtEdgeContactReportsTheCappedViscosity) {
     }
   }
 }
+
+// The full-system Newton from a converged film to a nearby pose (docs/theory.md, coupled
+// solver, full system): its Jacobian is the residual's, so near a solution it converges in a
+// few evaluations. The 1.25 GPa film of the stiff local bed at the rigid baseline's deepest
+// contact, then four moves of the pose by about 1e−3 c, each solved from the last: measured
+// 3–6 evaluations and no continuation; at most 8 (a Newton step from 1e−3 c converges in 3–4,
+// and GMRES's inexact steps and an active-set change add a few; with J_px, the Reynolds
+// rows' derivative in the deformation, halved, the first solve does not converge at all).
+TEST(EhdVerification, FullSystemConvergesInAFewStepsFromANearbyGigapascalFilm) {
+  const io::Case c1 =
+      io::load_case(pg::testing::baseline_case(),
+                    {"elastic.model=\"local\"", "elastic.bore_compliance=1 nm/MPa",
+                     "elastic.piston_compliance=1 nm/MPa", "fluid.viscosity_law=\"roelands\"",
+                     "fluid.roelands_reference_pressure=1.96e8 Pa", "fluid.roelands_index=0.6",
+                     "elastic.solver=\"full_system\""})
+          .value;
+  film::FilmSolver s(c1);
+  film::FilmState state = deepest_contact_state(s.model());
+  s.solve(state);
+  for (int k = 0; k < 4; ++k) {
+    state.ecc_x += 1e-3 * c1.bore.clearance * (k % 2 == 0 ? 1.0 : -0.5);
+    state.ecc_y += 1e-3 * c1.bore.clearance * (k % 2 == 0 ? 0.5 : 1.0);
+    const film::FilmLoads& r = s.solve(state);
+    std::printf("move %d: %d evaluations, %d continuation states\n", k, r.coupled_iterations,
+                r.coupled_continuation_steps);
+    EXPECT_LE(r.coupled_iterations, 8) << "move " << k;
+    EXPECT_EQ(r.coupled_continuation_steps, 0) << "move " << k;
+    EXPECT_LE(r.coupled_residual, c1.elastic.tolerance);
+  }
+}
