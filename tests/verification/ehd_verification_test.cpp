@@ -79,6 +79,17 @@ film::FilmState deepest_contact_state(const film::FilmModel& m) {
   return s;
 }
 
+// A stiff local bed (1 nm/MPa per body) and a Roelands oil, solved by the full system: at the
+// rigid baseline's deepest contact a film with a 1.25 GPa peak (`pistongap film`).
+io::Case gigapascal_case() {
+  return io::load_case(pg::testing::baseline_case(),
+                       {"elastic.model=\"local\"", "elastic.bore_compliance=1 nm/MPa",
+                        "elastic.piston_compliance=1 nm/MPa", "fluid.viscosity_law=\"roelands\"",
+                        "fluid.roelands_reference_pressure=1.96e8 Pa", "fluid.roelands_index=0.6",
+                        "elastic.solver=\"full_system\""})
+      .value;
+}
+
 void expect_same_loads(const film::FilmLoads& a, const film::FilmLoads& b, double rel,
                        const char* what) {
   const double f = std::hypot(b.force_x, b.force_y);
@@ -391,13 +402,7 @@ TEST(EhdVerification, AFailedSolveLeavesTheLastConvergedFilmAsTheWarmStart) {
 // solve took further Newton steps (on the EHD baseline's cocked pose the residual of such a
 // restart was 0.05 c, and continuation steps of 1e−11 m in the pose failed).
 TEST(EhdVerification, FullSystemRestartedFromItsConvergedGigapascalFilmConvergesAtOnce) {
-  const io::Case c1 =
-      io::load_case(pg::testing::baseline_case(),
-                    {"elastic.model=\"local\"", "elastic.bore_compliance=1 nm/MPa",
-                     "elastic.piston_compliance=1 nm/MPa", "fluid.viscosity_law=\"roelands\"",
-                     "fluid.roelands_reference_pressure=1.96e8 Pa", "fluid.roelands_index=0.6",
-                     "elastic.solver=\"full_system\""})
-          .value;
+  const io::Case c1 = gigapascal_case();
   film::FilmSolver s(c1);
   const film::FilmState state = deepest_contact_state(s.model());
   const film::FilmLoads first = s.solve(state);
@@ -523,13 +528,7 @@ TEST(EhdVerification, RigidRoelandsFilmAtEdgeContactReportsTheCappedViscosity) {
 // and GMRES's inexact steps and an active-set change add a few; with J_px, the Reynolds
 // rows' derivative in the deformation, halved, the first solve does not converge at all).
 TEST(EhdVerification, FullSystemConvergesInAFewStepsFromANearbyGigapascalFilm) {
-  const io::Case c1 =
-      io::load_case(pg::testing::baseline_case(),
-                    {"elastic.model=\"local\"", "elastic.bore_compliance=1 nm/MPa",
-                     "elastic.piston_compliance=1 nm/MPa", "fluid.viscosity_law=\"roelands\"",
-                     "fluid.roelands_reference_pressure=1.96e8 Pa", "fluid.roelands_index=0.6",
-                     "elastic.solver=\"full_system\""})
-          .value;
+  const io::Case c1 = gigapascal_case();
   film::FilmSolver s(c1);
   film::FilmState state = deepest_contact_state(s.model());
   s.solve(state);
