@@ -190,10 +190,6 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
     dq_dqdot[2] = generalised_force_derivative(d[film::kAxialVelocity]);
     dq_dqdot[3] = generalised_force_derivative(d[film::kTiltXRate]);
     dq_dqdot[4] = generalised_force_derivative(d[film::kTiltYRate]);
-    for (int i = 0; i < 6; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
-    }
   }
   const Vec6 Q0 = generalised_forces(base.loads, base.film.chamber_pressure);
   const double c = clearance_;
@@ -223,11 +219,11 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
         dq_dqdot[static_cast<std::size_t>(j)][ii] = (Q[ii] - Q0[ii]) / vstep;
       }
     }
-    // ė_x = ẋ_O − R φ̇ cos φ, ė_y = ẏ_O + R φ̇ sin φ.
-    for (int i = 0; i < 6; ++i) {
-      const auto ii = static_cast<std::size_t>(i);
-      dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
-    }
+  }
+  // φ̇ through the eccentricities' rates: ė_x = ẋ_O − R φ̇ cos φ, ė_y = ẏ_O + R φ̇ sin φ.
+  for (int i = 0; i < 6; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    dq_dqdot[5][ii] = -r * cp * dq_dqdot[0][ii] + r * sp * dq_dqdot[1][ii];
   }
   // Position columns by forward differences of film solves, in the probe workspace.
   const double steps[6] = {

@@ -184,12 +184,15 @@ void PeriodicStripFem::copy_cavitation(const PeriodicStripFem& from) {
     throw SolverError("FEM strips of different sizes cannot share a cavitated set");
   }
   for (std::size_t i = 0; i < status_.size(); ++i) {
-    const bool cavitated = from.status_[i] == NodeStatus::kCavitated;
-    if (cavitated) {
-      status_[i] = NodeStatus::kCavitated;
-    } else if (status_[i] == NodeStatus::kCavitated) {
-      status_[i] = NodeStatus::kFree;
-    }
+    adopt_cavitated(i, from.status_[i] == NodeStatus::kCavitated);
+  }
+}
+
+void PeriodicStripFem::adopt_cavitated(std::size_t i, bool cavitated) {
+  if (cavitated) {
+    status_[i] = NodeStatus::kCavitated;
+  } else if (status_[i] == NodeStatus::kCavitated) {
+    status_[i] = NodeStatus::kFree;
   }
 }
 
@@ -204,13 +207,7 @@ void PeriodicStripFem::restore_cavitation(const std::vector<char>& set) {
   if (set.size() != status_.size()) {
     throw SolverError("a saved cavitated set of another strip size cannot be restored");
   }
-  for (std::size_t i = 0; i < status_.size(); ++i) {
-    if (set[i] != 0) {
-      status_[i] = NodeStatus::kCavitated;
-    } else if (status_[i] == NodeStatus::kCavitated) {
-      status_[i] = NodeStatus::kFree;
-    }
-  }
+  for (std::size_t i = 0; i < status_.size(); ++i) adopt_cavitated(i, set[i] != 0);
 }
 
 void PeriodicStripFem::assemble() {

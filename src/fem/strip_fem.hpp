@@ -199,6 +199,9 @@ class PeriodicStripFem {
   Eigen::VectorXd p_;
   Eigen::VectorXd bc_value_;  // value of constrained nodes
   std::vector<NodeStatus> status_;
+  // A warm start's flag for node i (copy_cavitation, restore_cavitation): cavitated, or freed
+  // if it was cavitated; the next set_band() keeps it only inside the band.
+  void adopt_cavitated(std::size_t i, bool cavitated);
   std::vector<TriangleInput> inputs_;
   std::vector<double> row_y_;
   std::vector<double> col_dx_;  // width of each quad column

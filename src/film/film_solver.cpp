@@ -134,14 +134,13 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
 void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   fem_.copy_cavitation(other.fem_);
   if (!model_->coupled() || !other.coupled_warm_) return;
-  delta_ = other.delta_;
+  // The other's last converged film (its current fields are that film, restored if its last
+  // solve failed), as this workspace's start.
+  converged_ = other.converged_;
   response_bore_ = other.response_bore_;
   response_piston_ = other.response_piston_;
-  bore_patch_d_ = other.bore_patch_d_;
-  piston_patch_d_ = other.piston_patch_d_;
   coupled_warm_ = true;
-  save_converged(other.converged_.state);
-  converged_.p = other.converged_.p;
+  restore_converged();
 }
 
 void FilmWorkspace::save_converged(const FilmState& s) {
