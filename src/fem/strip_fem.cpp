@@ -60,6 +60,7 @@ PeriodicStripFem::PeriodicStripFem(int n_theta, int n_rows, double circumference
   }
   f_full_ = Eigen::VectorXd::Zero(n);
   p_ = Eigen::VectorXd::Zero(n);
+  p_keep_ = Eigen::VectorXd::Zero(n);
   bc_value_ = Eigen::VectorXd::Zero(n);
   status_.assign(static_cast<std::size_t>(n), NodeStatus::kInactive);
   inputs_.assign(static_cast<std::size_t>(num_triangles()), TriangleInput{});
@@ -326,6 +327,12 @@ void PeriodicStripFem::solve_linear() {
   stats_ = {};
   clear_cavitation();
   factorize_and_solve(apply_constraints());
+}
+
+void PeriodicStripFem::refactorize() {
+  p_keep_ = p_;
+  factorize_and_solve(apply_constraints());
+  p_ = p_keep_;
 }
 
 void PeriodicStripFem::solve_complementarity(double p_cav, int max_iterations) {

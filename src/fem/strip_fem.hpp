@@ -112,6 +112,10 @@ class PeriodicStripFem {
 
   /// Linear solve with the Dirichlet rows (cavitation "none"). Throws pg::SolverError.
   void solve_linear();
+  /// Factorises the constrained system of the current K and cavitated set, the unknown left
+  /// as it is: solve_sensitivity() after an unknown found another way (the coupled film's
+  /// full system). Allocation-free. Throws pg::SolverError.
+  void refactorize();
 
   /// Reynolds cavitation: p ≥ p_cav, r = Kp − F ≥ 0, (p − p_cav) r = 0 on free nodes, by a
   /// primal–dual active-set method warm-started from the previous cavitated set.
@@ -197,6 +201,7 @@ class PeriodicStripFem {
   int symbolic_count_ = 0;
   long total_factorizations_ = 0;
   Eigen::VectorXd p_;
+  Eigen::VectorXd p_keep_;    // refactorize(): the unknown across the solve
   Eigen::VectorXd bc_value_;  // value of constrained nodes
   std::vector<NodeStatus> status_;
   // A warm start's flag for node i (copy_cavitation, restore_cavitation): cavitated, or freed

@@ -34,6 +34,9 @@ constexpr double kMinContinuationStep = 1.0 / 64;
 // Full-system Newton: the Reynolds rows' residual, in elastic.tolerance, below which a Newton
 // step below the tolerance counts as converged.
 constexpr double kFullStepResidualBound = 1e3;
+// Full-system Newton: the deformation step, in elastic.tolerance, within which an iteration
+// that no longer descends counts as converged (with the load's step within the tolerance).
+constexpr double kFullStallStepBound = 10.0;
 // Full-system Newton: the floor of the Reynolds rows' scale, in the largest flux that p_ref
 // drives through a free row.
 constexpr double kFullResidualScaleFloor = 1e-4;
@@ -41,6 +44,8 @@ constexpr double kFullResidualScaleFloor = 1e-4;
 constexpr int kFullRefinements = 2;
 // GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
 constexpr int kGmresMaxIterations = 90;
+// The full system from earlier converged films: how many of them at most.
+constexpr int kHistoryTries = 3;
 
 // Right-preconditioned GMRES, one cycle of at most max_it iterations (Saad, Iterative
 // Methods, §9.3.2), modified Gram–Schmidt and Givens rotations: A x = b with A v = apply(v)
@@ -476,10 +481,26 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
       q_slope_[n] = m.reduced_.slope(q[n]);
     }
   }
+  const bool complementarity = m.case_.film.cavitation == io::Cavitation::kReynolds;
   for (Eigen::Index a = 0; a < ni; ++a) {
     const int n = static_cast<int>(n0 + nt + a);
-    fs_r_[a] = fem_.status(n) == fem::NodeStatus::kCavitated ? (fs_p_[n] - p_cav) / p_ref
-                                                             : fem_.node_residual(n) / r_scale;
+    const double g = (fs_p_[n] - p_cav) / p_ref;
+    if (!complementarity || !fs_fischer_) {
+      // The active-set rows: Reynolds' at free nodes, g at cavitated ones.
+      const bool cavitated = fem_.status(n) == fem::NodeStatus::kCavitated;
+      fs_r_[a] = cavitated ? g : fem_.node_residual(n) / r_scale;
+      fs_da_[a] = cavitated ? 1.0 : 0.0;
+      fs_db_[a] = cavitated ? 0.0 : 1.0;
+      continue;
+    }
+    // Fischer–Burmeister: φ(g, r) = g + r − √(g² + r²) = 0 ⇔ g ≥ 0, r ≥ 0, g r = 0, with
+    // g = (p − p_cav)/p_ref and r the row's flux residual (the cavitated node's multiplier).
+    // At g = r = 0 an element of the generalised Jacobian, (1 − 1/√2) for both.
+    const double r = fem_.node_residual(n) / r_scale;
+    const double root = std::hypot(g, r);
+    fs_r_[a] = g + r - root;
+    fs_da_[a] = root > 0 ? 1.0 - g / root : 1.0 - std::sqrt(0.5);
+    fs_db_[a] = root > 0 ? 1.0 - r / root : 1.0 - std::sqrt(0.5);
   }
   for (Eigen::Index b = 0; b < nb; ++b) {
     const int n = static_cast<int>(n0 + b);
@@ -510,7 +531,7 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
 // p ≥ p_cav. Backtracking on |r|² + |e|², the deformation step limited to kMaxCoupledStep.
 // Converged when max|e| ≤ tol, max|r| ≤ tol and the set did not change.
 bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, int budget,
-                                        CoupledProgress& pr) {
+                                        bool fischer, CoupledProgress& pr) {
   const int nt = fem_.n_theta();
   const int lo = fem_.row_lo();
   const int hi = fem_.row_hi();
@@ -603,11 +624,37 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   }
   r_scale = std::max(r_scale, kFullResidualScaleFloor * p_ref * k_scale);
   if (!(r_scale > 0)) r_scale = 1.0;
+  // The rows are the Fischer–Burmeister function of every interior node (full_residual()):
+  // the cavitated set is not iterated on but read off the converged pressure (p at p_cav
+  // where the multiplier is the larger), so the FEM's nodes are all free meanwhile.
+  fs_fischer_ = fischer;
+  if (complementarity && fischer) {
+    for (Eigen::Index a = 0; a < ni; ++a) {
+      fem_.set_cavitated(static_cast<int>(n0 + nt + a), false, 0.0);
+    }
+  }
+  const double q_cav = m.reduced_.reduced(p_cav);
+  const auto settle_cavitation = [&]() {
+    if (!complementarity || !fischer) return;
+    for (Eigen::Index a = 0; a < ni; ++a) {
+      const int n = static_cast<int>(n0 + nt + a);
+      const bool cavitated = (fs_p_[n] - p_cav) / p_ref < fem_.node_residual(n) / r_scale;
+      fem_.set_cavitated(n, cavitated, q_cav);
+      if (cavitated) {
+        fs_p_[n] = p_cav;
+        fem_.pressure_mut()[n] = q_cav;
+        if (m.variable_viscosity_) {
+          p_[n] = p_cav;
+          q_slope_[n] = m.reduced_.slope(q_cav);
+        }
+      }
+    }
+  };
   double merit = full_residual(m, s, r_scale, p_ref);
   ++pr.iterations;
-  bool set_changed = true;
-  bool force_direct = false;   // the last GMRES step did not descend: refactorise
-  bool predicted_set = false;  // the set was just predicted from a step: no release now
+  bool force_direct = false;    // the last GMRES step did not descend: refactorise
+  bool set_changed = !fischer;  // active-set rows: the set is updated before the first step
+  bool predicted_set = false;   // active-set rows: the set was just predicted from a step
   Eigen::Index ns = 0;
   // M⁻¹ v over the gap (Woodbury with the contact nodes of this iterate), in place.
   const auto apply_m_inverse = [&](Eigen::Ref<Eigen::VectorXd> v) {
@@ -629,18 +676,17 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   while (pr.iterations < budget) {
     check_stop(pr);
     pr.r_h = fs_e_.head(nb).cwiseAbs().maxCoeff();
-    pr.r_f = 0.0;
+    pr.r_f = fs_r_.head(ni).cwiseAbs().maxCoeff();
     pr.r_f_reynolds = true;
-    for (Eigen::Index a = 0; a < ni; ++a) {
-      if (fem_.status(static_cast<int>(n0 + nt + a)) == fem::NodeStatus::kFree) {
-        pr.r_f = std::max(pr.r_f, std::abs(fs_r_[a]));
-      }
-    }
     if (!std::isfinite(merit)) return false;
-    if (!set_changed && pr.r_h <= tol && pr.r_f <= tol) return true;
-    // The cavitated set at this iterate.
+    if (!set_changed && pr.r_h <= tol && pr.r_f <= tol) {
+      settle_cavitation();
+      return true;
+    }
+    // Active-set rows: the cavitated set at this iterate, as the FEM's primal–dual
+    // active-set method updates it.
     set_changed = false;
-    if (complementarity) {
+    if (complementarity && !fischer) {
       for (Eigen::Index a = 0; a < ni; ++a) {
         const int n = static_cast<int>(n0 + nt + a);
         if (fem_.status(n) == fem::NodeStatus::kFree && fs_p_[n] <= p_cav) {
@@ -660,21 +706,21 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         ++pr.iterations;
       }
     }
-    // J_pp: K diag(dQ/dp) on free rows, the identity on cavitated ones.
+    // J_pp: diag(∂φ/∂r) K diag(dQ/dp) + diag(∂φ/∂g) (the complementarity rows).
     const auto& k = fem_.stiffness();
     const auto& q = fem_.pressure();
     fs_triplets_.clear();
     for (Eigen::Index a = 0; a < ni; ++a) {
       const int n = static_cast<int>(n0 + nt + a);
-      if (fem_.status(n) == fem::NodeStatus::kCavitated) {
-        fs_triplets_.emplace_back(static_cast<int>(a), static_cast<int>(a), 1.0);
-        continue;
+      if (fs_da_[a] != 0.0) {
+        fs_triplets_.emplace_back(static_cast<int>(a), static_cast<int>(a), fs_da_[a]);
       }
+      const double row = fs_db_[a] * p_ref / r_scale;
       for (Eigen::SparseMatrix<double>::InnerIterator it(k, n); it; ++it) {
         const Eigen::Index b = it.row() - n0 - nt;
         if (b < 0 || b >= ni) continue;
         fs_triplets_.emplace_back(static_cast<int>(a), static_cast<int>(b),
-                                  it.value() * p_ref / (m.reduced_.slope(q[it.row()]) * r_scale));
+                                  row * it.value() / m.reduced_.slope(q[it.row()]));
       }
     }
     fs_jpp_.resize(ni, ni);
@@ -692,7 +738,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         for (int j = lo + 1; j < hi; ++j) {
           for (int i = 0; i < nt; ++i) {
             const int n = fem_.node(i, j);
-            if (fem_.status(n) != fem::NodeStatus::kFree) continue;
+            const double row = fs_db_[n - n0 - nt] * nk_dr_[n] / r_scale;
             for (int dj = -1; dj <= 1; ++dj) {
               const int jb = j + dj;
               if ((jb - lo) % 3 != cj) continue;
@@ -700,7 +746,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
                 const int ib = ((i + di) % nt + nt) % nt;
                 if (ib % kc != ci) continue;
                 fs_triplets_.emplace_back(static_cast<int>(n - n0 - nt), fem_.node(ib, jb) - n0,
-                                          nk_dr_[n] / r_scale);
+                                          row);
               }
             }
           }
@@ -787,6 +833,8 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     // (measured in the EHD baseline's run: max|r| 3e−5 to 4e−4 with |e| < 1e−10, no descent
     // even with a fresh factorisation). Only with the Reynolds rows within
     // kFullStepResidualBound tol: a step is only a measure of the error near a solution.
+    double step_dx = std::numeric_limits<double>::infinity();
+    double step_load_norm = std::numeric_limits<double>::infinity();
     if (!set_changed && pr.r_f <= kFullStepResidualBound * tol) {
       const double length = s.inner_edge - s.outer_edge;
       std::array<double, 4> load{};
@@ -813,13 +861,17 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
                                      p_ref * 2.0 * m.radius_ * length});
       double step_norm = 0.0;
       for (const double v : step_load) step_norm = std::max(step_norm, std::abs(v) / f_ref);
-      if (fs_dx_.head(nb).cwiseAbs().maxCoeff() <= tol && step_norm <= tol) {
+      step_dx = fs_dx_.head(nb).cwiseAbs().maxCoeff();
+      step_load_norm = step_norm;
+      if (step_dx <= tol && step_norm <= tol) {
         pr.r_f = step_norm;
         pr.r_f_reynolds = false;
+        settle_cavitation();
         return true;
       }
     }
-    // Backtracking from the accepted iterate.
+    // Backtracking from the accepted iterate (Armijo on |φ|² + |e|², continuously
+    // differentiable with the Fischer–Burmeister rows).
     fs_p_accepted_ = fs_p_;
     fs_x_accepted_.head(nb) = delta_.segment(n0, nb) / c;
     const double largest = fs_dx_.head(nb).cwiseAbs().maxCoeff();
@@ -828,7 +880,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     for (int tries = 0; tries < 8 && pr.iterations < budget; ++tries) {
       fs_p_.segment(n0 + nt, ni) =
           fs_p_accepted_.segment(n0 + nt, ni) + lambda * p_ref * fs_dp_.head(ni);
-      if (complementarity) {
+      if (complementarity && !fischer) {
         // Projected: a free node does not go below p_cav (the set update then decides).
         fs_p_.segment(n0 + nt, ni) = fs_p_.segment(n0 + nt, ni).cwiseMax(p_cav);
       }
@@ -852,11 +904,12 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         force_direct = true;
         continue;
       }
-      // Free nodes that the full step takes below p_cav were projected in every trial, so
-      // the step was not Newton's: they join the cavitated set (as the primal–dual
-      // active-set method predicts from the linear step), and the iteration goes on.
+      // Active-set rows: free nodes that the full step takes below p_cav were projected in
+      // every trial, so the step was not Newton's: they join the cavitated set (as the
+      // primal–dual active-set method predicts from the linear step), and the iteration
+      // goes on.
       bool predicted = false;
-      if (complementarity) {
+      if (complementarity && !fischer) {
         for (Eigen::Index a = 0; a < ni; ++a) {
           const int n = static_cast<int>(n0 + nt + a);
           if (fem_.status(n) == fem::NodeStatus::kFree &&
@@ -873,11 +926,68 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         predicted_set = true;
         continue;
       }
+      // No descent even along a direct step: at a kink of the discrete map (a node beside the
+      // film floor, a cavitation boundary) the iteration ends where the Newton step no longer
+      // reduces the residual. Converged if the deformation is consistent (max|e| ≤ tol),
+      // the step's normal load is within tol F_ref and its deformation within
+      // kFullStallStepBound tol (measured on the EHD baseline's cocked 49.81° pose: 1.5e−6 c,
+      // the load 7e−7 F_ref, max|φ| 3e−5 after a stall at merit 1.3e−9).
+      if (pr.r_h <= tol && step_dx <= kFullStallStepBound * tol && step_load_norm <= tol) {
+        pr.r_f = step_load_norm;
+        pr.r_f_reynolds = false;
+        settle_cavitation();
+        return true;
+      }
       return false;
     }
-    force_direct = false;
+    // A GMRES step that had to be cut to a quarter or less was a poor direction (the
+    // preconditioner's factorisation is from another iterate, or another pose): the next
+    // one is solved with this iterate's factorisation.
+    force_direct = solved && lambda < 0.3;
     predicted_set = false;
   }
+  return false;
+}
+
+// The full system from the nearest earlier converged films (history_, docs/theory.md,
+// coupled solver): at most kHistoryTries of them, nearest first, each distinct from the last
+// converged state and from those tried, each with a budget of elastic.max_iterations. On
+// failure the last converged film is the warm start again.
+bool FilmWorkspace::coupled_from_history(const FilmModel& m, const FilmState& s,
+                                         CoupledProgress& pr) {
+  std::array<std::pair<double, int>, kHistory> order{};
+  int n = 0;
+  for (int k = 0; k < history_count_; ++k) {
+    const FilmState& h = history_[static_cast<std::size_t>(k)].state;
+    if (state_distance(m, h, converged_.state) <= kHistorySeparation) continue;
+    order[static_cast<std::size_t>(n++)] = {state_distance(m, s, h), k};
+  }
+  std::sort(order.begin(), order.begin() + n);
+  history_keep_ = converged_;
+  int tried = 0;
+  for (int a = 0; a < n && tried < kHistoryTries; ++a) {
+    const FilmState& h =
+        history_[static_cast<std::size_t>(order[static_cast<std::size_t>(a)].second)].state;
+    bool distinct = true;
+    for (int b = 0; b < a && distinct; ++b) {
+      distinct =
+          state_distance(
+              m, h,
+              history_[static_cast<std::size_t>(order[static_cast<std::size_t>(b)].second)].state) >
+          kHistorySeparation;
+    }
+    if (!distinct) continue;
+    ++tried;
+    converged_ = history_[static_cast<std::size_t>(order[static_cast<std::size_t>(a)].second)];
+    restore_converged();
+    coupled_place(m, s);
+    pr.reynolds_failure.clear();
+    if (coupled_full_newton(m, s, pr.iterations + m.case_.elastic.max_iterations, true, pr)) {
+      return true;
+    }
+  }
+  converged_ = history_keep_;
+  restore_converged();
   return false;
 }
 
@@ -902,7 +1012,7 @@ bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
     centred.ecc_x_rate = centred.ecc_y_rate = centred.tilt_x_rate = centred.tilt_y_rate = 0.0;
     coupled_place(m, centred);
     const bool ok = m.case_.elastic.solver == io::CoupledSolver::kFullSystem
-                        ? coupled_full_newton(m, centred, budget, pr)
+                        ? coupled_full_newton(m, centred, budget, fischer_everywhere_, pr)
                         : coupled_newton(m, centred, budget, true, pr);
     if (!ok) return false;
     coupled_warm_ = true;
@@ -918,7 +1028,7 @@ bool FilmWorkspace::coupled_continuation(const FilmModel& m, const FilmState& s,
     coupled_place(m, target);
     ++pr.continuation_steps;
     const int step_budget = std::min(budget, pr.iterations + kContinuationStepIterations);
-    const bool ok = coupled_full_newton(m, target, step_budget, pr);
+    const bool ok = coupled_full_newton(m, target, step_budget, fischer_everywhere_, pr);
     if (ok) {
       if (next >= 1.0) return true;
       save_converged(target);
@@ -956,7 +1066,8 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     restore_converged();
     coupled_place(m, s);
     pr.reynolds_failure.clear();
-    converged = coupled_full_newton(m, s, pr.iterations + max_iterations, pr);
+    converged = coupled_full_newton(m, s, pr.iterations + max_iterations, true, pr);
+    if (!converged) converged = coupled_from_history(m, s, pr);
   }
   if (!converged && !(s.same_geometry(converged_.state) && warm)) {
     converged = coupled_continuation(m, s, pr);
@@ -1001,6 +1112,10 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   coupled_warm_ = true;
   save_converged(s);
   last_state_ = s;
+  // The FEM's factorisation for the velocity sensitivities, at this K and cavitated set: the
+  // full system solves without one, and the last one may be of another band (NaN loads'
+  // derivatives in a quasistatic run before 2026-12-24).
+  fem_.refactorize();
   compute_loads(m, s, false);
   loads_.coupled_iterations = pr.iterations;
   loads_.coupled_residual = std::max(pr.r_h, pr.r_f);

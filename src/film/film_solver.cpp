@@ -113,11 +113,13 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       }
     }
     for (Eigen::VectorXd* v : {&x_, &f_, &x_accepted_, &step_}) *v = Eigen::VectorXd::Zero(n);
+    for (auto& h : history_) h = converged_;
+    history_keep_ = converged_;
     // The full-system Newton's storage (docs/theory.md, coupled solver): dense over the
     // strip's nodes; the contact's Woodbury factors grow with the largest contact set met.
     for (Eigen::VectorXd* v :
-         {&fs_p_, &fs_r_, &fs_e_, &fs_dp_, &fs_dx_, &fs_z_, &fs_rhs_, &fs_p_accepted_,
-          &fs_x_accepted_, &fs_t1_, &fs_t2_, &fs_t3_, &fs_gs_}) {
+         {&fs_p_, &fs_r_, &fs_da_, &fs_db_, &fs_e_, &fs_dp_, &fs_dx_, &fs_z_, &fs_rhs_,
+          &fs_p_accepted_, &fs_x_accepted_, &fs_t1_, &fs_t2_, &fs_t3_, &fs_gs_}) {
       *v = Eigen::VectorXd::Zero(n);
     }
     for (Eigen::MatrixXd* a : {&fs_c_, &fs_y_, &fs_schur_}) *a = Eigen::MatrixXd::Zero(n, n);
@@ -137,6 +139,9 @@ void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   // The other's last converged film (its current fields are that film, restored if its last
   // solve failed), as this workspace's start.
   converged_ = other.converged_;
+  history_ = other.history_;
+  history_count_ = other.history_count_;
+  history_newest_ = other.history_newest_;
   response_bore_ = other.response_bore_;
   response_piston_ = other.response_piston_;
   coupled_warm_ = true;
@@ -150,6 +155,36 @@ void FilmWorkspace::save_converged(const FilmState& s) {
   converged_.bore_patch = bore_patch_d_;
   converged_.piston_patch = piston_patch_d_;
   fem_.save_cavitation(converged_.cavitation);
+  // Into the history when it is not (nearly) the newest entry's state: the integrator's
+  // Jacobian columns would otherwise fill it with one state.
+  if (history_newest_ < 0 ||
+      state_distance(*model_, s, history_[static_cast<std::size_t>(history_newest_)].state) >
+          kHistorySeparation) {
+    history_newest_ = (history_newest_ + 1) % kHistory;
+    history_count_ = std::min(history_count_ + 1, kHistory);
+  }
+  history_[static_cast<std::size_t>(history_newest_)] = converged_;
+}
+
+// A distance between two states in the film's own scales (docs/theory.md, coupled solver):
+// the largest change of the eccentricities at the edges in c, of their rates in c ω (ω =
+// u/R), of ζ_OLE in c and of p_DC in MPa.
+double FilmWorkspace::state_distance(const FilmModel& m, const FilmState& a,
+                                     const FilmState& b) const {
+  const double c = m.clearance_;
+  const double v_ref = std::max(c * std::abs(a.sliding_velocity) / m.radius_, 1e-12);
+  double d = 0.0;
+  for (const double zeta : {a.outer_edge, a.inner_edge}) {
+    d = std::max(d, (std::abs(a.ecc_x_at(zeta) - b.ecc_x_at(zeta)) +
+                     std::abs(a.ecc_y_at(zeta) - b.ecc_y_at(zeta))) /
+                        c);
+    d = std::max(d, (std::abs(a.ecc_x_rate_at(zeta) - b.ecc_x_rate_at(zeta)) +
+                     std::abs(a.ecc_y_rate_at(zeta) - b.ecc_y_rate_at(zeta))) /
+                        v_ref);
+  }
+  d = std::max(d, std::abs(a.outer_edge - b.outer_edge) / c);
+  d = std::max(d, std::abs(a.chamber_pressure - b.chamber_pressure) / 1e6);
+  return d;
 }
 
 void FilmWorkspace::restore_converged() {

@@ -41,6 +41,9 @@ class FilmWorkspace {
   /// the same model), e.g. for perturbed solves about another workspace's state.
   /// With a coupled film (FilmModel::coupled()) the deformation starts from `other`'s too.
   void warm_start_from(const FilmWorkspace& other);
+  /// Verification: every full-system attempt of a coupled solve with the Fischer–Burmeister
+  /// rows (by default the active-set rows first, docs/theory.md, coupled solver).
+  void set_fischer_burmeister_everywhere(bool on) { fischer_everywhere_ = on; }
   /// Coupled solves and their Reynolds solves since construction.
   long coupled_solves() const { return coupled_solves_; }
   long coupled_iterations() const { return coupled_iterations_; }
@@ -111,7 +114,7 @@ class FilmWorkspace {
   // Full-system Newton on (p, δ) at s from delta_, the geometry placed for s (docs/theory.md,
   // coupled solver): the attempt for the piezoviscous, Hertzian films where the iteration on
   // δ alone fails.
-  bool coupled_full_newton(const FilmModel& m, const FilmState& s, int budget,
+  bool coupled_full_newton(const FilmModel& m, const FilmState& s, int budget, bool fischer,
                            CoupledProgress& progress);
   // Its residuals at (fs_p_, delta_): Reynolds rows fs_r_ (÷ r_scale; cavitated rows
   // (p − p_cav)/p_ref) and deformation rows fs_e_ [c]; returns the merit |r|² + |e|².
@@ -232,6 +235,19 @@ class FilmWorkspace {
   // The last converged solve: a failed solve restores it, so that the next one (the
   // integrator's retry) starts from there, not from the failed iterate or from δ = 0.
   ConvergedFilm converged_;
+  // A ring of earlier converged solves at distinct states (docs/theory.md, coupled solver):
+  // when the full system fails from the last converged film, it is tried from the nearest
+  // of these. Preallocated; history_keep_ holds converged_ meanwhile.
+  static constexpr int kHistory = 16;
+  // The least distance (state_distance) of a new entry from the newest.
+  static constexpr double kHistorySeparation = 1e-3;
+  std::array<ConvergedFilm, kHistory> history_;
+  ConvergedFilm history_keep_;
+  int history_count_ = 0;
+  int history_newest_ = -1;
+  // The distance between two states for the history (docs/theory.md, coupled solver).
+  double state_distance(const FilmModel& m, const FilmState& a, const FilmState& b) const;
+  bool coupled_from_history(const FilmModel& m, const FilmState& s, CoupledProgress& pr);
   // Newton on the deformation [c]: the iterate, its residual, the last accepted iterate and
   // the step from it.
   Eigen::VectorXd x_, f_, x_accepted_, step_;
@@ -240,11 +256,13 @@ class FilmWorkspace {
   // M⁻¹Ĝ, the Schur complement on the pressure and its LU (the GMRES preconditioner, kept
   // across solves), the Woodbury factors of the contact's stiffness, J_pp and J_px (sparse),
   // the contact nodes and GMRES storage. Sized for the whole strip at construction.
-  Eigen::VectorXd fs_p_, fs_r_, fs_e_, fs_dp_, fs_dx_, fs_z_, fs_rhs_, fs_p_accepted_,
-      fs_x_accepted_, fs_t1_, fs_t2_, fs_t3_, fs_gs_, fs_cs_, fs_sn_, fs_g_;
+  Eigen::VectorXd fs_p_, fs_r_, fs_da_, fs_db_, fs_e_, fs_dp_, fs_dx_, fs_z_, fs_rhs_,
+      fs_p_accepted_, fs_x_accepted_, fs_t1_, fs_t2_, fs_t3_, fs_gs_, fs_cs_, fs_sn_, fs_g_;
   Eigen::MatrixXd fs_c_, fs_y_, fs_schur_, fs_w_, fs_ws_, fs_u_, fs_krylov_, fs_hessenberg_;
   std::vector<double> fs_c_rows_, fs_c_theta_;
   int fs_c_lo_ = -1, fs_c_hi_ = -1;
+  bool fs_fischer_ = false;  // full_residual(): Fischer–Burmeister rows, else active-set rows
+  bool fischer_everywhere_ = false;  // set_fischer_burmeister_everywhere()
   Eigen::SparseMatrix<double, Eigen::RowMajor> fs_jpp_, fs_jpx_;
   std::vector<Eigen::Triplet<double>> fs_triplets_;
   std::vector<int> fs_contact_;

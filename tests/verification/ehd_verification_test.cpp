@@ -452,20 +452,28 @@ TEST(EhdVerification, FullSystemNewtonReachesTheFilmOfTheNewtonOnTheDeformation)
           .value;
     };
     film::FilmSolver a(load("auto"));
-    film::FilmSolver f(load("full_system"));
     film::FilmState state = example_state(a.model());
     if (deepest) state = deepest_contact_state(a.model());
     const film::FilmLoads ra = a.solve(state);
-    const film::FilmLoads rf = f.solve(state);
-    const char* what = deepest ? "deepest contact" : "example pose";
-    EXPECT_LE(rf.coupled_residual, 1e-9) << what;
-    expect_same_loads(rf, ra, 1e-6, what);
-    EXPECT_NEAR(rf.moft, ra.moft, 1e-6 * 15e-6) << what;
-    EXPECT_NEAR(rf.contact_force, ra.contact_force, 1e-6 * std::max(1.0, ra.contact_force)) << what;
-    EXPECT_NEAR(rf.pressure_max, ra.pressure_max, 1e-6 * ra.pressure_max) << what;
-    std::printf("VERIFY | full system against Newton on δ, %s: F_y | %.9g | %.9g | %.2e | – |\n",
-                what, ra.force_y, rf.force_y,
-                std::abs(rf.force_y - ra.force_y) / std::abs(ra.force_y));
+    // The full system with its active-set rows (the default) and with the Fischer–Burmeister
+    // rows in every attempt.
+    for (const bool fischer : {false, true}) {
+      film::FilmSolver f(load("full_system"));
+      f.workspace().set_fischer_burmeister_everywhere(fischer);
+      const film::FilmLoads rf = f.solve(state);
+      const std::string what = std::string(deepest ? "deepest contact" : "example pose") +
+                               (fischer ? ", Fischer–Burmeister rows" : ", active-set rows");
+      EXPECT_LE(rf.coupled_residual, 1e-9) << what;
+      expect_same_loads(rf, ra, 1e-6, what.c_str());
+      EXPECT_NEAR(rf.moft, ra.moft, 1e-6 * 15e-6) << what;
+      EXPECT_NEAR(rf.contact_force, ra.contact_force, 1e-6 * std::max(1.0, ra.contact_force))
+          << what;
+      EXPECT_NEAR(rf.pressure_max, ra.pressure_max, 1e-6 * ra.pressure_max) << what;
+      EXPECT_NEAR(rf.cavitated_area_fraction, ra.cavitated_area_fraction, 1e-9) << what;
+      std::printf("VERIFY | full system against Newton on δ, %s: F_y | %.9g | %.9g | %.2e | – |\n",
+                  what.c_str(), ra.force_y, rf.force_y,
+                  std::abs(rf.force_y - ra.force_y) / std::abs(ra.force_y));
+    }
   }
 }
 
@@ -542,4 +550,34 @@ TEST(EhdVerification, FullSystemConvergesInAFewStepsFromANearbyGigapascalFilm) {
     EXPECT_EQ(r.coupled_continuation_steps, 0) << "move " << k;
     EXPECT_LE(r.coupled_residual, c1.elastic.tolerance);
   }
+}
+
+// docs/theory.md (coupled solver, order of attempts): a solve whose last converged film is
+// far from it (the integrator's restart at its last accepted state) starts the full system
+// from the nearest earlier converged film as well. Gigapascal film of the local bed at the
+// deepest-contact pose A, then the centred piston B, in one workspace; a second workspace
+// with elastic.max_iterations = 6 takes that one's films (warm_start_from, as the
+// integrator's probe does) and solves A: from B's 10 MPa film the full system needs 22
+// evaluations to A's 1.25 GPa one (measured with the default budget), so the warm attempt
+// fails (6 evaluations), and A's own film, in the history, converges at once (1 evaluation). Without the
+// history the solve goes on to continuation from B, which fails within 6 evaluations.
+TEST(EhdVerification, ASolveFarFromTheLastConvergedFilmStartsFromTheNearestEarlierOne) {
+  const io::Case c1 = gigapascal_case();
+  film::FilmSolver s(c1);
+  const film::FilmState a = deepest_contact_state(s.model());
+  const film::FilmLoads first = s.solve(a);
+  ASSERT_GT(first.pressure_max, 1.1e9);
+  film::FilmState b = a;
+  b.ecc_x = b.ecc_y = b.tilt_x = b.tilt_y = 0.0;
+  s.solve(b);
+  io::Case c2 = c1;
+  c2.elastic.max_iterations = 6;
+  film::FilmSolver tight(c2);
+  tight.workspace().warm_start_from(s.workspace());
+  const film::FilmLoads& again = tight.solve(a);
+  std::printf("again: %d evaluations, %d continuation states\n", again.coupled_iterations,
+              again.coupled_continuation_steps);
+  EXPECT_EQ(again.coupled_continuation_steps, 0);
+  EXPECT_LE(again.coupled_iterations, 6 + 2);  // the failed warm attempt, then A's film
+  EXPECT_NEAR(again.force_y, first.force_y, 1e-6 * std::abs(first.force_y));
 }
