@@ -559,8 +559,9 @@ TEST(EhdVerification, FullSystemConvergesInAFewStepsFromANearbyGigapascalFilm) {
 // with elastic.max_iterations = 6 takes that one's films (warm_start_from, as the
 // integrator's probe does) and solves A: from B's 10 MPa film the full system needs 22
 // evaluations to A's 1.25 GPa one (measured with the default budget), so the warm attempt
-// fails (6 evaluations), and A's own film, in the history, converges at once (1 evaluation). Without the
-// history the solve goes on to continuation from B, which fails within 6 evaluations.
+// fails (6 evaluations), and A's own film, in the history, converges at once (1
+// evaluation). Without the history the solve goes on to continuation from B, which fails
+// within 6 evaluations.
 TEST(EhdVerification, ASolveFarFromTheLastConvergedFilmStartsFromTheNearestEarlierOne) {
   const io::Case c1 = gigapascal_case();
   film::FilmSolver s(c1);
