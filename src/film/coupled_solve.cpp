@@ -526,10 +526,13 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
 // Schur complement S = J_pp + J_px M⁻¹ Ĝ on the pressure is solved by GMRES, applied
 // matrix-free and preconditioned by a dense LU of an earlier S (refactorised, and the step
 // solved directly, when GMRES does not reach kFullGmresTolerance in kFullGmresIterations).
-// The cavitated set is updated each iteration as by the FEM's primal–dual active-set method
-// (p ≤ p_cav: cavitated; a negative multiplier: free), trial pressures projected on
-// p ≥ p_cav. Backtracking on |r|² + |e|², the deformation step limited to kMaxCoupledStep.
-// Converged when max|e| ≤ tol, max|r| ≤ tol and the set did not change.
+// The interior rows: with `fischer`, the Fischer–Burmeister function of every node (no set
+// iterated on; the set read off the converged pressure); else the active-set rows, the
+// cavitated set updated each iteration as by the FEM's primal–dual active-set method (p ≤
+// p_cav: cavitated; a negative multiplier: free), trial pressures projected on p ≥ p_cav.
+// Backtracking on |r|² + |e|², the deformation step limited to kMaxCoupledStep. Converged
+// when max|e| ≤ tol, max|r| ≤ tol and (active-set rows) the set did not change, or at a
+// stall within the step bounds (docs/theory.md, coupled solver).
 bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, int budget,
                                         bool fischer, CoupledProgress& pr) {
   const int nt = fem_.n_theta();
