@@ -463,7 +463,7 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
 // x − C(p + p_c(h))/c. Leaves the FEM's unknown at Q(p), node_load_, contact_slope_ and
 // the bodies' response at this iterate. Returns |r|² + |e|².
 double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, double r_scale,
-                                    double p_ref) {
+                                    double p_ref, bool fischer) {
   const int nt = fem_.n_theta();
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * nt;
@@ -485,7 +485,7 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
   for (Eigen::Index a = 0; a < ni; ++a) {
     const int n = static_cast<int>(n0 + nt + a);
     const double g = (fs_p_[n] - p_cav) / p_ref;
-    if (!complementarity || !fs_fischer_) {
+    if (!complementarity || !fischer) {
       // The active-set rows: Reynolds' at free nodes, g at cavitated ones.
       const bool cavitated = fem_.status(n) == fem::NodeStatus::kCavitated;
       fs_r_[a] = cavitated ? g : fem_.node_residual(n) / r_scale;
@@ -627,10 +627,9 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   }
   r_scale = std::max(r_scale, kFullResidualScaleFloor * p_ref * k_scale);
   if (!(r_scale > 0)) r_scale = 1.0;
-  // The rows are the Fischer–Burmeister function of every interior node (full_residual()):
-  // the cavitated set is not iterated on but read off the converged pressure (p at p_cav
-  // where the multiplier is the larger), so the FEM's nodes are all free meanwhile.
-  fs_fischer_ = fischer;
+  // With the Fischer–Burmeister rows the cavitated set is not iterated on but read off the
+  // converged pressure (p at p_cav where the multiplier is the larger), so the FEM's nodes
+  // are all free meanwhile.
   if (complementarity && fischer) {
     for (Eigen::Index a = 0; a < ni; ++a) {
       fem_.set_cavitated(static_cast<int>(n0 + nt + a), false, 0.0);
@@ -653,7 +652,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
       }
     }
   };
-  double merit = full_residual(m, s, r_scale, p_ref);
+  double merit = full_residual(m, s, r_scale, p_ref, fischer);
   ++pr.iterations;
   bool force_direct = false;    // the last GMRES step did not descend: refactorise
   bool set_changed = !fischer;  // active-set rows: the set is updated before the first step
@@ -705,7 +704,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         }
       }
       if (set_changed) {
-        merit = full_residual(m, s, r_scale, p_ref);
+        merit = full_residual(m, s, r_scale, p_ref, fischer);
         ++pr.iterations;
       }
     }
@@ -888,7 +887,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         fs_p_.segment(n0 + nt, ni) = fs_p_.segment(n0 + nt, ni).cwiseMax(p_cav);
       }
       delta_.segment(n0, nb) = c * (fs_x_accepted_.head(nb) + lambda * fs_dx_.head(nb));
-      const double trial = full_residual(m, s, r_scale, p_ref);
+      const double trial = full_residual(m, s, r_scale, p_ref, fischer);
       ++pr.iterations;
       if (trial < (1.0 - 1e-4 * lambda) * merit) {
         merit = trial;
@@ -900,7 +899,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     if (!accepted) {
       fs_p_ = fs_p_accepted_;
       delta_.segment(n0, nb) = c * fs_x_accepted_.head(nb);
-      merit = full_residual(m, s, r_scale, p_ref);
+      merit = full_residual(m, s, r_scale, p_ref, fischer);
       ++pr.iterations;
       // A step of GMRES with an earlier factorisation: once more with this iterate's.
       if (solved) {
@@ -924,7 +923,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
         }
       }
       if (predicted) {
-        merit = full_residual(m, s, r_scale, p_ref);
+        merit = full_residual(m, s, r_scale, p_ref, fischer);
         set_changed = true;
         predicted_set = true;
         continue;
@@ -966,22 +965,18 @@ bool FilmWorkspace::coupled_from_history(const FilmModel& m, const FilmState& s,
     order[static_cast<std::size_t>(n++)] = {state_distance(m, s, h), k};
   }
   std::sort(order.begin(), order.begin() + n);
-  history_keep_ = converged_;
+  const auto entry = [&](int a) -> const ConvergedFilm& {
+    return history_[static_cast<std::size_t>(order[static_cast<std::size_t>(a)].second)];
+  };
   int tried = 0;
   for (int a = 0; a < n && tried < kHistoryTries; ++a) {
-    const FilmState& h =
-        history_[static_cast<std::size_t>(order[static_cast<std::size_t>(a)].second)].state;
     bool distinct = true;
     for (int b = 0; b < a && distinct; ++b) {
-      distinct =
-          state_distance(
-              m, h,
-              history_[static_cast<std::size_t>(order[static_cast<std::size_t>(b)].second)].state) >
-          kHistorySeparation;
+      distinct = state_distance(m, entry(a).state, entry(b).state) > kHistorySeparation;
     }
     if (!distinct) continue;
     ++tried;
-    converged_ = history_[static_cast<std::size_t>(order[static_cast<std::size_t>(a)].second)];
+    converged_ = entry(a);
     restore_converged();
     coupled_place(m, s);
     pr.reynolds_failure.clear();
@@ -989,7 +984,8 @@ bool FilmWorkspace::coupled_from_history(const FilmModel& m, const FilmState& s,
       return true;
     }
   }
-  converged_ = history_keep_;
+  // The last converged film is always the history's newest entry (save_converged).
+  converged_ = history_[static_cast<std::size_t>(history_newest_)];
   restore_converged();
   return false;
 }

@@ -114,7 +114,6 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
     }
     for (Eigen::VectorXd* v : {&x_, &f_, &x_accepted_, &step_}) *v = Eigen::VectorXd::Zero(n);
     for (auto& h : history_) h = converged_;
-    history_keep_ = converged_;
     // The full-system Newton's storage (docs/theory.md, coupled solver): dense over the
     // strip's nodes; the contact's Woodbury factors grow with the largest contact set met.
     for (Eigen::VectorXd* v :

@@ -118,7 +118,8 @@ class FilmWorkspace {
                            CoupledProgress& progress);
   // Its residuals at (fs_p_, delta_): Reynolds rows fs_r_ (÷ r_scale; cavitated rows
   // (p − p_cav)/p_ref) and deformation rows fs_e_ [c]; returns the merit |r|² + |e|².
-  double full_residual(const FilmModel& m, const FilmState& s, double r_scale, double p_ref);
+  double full_residual(const FilmModel& m, const FilmState& s, double r_scale, double p_ref,
+                       bool fischer);
   // Continuation in the pose from the last converged state (or the centred piston) to s.
   bool coupled_continuation(const FilmModel& m, const FilmState& s, CoupledProgress& progress);
   // Mesh, rigid film and the first iterate for a coupled solve at s.
@@ -237,12 +238,11 @@ class FilmWorkspace {
   ConvergedFilm converged_;
   // A ring of earlier converged solves at distinct states (docs/theory.md, coupled solver):
   // when the full system fails from the last converged film, it is tried from the nearest
-  // of these. Preallocated; history_keep_ holds converged_ meanwhile.
+  // of these. Preallocated.
   static constexpr int kHistory = 16;
   // The least distance (state_distance) of a new entry from the newest.
   static constexpr double kHistorySeparation = 1e-3;
   std::array<ConvergedFilm, kHistory> history_;
-  ConvergedFilm history_keep_;
   int history_count_ = 0;
   int history_newest_ = -1;
   // The distance between two states for the history (docs/theory.md, coupled solver).
@@ -261,7 +261,6 @@ class FilmWorkspace {
   Eigen::MatrixXd fs_c_, fs_y_, fs_schur_, fs_w_, fs_ws_, fs_u_, fs_krylov_, fs_hessenberg_;
   std::vector<double> fs_c_rows_, fs_c_theta_;
   int fs_c_lo_ = -1, fs_c_hi_ = -1;
-  bool fs_fischer_ = false;  // full_residual(): Fischer–Burmeister rows, else active-set rows
   bool fischer_everywhere_ = false;  // set_fischer_burmeister_everywhere()
   Eigen::SparseMatrix<double, Eigen::RowMajor> fs_jpp_, fs_jpx_;
   std::vector<Eigen::Triplet<double>> fs_triplets_;
