@@ -36,6 +36,10 @@ struct FilmOptions {
   std::vector<std::string> overrides;
   std::string out_dir;    // "" = no folder
   std::string json_path;  // "" = no separate JSON file
+  // --from: a pose file to start a path of film solves at, the pose being its end ("" =
+  // one solve); --steps: the solves after the start (docs/user-guide.md, film path).
+  std::string from_pose_path;
+  int path_steps = 10;
   bool wrapped_vtu = true;
   bool overwrite = false;  // replace an existing --out result folder whole
   std::string command_line;

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -85,6 +87,71 @@ film::FilmState film_state_for_pose(const film::FilmSolver& solver, const io::Po
   return state;
 }
 
+// The state a fraction t of the way from a to b, every member on the straight line between
+// them (`film --from`: a path of solves; a pose that fits the case at both ends fits it all
+// the way, the bound of check_pose_fits being convex).
+film::FilmState between(const film::FilmState& a, const film::FilmState& b, double t) {
+  auto mix = [t](double x, double y) { return x + t * (y - x); };
+  film::FilmState s;
+  s.outer_edge = mix(a.outer_edge, b.outer_edge);
+  s.inner_edge = mix(a.inner_edge, b.inner_edge);
+  s.bore_shift = mix(a.bore_shift, b.bore_shift);
+  s.axial_velocity = mix(a.axial_velocity, b.axial_velocity);
+  s.sliding_velocity = mix(a.sliding_velocity, b.sliding_velocity);
+  s.case_pressure = mix(a.case_pressure, b.case_pressure);
+  s.chamber_pressure = mix(a.chamber_pressure, b.chamber_pressure);
+  s.ecc_x = mix(a.ecc_x, b.ecc_x);
+  s.ecc_y = mix(a.ecc_y, b.ecc_y);
+  s.tilt_x = mix(a.tilt_x, b.tilt_x);
+  s.tilt_y = mix(a.tilt_y, b.tilt_y);
+  s.ecc_x_rate = mix(a.ecc_x_rate, b.ecc_x_rate);
+  s.ecc_y_rate = mix(a.ecc_y_rate, b.ecc_y_rate);
+  s.tilt_x_rate = mix(a.tilt_x_rate, b.tilt_x_rate);
+  s.tilt_y_rate = mix(a.tilt_y_rate, b.tilt_y_rate);
+  return s;
+}
+
+// One solve of a `film --from` path: its fraction of the way and what it gave.
+struct PathRow {
+  int step = 0;
+  double lambda = 0;
+  film::FilmLoads loads;
+};
+
+constexpr const char* kPathCsvHeader =
+    "step,lambda,solves,force_x [N],force_y [N],moment_x [N m],moment_y [N m],"
+    "friction_moment_x [N m],friction_moment_y [N m],pressure_max [Pa],moft [m],"
+    "piston_deformation_min [m],piston_deformation_max [m],bore_deformation_max [m]\n";
+
+// The solves a row took: the coupled solve's evaluations, or a rigid one's factorisations.
+long path_solves(const film::FilmSolver& solver, const film::FilmLoads& l) {
+  return solver.model().coupled() ? l.coupled_iterations : l.factorizations;
+}
+
+std::string path_csv(const film::FilmSolver& solver, const std::vector<PathRow>& rows) {
+  std::string out = kPathCsvHeader;
+  for (const PathRow& r : rows) {
+    const film::FilmLoads& l = r.loads;
+    out += fmt::format(
+        "{},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},"
+        "{:.17g},{:.17g},{:.17g},{:.17g}\n",
+        r.step, r.lambda, path_solves(solver, l), l.force_x, l.force_y, l.moment_x, l.moment_y,
+        l.friction_moment_x, l.friction_moment_y, l.pressure_max, l.moft, l.piston_deformation_min,
+        l.piston_deformation_max, l.bore_deformation_max);
+  }
+  return out;
+}
+
+void print_path_row(const film::FilmSolver& solver, const PathRow& r) {
+  const film::FilmLoads& l = r.loads;
+  fmt::print(
+      "  {:5d} {:7.4f} {:6d} {:12.4f} {:12.4f} {:11.5f} {:11.5f} {:11.3f} {:10.4f} "
+      "{:9.3f} {:9.3f}\n",
+      r.step, r.lambda, path_solves(solver, l), l.force_x, l.force_y, l.moment_x, l.moment_y,
+      l.pressure_max * 1e-6, l.moft * 1e6, l.piston_deformation_min * 1e6,
+      l.piston_deformation_max * 1e6);
+}
+
 ordered_json film_results_json(const film::FilmSolver& solver, const film::FilmState& state,
                                const film::FilmLoads& loads, double wall_time_s) {
   const io::Case& c = solver.model().case_description();
@@ -146,8 +213,59 @@ int run_film(const FilmOptions& options) {
                                            sim::estimated_field_bytes(c)});
   }
   const auto t0 = std::chrono::steady_clock::now();
+  // A path (--from): the start pose, then --steps poses on the line to the pose, each solve
+  // warm-started from the one before; a failed step ends the command (exit 1) with the rows
+  // it has, in path.csv of a result folder marked failed when --out is given.
+  std::vector<PathRow> path;
+  const std::optional<io::Pose> from_pose =
+      options.from_pose_path.empty() ? std::nullopt
+                                     : std::optional(io::read_pose(options.from_pose_path));
+  if (from_pose) {
+    const film::FilmState from = film_state_for_pose(solver, *from_pose, options.from_pose_path);
+    const int n = options.path_steps;
+    path.reserve(static_cast<std::size_t>(n) + 1);
+    fmt::print("pistongap {}: film path from {} to {} in {} steps\n", kVersion,
+               options.from_pose_path, options.pose_path, n);
+    fmt::print("  {:>5} {:>7} {:>6} {:>12} {:>12} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n",
+               "step", "lambda", "solves", "F_x [N]", "F_y [N]", "M_x [N m]", "M_y [N m]",
+               "p_max [MPa]", "MOFT [um]", "dp_min", "dp_max");
+    for (int k = 0; k < n; ++k) {
+      const double lambda = static_cast<double>(k) / n;
+      try {
+        path.push_back({k, lambda, solver.solve(between(from, state, lambda))});
+      } catch (const SolverError& e) {
+        const std::string why =
+            fmt::format("film path from {} to {}: step {} of {} (lambda = {:.6g}) failed: {}",
+                        options.from_pose_path, options.pose_path, k, n, lambda, e.what());
+        if (folder) {
+          ordered_json f;
+          f["pistongap"] = {{"version", kVersion}, {"commit", kGitCommit}};
+          f["case"] = options.case_path;
+          f["pose_file"] = options.pose_path;
+          f["status"] = "failed";
+          f["error"] = why;
+          f["path"] = {{"from", options.from_pose_path}, {"steps", n}, {"completed", k}};
+          const std::filesystem::path dir = folder->staging();
+          io::write_text_atomically(dir / "results.json", f.dump(2) + "\n");
+          io::write_text_atomically(dir / "path.csv", path_csv(solver, path));
+          io::write_case_provenance(dir, c, options.command_line);
+          io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
+          io::write_text_atomically(dir / "from_pose.toml", io::pose_toml(*from_pose));
+          folder->commit();
+          fmt::print(stderr, "  wrote the {} completed step(s) to {} (status failed)\n", k,
+                     folder->target().string());
+        }
+        throw SolverError(why);
+      }
+      print_path_row(solver, path.back());
+    }
+  }
   const film::FilmLoads loads = solver.solve(state);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!path.empty()) {
+    path.push_back({options.path_steps, 1.0, loads});
+    print_path_row(solver, path.back());
+  }
 
   // The case and pose files after the version, then the shared part (update keeps the
   // version where it is).
@@ -156,6 +274,11 @@ int run_film(const FilmOptions& options) {
   j["case"] = options.case_path;
   j["pose_file"] = options.pose_path;
   j.update(film_results_json(solver, state, loads, wall));
+  if (!path.empty()) {
+    j["path"] = {{"from", options.from_pose_path},
+                 {"steps", options.path_steps},
+                 {"completed", options.path_steps}};
+  }
   const std::string json_text = j.dump(2) + "\n";
 
   fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",
@@ -221,6 +344,10 @@ int run_film(const FilmOptions& options) {
     }
     io::write_case_provenance(dir, c, options.command_line);
     io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
+    if (!path.empty()) {
+      io::write_text_atomically(dir / "path.csv", path_csv(solver, path));
+      io::write_text_atomically(dir / "from_pose.toml", io::pose_toml(*from_pose));
+    }
     folder->commit();
     fmt::print("  wrote {}\n", folder->target().string());
   }

@@ -40,6 +40,13 @@ int run(int argc, char** argv) {
   film_cmd->add_option("--out", film.out_dir,
                        "Write results.json, fields.csv, VTU fields and the resolved case here");
   film_cmd->add_option("--json", film.json_path, "Write the JSON result to this file");
+  auto* from_opt = film_cmd->add_option(
+      "--from", film.from_pose_path,
+      "Start pose file of a path: solve there, then at --steps poses evenly spaced on the "
+      "straight line to the pose, each warm-started from the last (loads per step; path.csv)");
+  film_cmd->add_option("--steps", film.path_steps, "Solves along the --from path after its start")
+      ->check(CLI::Range(1, 100000))
+      ->needs(from_opt);
   film_cmd->add_flag("!--no-wrapped", film.wrapped_vtu, "Skip the wrapped (3-D cylinder) VTU");
   film_cmd->add_flag("--overwrite", film.overwrite,
                      "Replace an existing --out result folder whole (default: refuse)");

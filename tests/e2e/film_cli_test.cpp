@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "e2e/run_cli.hpp"
 
@@ -166,4 +169,113 @@ TEST(FilmCli, OutFolderIsRefusedThenReplacedWithOverwrite) {
   EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
   EXPECT_FALSE(std::filesystem::exists(out / "stale.txt")) << "replaced whole";
   EXPECT_TRUE(std::filesystem::exists(out / "results.json"));
+}
+
+namespace {
+// The rows of a path.csv (after its header), each split at the commas.
+std::vector<std::vector<double>> csv_rows(const std::string& csv) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string rigid_pose(const std::string& ex, const std::string& ey, const std::string& ey_rate) {
+  return "[pose]\nshaft_angle = \"37 deg\"\neccentricity_x = \"" + ex + "\"\neccentricity_y = \"" +
+         ey + "\"\ntilt_x = \"1e-4 rad\"\neccentricity_y_rate = \"" + ey_rate + "\"\n";
+}
+}  // namespace
+
+// `film --from A --steps N B`: N + 1 solves on the line from A to B. Every row is the film of
+// its pose: a rigid film solve is a direct one, so a row matches a separate `film` of the
+// interpolated pose to round-off (1e−9 relative allows the sums' order); the last row is the
+// folder's results.json.
+TEST(FilmCli, PathFromAPoseSolvesEveryStepOnTheLineToTheOther) {
+  const auto dir = scratch_dir("film-path");
+  pg::testing::write_file(dir / "a.toml", rigid_pose("2 um", "-4 um", "0 m/s"));
+  pg::testing::write_file(dir / "b.toml", rigid_pose("6 um", "-8 um", "-2e-3 m/s"));
+  pg::testing::write_file(dir / "mid.toml", rigid_pose("4 um", "-6 um", "-1e-3 m/s"));
+  const auto out = dir / "path";
+  const auto r =
+      run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "b.toml") + " --from " +
+                  quoted(dir / "a.toml") + " --steps 4 --out " + quoted(out),
+              dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("film path from"), std::string::npos) << r.out;
+  const std::string csv = read_file(out / "path.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "step,lambda,solves,force_x [N],force_y [N],moment_x [N m],moment_y [N m],"
+            "friction_moment_x [N m],friction_moment_y [N m],pressure_max [Pa],moft [m],"
+            "piston_deformation_min [m],piston_deformation_max [m],bore_deformation_max [m]");
+  const auto rows = csv_rows(csv);
+  ASSERT_EQ(rows.size(), 5U);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k][0], static_cast<double>(k));
+    EXPECT_DOUBLE_EQ(rows[k][1], 0.25 * static_cast<double>(k));
+  }
+  auto single = [&](const char* pose) {
+    const auto s = run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / pose) +
+                               " --json " + quoted(dir / "single.json"),
+                           dir);
+    EXPECT_EQ(s.exit_code, 0) << s.err;
+    return nlohmann::json::parse(read_file(dir / "single.json"))["results"];
+  };
+  const auto end = nlohmann::json::parse(read_file(out / "results.json"));
+  EXPECT_EQ(end["path"]["completed"], 4);
+  const struct {
+    std::size_t row;
+    nlohmann::json results;
+  } checks[] = {{0, single("a.toml")}, {2, single("mid.toml")}, {4, end["results"]}};
+  for (const auto& c : checks) {
+    const int column = 3;  // force_x, then force_y, moment_x, moment_y
+    const char* names[] = {"force_x", "force_y", "moment_x", "moment_y"};
+    for (int i = 0; i < 4; ++i) {
+      const double expected = c.results[names[i]].get<double>();
+      EXPECT_NEAR(rows[c.row][static_cast<std::size_t>(column + i)], expected,
+                  1e-9 * std::abs(expected) + 1e-12)
+          << "row " << c.row << " " << names[i];
+    }
+  }
+  // Rows differ: the path moves (the film force grows with e_y and the squeeze rate).
+  EXPECT_GT(std::abs(rows[4][4] - rows[0][4]), 1.0);
+  EXPECT_TRUE(std::filesystem::exists(out / "from_pose.toml"));
+  // --steps needs --from (usage, exit 2).
+  EXPECT_EQ(
+      run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "b.toml") + " --steps 3", dir)
+          .exit_code,
+      2);
+}
+
+// A path whose step fails ends the command (exit 1), naming the step; the folder keeps the
+// completed rows and says "failed". With a budget of three evaluations per coupled solve the
+// local bed's start pose converges (3) and the loaded end (e_y = −12 µm, squeezing) does not.
+TEST(FilmCli, AFailedPathStepEndsTheCommandAndKeepsTheCompletedRows) {
+  const auto dir = scratch_dir("film-path-fail");
+  pg::testing::write_file(dir / "a.toml", rigid_pose("2 um", "-4 um", "0 m/s"));
+  pg::testing::write_file(dir / "b.toml", rigid_pose("6 um", "-12 um", "-2e-3 m/s"));
+  const auto out = dir / "path";
+  const auto r =
+      run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "b.toml") + " --from " +
+                  quoted(dir / "a.toml") + " --steps 3 --out " + quoted(out) +
+                  " --set 'elastic.model=\"local\"'" + " --set elastic.max_iterations=3",
+              dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto j = nlohmann::json::parse(read_file(out / "results.json"));
+  EXPECT_EQ(j["status"], "failed");
+  const int completed = j["path"]["completed"].get<int>();
+  EXPECT_GE(completed, 1) << "the start pose converges in three evaluations";
+  EXPECT_LT(completed, 3);
+  EXPECT_NE(r.err.find("step " + std::to_string(completed) + " of 3 (lambda = "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("failed: coupled film solve"), std::string::npos) << r.err;
+  EXPECT_EQ(csv_rows(read_file(out / "path.csv")).size(), static_cast<std::size_t>(completed));
+  EXPECT_FALSE(std::filesystem::exists(out / "fields.csv")) << "no fields of an unsolved film";
 }
