@@ -308,7 +308,7 @@ int run_film(const FilmOptions& options) {
       loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
   if (solver.model().coupled()) {
     fmt::print(
-        "  coupled          {} Reynolds solve(s){}, residual {:.2e} (elastic.tolerance); δ_bore "
+        "  coupled          {} evaluation(s){}, residual {:.2e} (elastic.tolerance); δ_bore "
         "{:.3f} … {:.3f} um, δ_piston {:.3f} … {:.3f} um\n",
         loads.coupled_iterations,
         loads.coupled_continuation_steps > 0
