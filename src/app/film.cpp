@@ -87,29 +87,7 @@ film::FilmState film_state_for_pose(const film::FilmSolver& solver, const io::Po
   return state;
 }
 
-// The state a fraction t of the way from a to b, every member on the straight line between
-// them (`film --from`: a path of solves; a pose that fits the case at both ends fits it all
-// the way, the bound of check_pose_fits being convex).
-film::FilmState between(const film::FilmState& a, const film::FilmState& b, double t) {
-  auto mix = [t](double x, double y) { return x + t * (y - x); };
-  film::FilmState s;
-  s.outer_edge = mix(a.outer_edge, b.outer_edge);
-  s.inner_edge = mix(a.inner_edge, b.inner_edge);
-  s.bore_shift = mix(a.bore_shift, b.bore_shift);
-  s.axial_velocity = mix(a.axial_velocity, b.axial_velocity);
-  s.sliding_velocity = mix(a.sliding_velocity, b.sliding_velocity);
-  s.case_pressure = mix(a.case_pressure, b.case_pressure);
-  s.chamber_pressure = mix(a.chamber_pressure, b.chamber_pressure);
-  s.ecc_x = mix(a.ecc_x, b.ecc_x);
-  s.ecc_y = mix(a.ecc_y, b.ecc_y);
-  s.tilt_x = mix(a.tilt_x, b.tilt_x);
-  s.tilt_y = mix(a.tilt_y, b.tilt_y);
-  s.ecc_x_rate = mix(a.ecc_x_rate, b.ecc_x_rate);
-  s.ecc_y_rate = mix(a.ecc_y_rate, b.ecc_y_rate);
-  s.tilt_x_rate = mix(a.tilt_x_rate, b.tilt_x_rate);
-  s.tilt_y_rate = mix(a.tilt_y_rate, b.tilt_y_rate);
-  return s;
-}
+namespace {
 
 // One solve of a `film --from` path: its fraction of the way and what it gave.
 struct PathRow {
@@ -151,6 +129,8 @@ void print_path_row(const film::FilmSolver& solver, const PathRow& r) {
       l.pressure_max * 1e-6, l.moft * 1e6, l.piston_deformation_min * 1e6,
       l.piston_deformation_max * 1e6);
 }
+
+}  // namespace
 
 ordered_json film_results_json(const film::FilmSolver& solver, const film::FilmState& state,
                                const film::FilmLoads& loads, double wall_time_s) {
@@ -232,7 +212,7 @@ int run_film(const FilmOptions& options) {
     for (int k = 0; k < n; ++k) {
       const double lambda = static_cast<double>(k) / n;
       try {
-        path.push_back({k, lambda, solver.solve(between(from, state, lambda))});
+        path.push_back({k, lambda, solver.solve(film::states_between(from, state, lambda))});
       } catch (const SolverError& e) {
         const std::string why =
             fmt::format("film path from {} to {}: step {} of {} (lambda = {:.6g}) failed: {}",

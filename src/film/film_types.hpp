@@ -36,6 +36,30 @@ struct FilmState {
   }
 };
 
+/// The state a fraction t of the way from a to b, every field on the straight line (a field
+/// not listed here would take b's value, never a default): the coupled solve's continuation
+/// and `film --from`'s path.
+inline FilmState states_between(const FilmState& a, const FilmState& b, double t) {
+  const auto mix = [t](double x, double y) { return x + t * (y - x); };
+  FilmState r = b;
+  r.outer_edge = mix(a.outer_edge, b.outer_edge);
+  r.inner_edge = mix(a.inner_edge, b.inner_edge);
+  r.bore_shift = mix(a.bore_shift, b.bore_shift);
+  r.axial_velocity = mix(a.axial_velocity, b.axial_velocity);
+  r.sliding_velocity = mix(a.sliding_velocity, b.sliding_velocity);
+  r.case_pressure = mix(a.case_pressure, b.case_pressure);
+  r.chamber_pressure = mix(a.chamber_pressure, b.chamber_pressure);
+  r.ecc_x = mix(a.ecc_x, b.ecc_x);
+  r.ecc_y = mix(a.ecc_y, b.ecc_y);
+  r.tilt_x = mix(a.tilt_x, b.tilt_x);
+  r.tilt_y = mix(a.tilt_y, b.tilt_y);
+  r.ecc_x_rate = mix(a.ecc_x_rate, b.ecc_x_rate);
+  r.ecc_y_rate = mix(a.ecc_y_rate, b.ecc_y_rate);
+  r.tilt_x_rate = mix(a.tilt_x_rate, b.tilt_x_rate);
+  r.tilt_y_rate = mix(a.tilt_y_rate, b.tilt_y_rate);
+  return r;
+}
+
 /// Loads and diagnostics of one solve (docs/model.md §6), SI, signs as documented there.
 struct FilmLoads {
   // Normal forces and moments on the piston about the COM: film pressure plus contact.
