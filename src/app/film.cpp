@@ -193,13 +193,23 @@ int run_film(const FilmOptions& options) {
                                            sim::estimated_field_bytes(c)});
   }
   const auto t0 = std::chrono::steady_clock::now();
-  // A path (--from): the start pose, then --steps poses on the line to the pose, each solve
-  // warm-started from the one before; a failed step ends the command (exit 1) with the rows
-  // it has, in path.csv of a result folder marked failed when --out is given.
+  // A path (--from): the start pose, then --steps poses on the line to the pose (the last
+  // one the pose itself), each solve warm-started from the one before; a failed step ends
+  // the command (exit 1) with the rows it has, in path.csv of a result folder marked failed
+  // when --out is given.
   std::vector<PathRow> path;
   const std::optional<io::Pose> from_pose =
       options.from_pose_path.empty() ? std::nullopt
                                      : std::optional(io::read_pose(options.from_pose_path));
+  // The provenance files of a folder, and the path's when there is one.
+  const auto write_inputs = [&](const std::filesystem::path& dir) {
+    io::write_case_provenance(dir, c, options.command_line);
+    io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
+    if (from_pose) {
+      io::write_text_atomically(dir / "path.csv", path_csv(solver, path));
+      io::write_text_atomically(dir / "from_pose.toml", io::pose_toml(*from_pose));
+    }
+  };
   if (from_pose) {
     const film::FilmState from = film_state_for_pose(solver, *from_pose, options.from_pose_path);
     const int n = options.path_steps;
@@ -209,10 +219,11 @@ int run_film(const FilmOptions& options) {
     fmt::print("  {:>5} {:>7} {:>6} {:>12} {:>12} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n",
                "step", "lambda", "solves", "F_x [N]", "F_y [N]", "M_x [N m]", "M_y [N m]",
                "p_max [MPa]", "MOFT [um]", "dp_min", "dp_max");
-    for (int k = 0; k < n; ++k) {
+    for (int k = 0; k <= n; ++k) {
       const double lambda = static_cast<double>(k) / n;
       try {
-        path.push_back({k, lambda, solver.solve(film::states_between(from, state, lambda))});
+        path.push_back(
+            {k, lambda, solver.solve(k == n ? state : film::states_between(from, state, lambda))});
       } catch (const SolverError& e) {
         const std::string why =
             fmt::format("film path from {} to {}: step {} of {} (lambda = {:.6g}) failed: {}",
@@ -225,12 +236,8 @@ int run_film(const FilmOptions& options) {
           f["status"] = "failed";
           f["error"] = why;
           f["path"] = {{"from", options.from_pose_path}, {"steps", n}, {"completed", k}};
-          const std::filesystem::path dir = folder->staging();
-          io::write_text_atomically(dir / "results.json", f.dump(2) + "\n");
-          io::write_text_atomically(dir / "path.csv", path_csv(solver, path));
-          io::write_case_provenance(dir, c, options.command_line);
-          io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
-          io::write_text_atomically(dir / "from_pose.toml", io::pose_toml(*from_pose));
+          io::write_text_atomically(folder->staging() / "results.json", f.dump(2) + "\n");
+          write_inputs(folder->staging());
           folder->commit();
           fmt::print(stderr, "  wrote the {} completed step(s) to {} (status failed)\n", k,
                      folder->target().string());
@@ -240,12 +247,8 @@ int run_film(const FilmOptions& options) {
       print_path_row(solver, path.back());
     }
   }
-  const film::FilmLoads loads = solver.solve(state);
+  const film::FilmLoads loads = from_pose ? path.back().loads : solver.solve(state);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!path.empty()) {
-    path.push_back({options.path_steps, 1.0, loads});
-    print_path_row(solver, path.back());
-  }
 
   // The case and pose files after the version, then the shared part (update keeps the
   // version where it is).
@@ -254,7 +257,7 @@ int run_film(const FilmOptions& options) {
   j["case"] = options.case_path;
   j["pose_file"] = options.pose_path;
   j.update(film_results_json(solver, state, loads, wall));
-  if (!path.empty()) {
+  if (from_pose) {
     j["path"] = {{"from", options.from_pose_path},
                  {"steps", options.path_steps},
                  {"completed", options.path_steps}};
@@ -322,12 +325,7 @@ int run_film(const FilmOptions& options) {
     if (options.wrapped_vtu) {
       film::write_field_vtu(dir / "film_wrapped.vtu", fields, c.piston.radius, true);
     }
-    io::write_case_provenance(dir, c, options.command_line);
-    io::write_text_atomically(dir / "pose.toml", io::pose_toml(pose));
-    if (!path.empty()) {
-      io::write_text_atomically(dir / "path.csv", path_csv(solver, path));
-      io::write_text_atomically(dir / "from_pose.toml", io::pose_toml(*from_pose));
-    }
+    write_inputs(dir);
     folder->commit();
     fmt::print("  wrote {}\n", folder->target().string());
   }

@@ -188,7 +188,7 @@ std::vector<std::vector<double>> csv_rows(const std::string& csv) {
   return rows;
 }
 
-std::string rigid_pose(const std::string& ex, const std::string& ey, const std::string& ey_rate) {
+std::string pose_37deg(const std::string& ex, const std::string& ey, const std::string& ey_rate) {
   return "[pose]\nshaft_angle = \"37 deg\"\neccentricity_x = \"" + ex + "\"\neccentricity_y = \"" +
          ey + "\"\ntilt_x = \"1e-4 rad\"\neccentricity_y_rate = \"" + ey_rate + "\"\n";
 }
@@ -200,9 +200,9 @@ std::string rigid_pose(const std::string& ex, const std::string& ey, const std::
 // folder's results.json.
 TEST(FilmCli, PathFromAPoseSolvesEveryStepOnTheLineToTheOther) {
   const auto dir = scratch_dir("film-path");
-  pg::testing::write_file(dir / "a.toml", rigid_pose("2 um", "-4 um", "0 m/s"));
-  pg::testing::write_file(dir / "b.toml", rigid_pose("6 um", "-8 um", "-2e-3 m/s"));
-  pg::testing::write_file(dir / "mid.toml", rigid_pose("4 um", "-6 um", "-1e-3 m/s"));
+  pg::testing::write_file(dir / "a.toml", pose_37deg("2 um", "-4 um", "0 m/s"));
+  pg::testing::write_file(dir / "b.toml", pose_37deg("6 um", "-8 um", "-2e-3 m/s"));
+  pg::testing::write_file(dir / "mid.toml", pose_37deg("4 um", "-6 um", "-1e-3 m/s"));
   const auto out = dir / "path";
   const auto r =
       run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "b.toml") + " --from " +
@@ -259,8 +259,8 @@ TEST(FilmCli, PathFromAPoseSolvesEveryStepOnTheLineToTheOther) {
 // local bed's start pose converges (3) and the loaded end (e_y = −12 µm, squeezing) does not.
 TEST(FilmCli, AFailedPathStepEndsTheCommandAndKeepsTheCompletedRows) {
   const auto dir = scratch_dir("film-path-fail");
-  pg::testing::write_file(dir / "a.toml", rigid_pose("2 um", "-4 um", "0 m/s"));
-  pg::testing::write_file(dir / "b.toml", rigid_pose("6 um", "-12 um", "-2e-3 m/s"));
+  pg::testing::write_file(dir / "a.toml", pose_37deg("2 um", "-4 um", "0 m/s"));
+  pg::testing::write_file(dir / "b.toml", pose_37deg("6 um", "-12 um", "-2e-3 m/s"));
   const auto out = dir / "path";
   const auto r =
       run_cli("film " + quoted(baseline_case()) + " " + quoted(dir / "b.toml") + " --from " +
