@@ -60,12 +60,14 @@ void DynamicModel::state_from_micro(const std::array<double, 4>& position,
   }
 }
 
-void DynamicModel::film_state(const double* q, const double* qdot, film::FilmState& s) const {
+void DynamicModel::film_state(double t, const double* q, const double* qdot,
+                              film::FilmState& s) const {
   const double phi = q[5];
   const double sp = std::sin(phi);
   const double cp = std::cos(phi);
   const double r = pump().pitch_radius();
   s = film().state_at(phi, q[2]);
+  s.time = t;
   s.axial_velocity = qdot[2];
   s.sliding_velocity = qdot[5] * pump().piston_radius();  // φ̇ R_p
   s.ecc_x = q[0] - r * sp;
@@ -119,7 +121,7 @@ const PistonSnapshot& DynamicModel::evaluate(double t, const double* y,
     qdot[static_cast<std::size_t>(i)] = n.qdot[static_cast<std::size_t>(i)] + y[6 + i];
   }
   film::FilmState s;
-  film_state(q.data(), qdot.data(), s);
+  film_state(t, q.data(), qdot.data(), s);
   const film::FilmLoads& loads = film::solve(film(), ws.film, s);
   const Vec6 Q = generalised_forces(loads, s.chamber_pressure);
   double qddot[6];
@@ -211,7 +213,7 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
       Vec6 qdot = base.qdot;
       qdot[static_cast<std::size_t>(j)] += vstep;
       film::FilmState s;
-      film_state(base.q.data(), qdot.data(), s);
+      film_state(t, base.q.data(), qdot.data(), s);
       ws.probe.warm_start_from(ws.film);
       const Vec6 Q = generalised_forces(film::solve(film(), ws.probe, s), s.chamber_pressure);
       for (int i = 0; i < 6; ++i) {
@@ -234,7 +236,7 @@ void DynamicModel::jacobian(double t, const double* y, double* jac, MotionWorksp
     Vec6 q = base.q;
     q[static_cast<std::size_t>(j)] += steps[j];
     film::FilmState s;
-    film_state(q.data(), base.qdot.data(), s);
+    film_state(t, q.data(), base.qdot.data(), s);
     ws.probe.warm_start_from(ws.film);  // each perturbation starts from the base's active set
     const Vec6 Q = generalised_forces(film::solve(film(), ws.probe, s), s.chamber_pressure);
     for (int i = 0; i < 6; ++i) {

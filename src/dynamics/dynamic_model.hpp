@@ -51,7 +51,7 @@ class DynamicModel final : public MicroMotionModel {
 
  private:
   int position_count() const override { return 6; }
-  void film_state(const double* q, const double* qdot, film::FilmState& s) const;
+  void film_state(double t, const double* q, const double* qdot, film::FilmState& s) const;
   void accelerations(double t, const double* q, const double* qdot, const Vec6& Q, double* qddot,
                      double* lambda) const;
   // The acceleration response to a change dQ of the generalised forces together with a

@@ -21,6 +21,18 @@ void MicroMotionModel::initial_state(double* y) const {
   for (int i = 0; i < state_size(); ++i) y[i] = 0.0;  // concentric, aligned, nominal
 }
 
+void MicroMotionModel::accept_step(double t, const double* y, MotionWorkspace& ws) const {
+  if (!ws.film.wants_deformation(t)) return;
+  evaluate(t, y, ws);
+  ws.film.accept_deformation(t);
+}
+
+void MicroMotionModel::start_clock(double t, const double* y, MotionWorkspace& ws) const {
+  if (!film().transient_deformation()) return;
+  ws.film.clear_deformation_clock();
+  accept_step(t, y, ws);
+}
+
 void MicroMotionModel::jacobian(double, const double*, double*, MotionWorkspace&) const {
   throw std::logic_error("this micro-motion model has no analytic Jacobian");
 }

@@ -85,6 +85,15 @@ class MicroMotionModel {
   /// Evaluates the model at a state; the record is ws.snapshot.
   virtual const PistonSnapshot& evaluate(double t, const double* y, MotionWorkspace& ws) const = 0;
 
+  /// Transient deformation (film::FilmModel::transient_deformation(), docs/theory.md): (t, y)
+  /// is an accepted step of the integrator. When the film's clock wants a deformation there
+  /// (film::FilmWorkspace::wants_deformation) the model is evaluated at (t, y) and its
+  /// film's deformation joins the clock. Nothing without a transient deformation.
+  void accept_step(double t, const double* y, MotionWorkspace& ws) const;
+  /// Starts the clock at (t, y), a state without a past (a run's start, a restart of the
+  /// periodic method): forgets it, evaluates with the deformation instant, accepts that.
+  void start_clock(double t, const double* y, MotionWorkspace& ws) const;
+
   /// Absolute-tolerance scales per state (c for eccentricities, c/L_p for tilts, c/R_pitch
   /// for the block angle; rates ω times those).
   virtual void state_scales(double* scale) const = 0;

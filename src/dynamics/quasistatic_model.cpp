@@ -104,6 +104,7 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
   const double y_o = n.q[1] + e[1];
   const double z_o = l_hc - (y_o + l_hc * e[2]) * tan_tilt;
   film::FilmState s = film().state_at(phi, z_o);
+  s.time = t;
   s.ecc_x = e[0];
   s.ecc_y = e[1];
   s.tilt_x = e[2];

@@ -353,8 +353,37 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   m.non_finite = false;
   m.recoverable_message.clear();
   sunrealtype t_reached = t_;
+  // With on_step: CVODE's steps one by one up to the one that passes t_out, then y(t_out)
+  // by its interpolation (what CV_NORMAL does inside CVode). Returns CVODE's flag, or
+  // CV_TOO_MUCH_WORK after the step limit of one call.
+  const auto by_steps = [&]() -> int {
+    sunrealtype t_cur = 0.0;
+    check_get(CVodeGetCurrentTime(m.cvode, &t_cur), "CVodeGetCurrentTime");
+    const long limit = m.creep_steps > 0 ? m.creep_steps : m.max_steps;
+    long taken = 0;
+    while (t_cur < t_out) {
+      if (taken >= limit) {
+        m.last_message = fmt::format("{} steps taken before reaching t_out", limit);
+        return CV_TOO_MUCH_WORK;
+      }
+      const int flag = CVode(m.cvode, t_out, m.y, &t_cur, CV_ONE_STEP);
+      if (flag < 0 || m.pending) return flag;
+      ++taken;
+      try {
+        on_step(t_cur, N_VGetArrayPointer(m.y));
+      } catch (const Interrupted&) {
+        throw;
+      } catch (const SolverError& e) {
+        throw SolverError(fmt::format("integration failed at {}: at the accepted step: {}",
+                                      describe_time(t_cur), e.what()));
+      }
+    }
+    check(CVodeGetDky(m.cvode, t_out, 0, m.y), "CVodeGetDky");
+    t_reached = t_out;
+    return CV_SUCCESS;
+  };
   for (;;) {
-    const int flag = CVode(m.cvode, t_out, m.y, &t_reached, CV_NORMAL);
+    const int flag = on_step ? by_steps() : CVode(m.cvode, t_out, m.y, &t_reached, CV_NORMAL);
     if (m.pending) std::rethrow_exception(m.pending);
     if (flag >= 0) break;
     sunrealtype t_fail = t_reached;
@@ -405,8 +434,12 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
   t_ = t_reached;
   for (int i = 0; i < m.n; ++i) y[i] = N_VGetArrayPointer(m.y)[i];
   if (m.sens_on) {
-    sunrealtype t_sens = t_reached;
-    check(CVodeGetSens(m.cvode, &t_sens, m.ys), "CVodeGetSens");
+    if (on_step) {
+      check(CVodeGetSensDky(m.cvode, t_out, 0, m.ys), "CVodeGetSensDky");
+    } else {
+      sunrealtype t_sens = t_reached;
+      check(CVodeGetSens(m.cvode, &t_sens, m.ys), "CVodeGetSens");
+    }
   }
 }
 

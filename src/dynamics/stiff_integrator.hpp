@@ -94,6 +94,13 @@ class StiffIntegrator {
   /// for the time loop.
   long steps() const;
 
+  /// Called after every accepted internal step with its time and state (empty: none). With
+  /// it set, advance_to() takes CVODE's steps one at a time (CV_ONE_STEP) and interpolates
+  /// y(t_out) after the step that passes t_out; the step limits (max_steps, creep_steps) are
+  /// counted the same way. A pg::SolverError it throws ends the integration, naming the
+  /// step's time. The transient deformation's clock (docs/theory.md) advances here.
+  std::function<void(double t, const double* y)> on_step;
+
   /// How failure times are named in messages ("t = 1.2e-3 s" by default; the pump
   /// simulation names the shaft angle).
   std::function<std::string(double t)> describe_time;

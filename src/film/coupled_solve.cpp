@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include <fmt/format.h>
@@ -972,6 +973,149 @@ void FilmWorkspace::coupled_place(const FilmModel& m, const FilmState& s) {
   place_rows(m, s);
   coupled_geometry(m, s);
   coupled_warm_start(m);
+  transient_reference(m, s);
+}
+
+// Transient deformation (docs/theory.md): the reference δ_ref = δ(t_ref) and 1/(t − t_ref).
+// t_ref = t − lag, δ(t_ref) linear in time between the two entries of the clock around it
+// (so the right-hand side of the run is continuous in t); t_ref = the newest entry's time
+// when t − lag is later (a step longer than the lag: one backward-Euler step from it); the
+// pinned entry as it is. None (inv_dt_ = 0, the deformation instant) while the history is
+// shorter than the lag.
+void FilmWorkspace::transient_reference(const FilmModel& m, const FilmState& s) {
+  inv_dt_ = 0.0;
+  if (!m.transient_deformation() || clock_.newest < 0) return;
+  constexpr int kn = DeformationClock::kSize;
+  const auto entry = [&](int back) -> const DeformationReference& {
+    return clock_.refs[static_cast<std::size_t>((clock_.newest - back + kn) % kn)];
+  };
+  const DeformationReference& newest = entry(0);
+  if (!newest.valid) return;
+  const double t_ref = s.time - m.transient_lag();
+  if (clock_.pinned || t_ref >= newest.time) {
+    if (s.time <= newest.time) return;
+    inv_dt_ = 1.0 / (s.time - newest.time);
+    delta_ref_.setZero();
+    add_reference(newest, 1.0);
+    return;
+  }
+  for (int k = 1; k < kn; ++k) {
+    const DeformationReference& a = entry(k);
+    if (!a.valid) return;
+    if (a.time <= t_ref) {
+      const DeformationReference& b = entry(k - 1);
+      const double w = (t_ref - a.time) / (b.time - a.time);
+      inv_dt_ = 1.0 / m.transient_lag();
+      delta_ref_.setZero();
+      add_reference(a, 1.0 - w);
+      add_reference(b, w);
+      return;
+    }
+  }
+}
+
+// delta_ref_ += weight × r's deformation at the nodes placed now, at the same point of the
+// piston (θ, ζ): bilinear in r's node columns (periodic) and rows (held at the gap's edges
+// beyond them), so that (δ − δ_ref)/(t − t_ref) is the rate at a point of the piston, the
+// bore's deformation sliding past included.
+void FilmWorkspace::add_reference(const DeformationReference& r, double weight) {
+  if (weight == 0.0) return;
+  const int nt = fem_.n_theta();
+  const auto& y = fem_.row_y();
+  const auto lo = r.zeta.begin() + r.row_lo;
+  const auto hi = r.zeta.begin() + r.row_hi + 1;
+  for (int i = 0; i < nt; ++i) {
+    // r's columns increase from 0 to 2π.
+    const double th = theta_[static_cast<std::size_t>(i)];
+    const auto it = std::upper_bound(r.theta.begin(), r.theta.end(), th);
+    const int a = std::clamp(static_cast<int>(it - r.theta.begin()) - 1, 0, nt - 1);
+    const double t0 = r.theta[static_cast<std::size_t>(a)];
+    const double t1 = r.theta[static_cast<std::size_t>(a) + 1];
+    const double wa = std::clamp((th - t0) / (t1 - t0), 0.0, 1.0);
+    const int a1 = (a + 1) % nt;
+    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+      const double z = y[static_cast<std::size_t>(j)];
+      const int b = std::clamp(static_cast<int>(std::upper_bound(lo, hi, z) - r.zeta.begin()) - 1,
+                               r.row_lo, r.row_hi - 1);
+      const double z0 = r.zeta[static_cast<std::size_t>(b)];
+      const double z1 = r.zeta[static_cast<std::size_t>(b) + 1];
+      const double wb = std::clamp((z - z0) / (z1 - z0), 0.0, 1.0);
+      const auto at = [&](int col, int row) {
+        return r.delta[static_cast<std::size_t>(fem_.node(col, row))];
+      };
+      delta_ref_[fem_.node(i, j)] +=
+          weight * ((1.0 - wb) * ((1.0 - wa) * at(a, b) + wa * at(a1, b)) +
+                    wb * ((1.0 - wa) * at(a, b + 1) + wa * at(a1, b + 1)));
+    }
+  }
+}
+
+bool FilmWorkspace::wants_deformation(double time) const {
+  if (!model_->transient_deformation()) return false;
+  if (clock_.newest < 0 || clock_.pinned) return true;
+  const DeformationReference& n = clock_.refs[static_cast<std::size_t>(clock_.newest)];
+  return !n.valid || time >= n.time + 0.25 * model_->transient_lag();
+}
+
+void FilmWorkspace::accept_deformation(double time) {
+  if (!wants_deformation(time)) return;
+  if (!geometry_valid_ || last_state_.time != time) {
+    throw std::logic_error(
+        "FilmWorkspace::accept_deformation: the last solve is not a converged one at this time");
+  }
+  if (clock_.pinned) clear_deformation_clock();
+  clock_.newest = (clock_.newest + 1) % DeformationClock::kSize;
+  DeformationReference& r = clock_.refs[static_cast<std::size_t>(clock_.newest)];
+  r.valid = true;
+  r.time = time;
+  r.row_lo = fem_.row_lo();
+  r.row_hi = fem_.row_hi();
+  std::copy(theta_.begin(), theta_.end(), r.theta.begin());
+  const auto& y = fem_.row_y();
+  std::copy(y.begin(), y.end(), r.zeta.begin());
+  std::copy(delta_.begin(), delta_.end(), r.delta.begin());
+}
+
+void FilmWorkspace::clear_deformation_clock() {
+  for (DeformationReference& r : clock_.refs) r.valid = false;
+  clock_.newest = -1;
+  clock_.pinned = false;
+}
+
+void FilmWorkspace::set_deformation_clock(const DeformationClock& clock) {
+  if (!model_->transient_deformation()) return;
+  clock_ = clock;  // equal sizes: no allocation
+}
+
+bool FilmWorkspace::last_reference(DeformationReference& out) const {
+  out.valid = false;
+  if (!model_->transient_deformation() || inv_dt_ <= 0.0 || !geometry_valid_) return false;
+  out.valid = true;
+  out.time = last_state_.time - 1.0 / inv_dt_;
+  out.row_lo = fem_.row_lo();
+  out.row_hi = fem_.row_hi();
+  std::copy(theta_.begin(), theta_.end(), out.theta.begin());
+  const auto& y = fem_.row_y();
+  std::copy(y.begin(), y.end(), out.zeta.begin());
+  std::copy(delta_ref_.begin(), delta_ref_.end(), out.delta.begin());
+  return true;
+}
+
+void FilmWorkspace::pin_deformation_reference(const DeformationReference& r) {
+  if (!model_->transient_deformation()) return;
+  clear_deformation_clock();
+  if (!r.valid) return;
+  clock_.refs[0] = r;  // equal sizes: no allocation
+  clock_.newest = 0;
+  clock_.pinned = true;
+}
+
+DeformationReference FilmWorkspace::make_deformation_reference() const {
+  DeformationReference r;
+  if (!model_->transient_deformation()) return r;
+  r = clock_.refs[0];
+  r.valid = false;
+  return r;
 }
 
 // Continuation in the pose (docs/theory.md, coupled solver): from the last converged state

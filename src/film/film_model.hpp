@@ -55,6 +55,15 @@ class FilmModel {
   /// (docs/theory.md, coupled solver). A pressure-dependent viscosity alone is not: the
   /// Reynolds equation in the reduced pressure is linear (docs/theory.md, reduced pressure).
   bool coupled() const { return elastic_ != nullptr; }
+  /// Whether a coupled solve takes ∂δ/∂t into ∂h/∂t (elastic.deformation_rate = transient):
+  /// a backward-Euler step from the workspace's deformation clock (docs/theory.md,
+  /// transient deformation).
+  bool transient_deformation() const {
+    return coupled() && case_.elastic.deformation_rate == io::DeformationRate::kTransient;
+  }
+  /// The backward-Euler step of a transient deformation [s]: elastic.deformation_step over
+  /// the shaft speed (docs/theory.md, transient deformation).
+  double transient_lag() const { return case_.elastic.deformation_step / case_.pump.shaft_speed; }
   /// Whether μ depends on the pressure (fluid.viscosity_law other than constant).
   bool variable_viscosity() const { return variable_viscosity_; }
   /// q(p) and its inverse for the case's viscosity law (the identity for a constant one).

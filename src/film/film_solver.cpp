@@ -113,6 +113,14 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       }
     }
     for (Eigen::VectorXd* v : {&x_, &f_, &x_accepted_, &step_}) *v = Eigen::VectorXd::Zero(n);
+    if (m.transient_deformation()) {
+      for (DeformationReference& r : clock_.refs) {
+        r.theta.assign(static_cast<std::size_t>(nt) + 1, 0.0);
+        r.zeta.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
+        r.delta.assign(static_cast<std::size_t>(n), 0.0);
+      }
+      delta_ref_ = Eigen::VectorXd::Zero(n);
+    }
     for (auto& h : history_) h = converged_;
     // The full-system Newton's storage (docs/theory.md, coupled solver): dense over the
     // strip's nodes; the contact's Woodbury factors grow with the largest contact set met.
@@ -134,6 +142,7 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
 
 void FilmWorkspace::warm_start_from(const FilmWorkspace& other) {
   fem_.copy_cavitation(other.fem_);
+  if (model_->transient_deformation()) clock_ = other.clock_;  // equal sizes: no allocation
   if (!model_->coupled() || !other.coupled_warm_) return;
   // The other's last converged film (its current fields are that film, restored if its last
   // solve failed), as this workspace's start.
@@ -323,6 +332,8 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
   const bool deformed = m.elastic_ != nullptr;
   auto& inputs = fem_.inputs();
   TriangleField df;  // δ on the triangle
+  TriangleField rf;  // the transient step's reference δ on the triangle
+  const bool transient = deformed && inv_dt_ > 0.0;
   // same_geometry: only the velocities changed, so h, the flow factors and the element
   // stiffness are those of the last solve (cached per point); only the loads are rebuilt.
   for_each_point(
@@ -335,6 +346,7 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
           in = {};
         }
         if (deformed) df.gather(delta_, tri);
+        if (transient) rf.gather(delta_ref_, tri);
       },
       [&](const TriangleView& tri, const PointView& pt) {
         fem::TriangleInput& in = inputs[static_cast<std::size_t>(tri.t)];
@@ -343,10 +355,13 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
         const double zeta = pt.zeta;
         const double ex = s.ecc_x_at(zeta);
         const double ey = s.ecc_y_at(zeta);
-        const double dhdt = -s.ecc_x_rate_at(zeta) * st - s.ecc_y_rate_at(zeta) * ct;
+        double dhdt = -s.ecc_x_rate_at(zeta) * st - s.ecc_y_rate_at(zeta) * ct;
         double dhdx = (-ex * ct + ey * st) / m.radius_;
         double dhdy = -s.tilt_y * st + s.tilt_x * ct;
         const auto& bary = m.bary_[static_cast<std::size_t>(pt.q)];
+        // Transient deformation (docs/theory.md): ∂δ/∂t at this point of the piston by the
+        // backward-Euler step (δ − δ_ref)/(t − t_ref).
+        if (transient) dhdt += (df.at(bary) - rf.at(bary)) * inv_dt_;
         if (deformed) {
           dhdx += df.dx;
           dhdy += df.dy;
@@ -427,6 +442,7 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
           const double w1 = 0.5 * u * dhdx - 0.5 * v * dhdy + dhdt;
           const double w2 = -0.5 * u * dhdx + 0.5 * v * dhdy;
           dpsi_h_q_[pt.qi] = dpsi_h_q_[pt.qi] * w1 + dpsi_g_q_[pt.qi] * w2;
+          if (transient) dpsi_h_q_[pt.qi] += phi_c * inv_dt_;  // φc ∂(δ̇)/∂δ
           dpsi_g_q_[pt.qi] = phi_c - dphis;
         }
       });

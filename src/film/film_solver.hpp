@@ -54,6 +54,30 @@ class FilmWorkspace {
   /// The model this workspace was built for.
   const FilmModel& model() const { return *model_; }
 
+  /// Transient deformation (FilmModel::transient_deformation(), docs/theory.md). Whether a
+  /// deformation accepted at `time` would join the clock (none yet, or the newest at least a
+  /// quarter of the lag older): the caller solves at the accepted state only then.
+  bool wants_deformation(double time) const;
+  /// The last solve, at `time`, was at an accepted state of the integrator: its deformation
+  /// joins the clock if wants_deformation(time). Throws std::logic_error if the last solve
+  /// was not a converged one at `time`. Allocation-free.
+  void accept_deformation(double time);
+  /// Forgets the clock: the next solves take the deformation as instant, until one is
+  /// accepted (a run's start, a restart from a state without a past).
+  void clear_deformation_clock();
+  const DeformationClock& deformation_clock() const { return clock_; }
+  void set_deformation_clock(const DeformationClock& clock);
+  /// The reference the last solve stepped from, on its mesh (false, out.valid = false: it
+  /// took the deformation as instant). `out` must come from make_deformation_reference().
+  bool last_reference(DeformationReference& out) const;
+  /// The clock with `r` as its only entry, used as it is by the following solves (none if
+  /// r is not valid): the film at an output sample, re-solved as the run solved it.
+  void pin_deformation_reference(const DeformationReference& r);
+  /// A reference sized for this workspace (invalid), for last_reference().
+  DeformationReference make_deformation_reference() const;
+  /// 1/(t − t_ref) of the last coupled solve's backward-Euler step [1/s]; 0: instant.
+  double deformation_rate_weight() const { return inv_dt_; }
+
  private:
   friend const FilmLoads& solve(const FilmModel&, FilmWorkspace&, const FilmState&);
   friend const std::array<LoadDerivative, kNumVelocities>& velocity_derivatives(const FilmModel&,
@@ -129,6 +153,10 @@ class FilmWorkspace {
   void coupled_geometry(const FilmModel& m, const FilmState& s);
   // The first iterate: the last solve's deformation on the new mesh, or none.
   void coupled_warm_start(const FilmModel& m);
+  // Transient deformation: inv_dt_ and delta_ref_ (the clock's reference before s.time,
+  // interpolated to the nodes placed for s); inv_dt_ = 0 with no such reference.
+  void transient_reference(const FilmModel& m, const FilmState& s);
+  void add_reference(const DeformationReference& r, double weight);
   // node_load_ (p + p_c) → response_bore_, response_piston_ over the gap's nodes.
   void elastic_response(const FilmModel& m, const FilmState& s);
   void remove_rigid_motion(std::span<double> patch_delta) const;
@@ -225,6 +253,11 @@ class FilmWorkspace {
   std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]
   std::vector<double> ring_cos_, ring_sin_;      // piston grid's patch columns
   bool coupled_warm_ = false;                    // the coupled fields hold a converged solve
+  // Transient deformation (docs/theory.md): the clock, the reference deformation on the
+  // current nodes [m] and the step's 1/(t − t_ref) [1/s] (0: the deformation is instant).
+  DeformationClock clock_;
+  Eigen::VectorXd delta_ref_;
+  double inv_dt_ = 0.0;
   // A converged coupled solve: its deformation (nodal, and the bodies' patch fields), nodal
   // pressure, cavitated set and state.
   struct ConvergedFilm {

@@ -1,6 +1,7 @@
 // The film's inputs and outputs for one pose (docs/model.md §1, §6): plain data, SI.
 #pragma once
 
+#include <array>
 #include <vector>
 
 namespace pg::film {
@@ -9,6 +10,9 @@ namespace pg::film {
 /// the piston axis relative to the bore axis at the COM (docs/model.md §1): e_x(ζ) = ecc_x + ζ θ_y,
 /// e_y(ζ) = ecc_y − ζ θ_x, and likewise for the rates.
 struct FilmState {
+  // The instant t [s]: only a transient deformation (elastic.deformation_rate) reads it, as
+  // the end of the backward-Euler step from the workspace's last accepted deformation.
+  double time = 0;
   double outer_edge = 0;  // ζ_OLE [m]
   double inner_edge = 0;  // ζ_ILE [m]
   // ζ_OLE minus ζ of the bore's case-side end (0 unless the piston's head end is inside the
@@ -38,7 +42,8 @@ struct FilmState {
 
 /// The state a fraction t of the way from a to b, every field on the straight line (a field
 /// not listed here would take b's value, never a default): the coupled solve's continuation
-/// and `film --from`'s path.
+/// and `film --from`'s path. The instant is b's: a continuation is in the pose at the time
+/// asked for.
 inline FilmState states_between(const FilmState& a, const FilmState& b, double t) {
   const auto mix = [t](double x, double y) { return x + t * (y - x); };
   FilmState r = b;
@@ -59,6 +64,30 @@ inline FilmState states_between(const FilmState& a, const FilmState& b, double t
   r.tilt_y_rate = mix(a.tilt_y_rate, b.tilt_y_rate);
   return r;
 }
+
+/// A deformation a transient film steps from (elastic.deformation_rate = transient,
+/// docs/theory.md): δ = δ_bore + δ_piston at the gap's nodes at one instant, with the node
+/// columns and rows of that solve's mesh (the mesh moves with the pose and the stroke).
+struct DeformationReference {
+  bool valid = false;
+  double time = 0;             // [s]
+  int row_lo = 0, row_hi = 0;  // the gap's node rows
+  std::vector<double> theta;   // node columns θ_i [rad], n_theta + 1 (θ_n = 2π)
+  std::vector<double> zeta;    // node rows ζ_j [m] (piston coordinates), n_rows
+  std::vector<double> delta;   // [m] at every node of the strip (0 outside the gap)
+};
+
+/// The deformation's history for a transient film (docs/theory.md, transient deformation):
+/// the deformations of accepted integrator steps at least a quarter of the model's lag
+/// (FilmModel::transient_lag()) apart, in a ring. A solve at time t steps from the history
+/// at t − lag, interpolated in time between the two entries around it. `pinned`: one entry,
+/// the reference itself of an earlier solve, used as it is (the output samples).
+struct DeformationClock {
+  static constexpr int kSize = 8;
+  std::array<DeformationReference, kSize> refs;
+  int newest = -1;  // index into refs; −1: none
+  bool pinned = false;
+};
 
 /// Loads and diagnostics of one solve (docs/model.md §6), SI, signs as documented there.
 struct FilmLoads {

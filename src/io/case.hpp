@@ -145,6 +145,8 @@ enum class ElasticModel { kRigid, kFiniteElement, kLocal };
 enum class PistonRigidMotion { kRemoved, kKept };
 // The coupled film solve's method (docs/theory.md, coupled solver).
 enum class CoupledSolver { kAuto, kFullSystem };
+// Whether ∂δ/∂t enters the film's ∂h/∂t in a run (docs/theory.md, transient deformation).
+enum class DeformationRate { kIgnored, kTransient };
 
 struct ElasticSpec {
   // The gap (docs/model.md §13): rigid bodies (the paper), the finite-element operators of the
@@ -156,6 +158,8 @@ struct ElasticSpec {
   double tolerance = 0;    // coupled-solve tolerance (relative)
   int max_iterations = 0;  // coupled-solve iteration limit
   CoupledSolver solver = CoupledSolver::kAuto;
+  DeformationRate deformation_rate = DeformationRate::kIgnored;
+  double deformation_step = 0;  // shortest backward-Euler step of it, as a shaft angle [rad]
   std::optional<double> bushing_outer_radius;  // b [m]; derived R_c + 3 mm when absent
   BushingSupportChoice bushing_support = BushingSupportChoice::kRigidOuter;
   std::optional<double> block_ring_outer_radius;  // [m]; derived b + 10 mm with a block ring

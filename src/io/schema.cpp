@@ -660,6 +660,27 @@ std::vector<Field> build_schema() {
            "converged solve, then its continuation (for checks, and for runs whose films are "
            "piezoviscous throughout)."},
       {"auto", "full_system"}, [](auto& c) -> auto& { return c.elastic.solver; }));
+  f.push_back(choice(
+      Spec{"elastic.deformation_rate", P::kDefaulted, "\"ignored\"",
+           "The bodies' deformation rate ∂δ/∂t in the film's squeeze term during a run "
+           "(docs/theory.md, transient deformation). ignored: the deformation follows the "
+           "pressure at once and ∂h/∂t holds only the rigid pose's rate. transient: ∂δ/∂t "
+           "enters ∂h/∂t as (δ − δ_n)/(t − t_n), a backward-Euler step from δ_n, the "
+           "deformation at the newest accepted step of the integrator at least "
+           "elastic.deformation_step before t, so that the film resists a change of the "
+           "deformation as it resists one of the pose. Single-pose solves (`pistongap film`) "
+           "have no past and take the deformation as instant."},
+      {"ignored", "transient"}, [](auto& c) -> auto& { return c.elastic.deformation_rate; }));
+  f.push_back(quantity(
+      Spec{"elastic.deformation_step", P::kDefaulted, "\"0.1 deg\"",
+           "Shortest backward-Euler step of a transient deformation, as a shaft angle (0.1 deg "
+           "is 11 µs at 1500 rpm): a solve steps from the newest accepted deformation at least "
+           "this far back, and takes the deformation as instant until there is one (the first "
+           "step of a run). Steps much shorter than the bodies' relaxation times are accurate "
+           "(0.3–20 ms on the EHD baseline, docs/theory.md); far shorter ones make the coupled "
+           "solve ill-conditioned (the deformation's error over the step is a squeeze rate)."},
+      u::kAngle, "deg", right_open(0.0, 360.0 * kDeg),
+      [](auto& c) -> auto& { return c.elastic.deformation_step; }));
   f.push_back(optional_quantity(
       Spec{"elastic.bushing_outer_radius", P::kOptional, "\"11.015 mm\"",
            "Outer radius b of the bushing (docs/model.md §13); absent: R_c + 3 mm."},

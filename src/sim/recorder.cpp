@@ -285,6 +285,10 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
     std::string pvd_wrapped = pvd_head;
     film::FilmSolver snapshot_film(film_model);
     for (const auto& [label, k] : wanted) {
+      // A transient deformation: from the reference the run's film stepped from there.
+      if (k < r.sample_references.size()) {
+        snapshot_film.workspace().pin_deformation_reference(r.sample_references[k]);
+      }
       snapshot_film.solve(r.samples[k].film);
       const film::FilmFields fields = snapshot_film.fields();
       const std::string stem = "film_" + label;

@@ -56,6 +56,15 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
       interval_steps_(static_cast<std::size_t>(samples_), 0),
       scales_(static_cast<std::size_t>(n_)) {
   model.state_scales(scales_.data());
+  if (model.film().transient_deformation()) {
+    // The deformation's clock advances at every accepted step (docs/theory.md).
+    integrator_.on_step = [this](double t, const double* y) {
+      model_.accept_step(t, y, workspace_);
+    };
+    sample_refs_.assign(static_cast<std::size_t>(samples_),
+                        workspace.film.make_deformation_reference());
+    saved_clock_ = workspace.film.deformation_clock();
+  }
   const double omega = model.omega();
   integrator_.describe_time = [omega](double t) {
     const double deg = std::fmod(omega * t, kTwoPi) * 180.0 / std::numbers::pi;
@@ -64,9 +73,13 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
   };
 }
 
-void RevolutionMap::restart(double t, const double* y) { integrator_.reset(t, y); }
+void RevolutionMap::restart(double t, const double* y) {
+  model_.start_clock(t, y, workspace_);
+  integrator_.reset(t, y);
+}
 
 void RevolutionMap::restart_with_sensitivities(double t, const double* y) {
+  model_.start_clock(t, y, workspace_);
   integrator_.reset_with_sensitivities(t, y, scales_.data());
 }
 
@@ -83,6 +96,12 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
     steps_so_far_ = steps_now;
     std::copy(y.begin(), y.end(), states_.begin() + static_cast<std::ptrdiff_t>(k) * n_);
     stored_ = k + 1;
+    if (!sample_refs_.empty()) {
+      // The deformation this sample's film steps from, on its mesh: evaluate_samples() and
+      // the snapshots re-solve the film from it (one film evaluation per sample).
+      model_.evaluate(t, y.data(), workspace_);
+      workspace_.film.last_reference(sample_refs_[static_cast<std::size_t>(k)]);
+    }
     if (const auto v = model_.micro_velocity(t, y.data())) {
       for (std::size_t i = 0; i < 4; ++i) rate_max_[i] = std::max(rate_max_[i], std::abs((*v)[i]));
     }
@@ -95,7 +114,21 @@ void RevolutionMap::evaluate_samples(int rev, std::vector<dynamics::PistonSnapsh
   out.clear();
   out.reserve(static_cast<std::size_t>(stored_));
   const double t0 = (rev - 1) * period_;
+  // Each sample's film steps from the deformation the run had there; the run's own clock is
+  // restored after (also when an evaluation throws).
+  const bool transient = !sample_refs_.empty();
+  struct ClockGuard {
+    const RevolutionMap& map;
+    bool on;
+    ~ClockGuard() {
+      if (on) map.workspace_.film.set_deformation_clock(map.saved_clock_);
+    }
+  } guard{*this, transient};
+  if (transient) saved_clock_ = workspace_.film.deformation_clock();
   for (int k = 0; k < stored_; ++k) {
+    if (transient) {
+      workspace_.film.pin_deformation_reference(sample_refs_[static_cast<std::size_t>(k)]);
+    }
     out.push_back(model_.evaluate(t0 + k * dt_, states_.data() + static_cast<std::size_t>(k * n_),
                                   workspace_));
     out.back().shaft_angle = k * case_.output.sample_interval;

@@ -55,6 +55,9 @@ class RevolutionMap {
   const std::array<double, 4>& rate_maxima() const { return rate_max_; }
 
   const dynamics::StiffIntegrator& integrator() const { return integrator_; }
+  /// Transient deformation: the reference each stored sample's film stepped from (the film
+  /// at sample k is re-solved from it by pinning it, film::FilmWorkspace); empty otherwise.
+  const std::vector<film::DeformationReference>& sample_references() const { return sample_refs_; }
 
  private:
   const io::Case& case_;
@@ -68,6 +71,11 @@ class RevolutionMap {
   std::vector<double> states_;        // [samples × n] of the last revolution
   std::vector<long> interval_steps_;  // BDF steps in the interval ending at each sample
   std::vector<double> scales_;        // the model's state scales
+  // Transient deformation (docs/theory.md): the reference deformation each sample of the last
+  // revolution steps from, for evaluate_samples(), and the run's clock it restores after.
+  // Preallocated (copies of the workspace's references).
+  std::vector<film::DeformationReference> sample_refs_;
+  mutable film::DeformationClock saved_clock_;
   long steps_so_far_ = 0;
   int stored_ = 0;
   std::array<double, 4> rate_max_{};

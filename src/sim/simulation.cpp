@@ -200,7 +200,17 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   // for the revolution that is kept: the converged one, the last one, or the one that failed.
   auto evaluate_samples = [&](int rev) {
     result.samples.clear();
-    if (evaluate_samples_ && rev > 0) map.evaluate_samples(rev, result.samples);
+    result.sample_references.clear();
+    if (evaluate_samples_ && rev > 0) {
+      // The references first: a failing evaluation keeps the samples before it.
+      const auto& refs = map.sample_references();
+      if (!refs.empty()) {
+        result.sample_references.assign(
+            refs.begin(),
+            refs.begin() + std::min<std::ptrdiff_t>(map.stored_samples(), std::ssize(refs)));
+      }
+      map.evaluate_samples(rev, result.samples);
+    }
   };
   int last_rev = 0;
   std::vector<double> changes;

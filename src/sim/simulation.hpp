@@ -73,6 +73,9 @@ struct RunResult {
   std::string failure;  // why it stopped, if it did
   int revolutions = 0;
   std::vector<dynamics::PistonSnapshot> samples;  // of the last (converged) revolution
+  // Transient deformation (docs/theory.md): the reference each sample's film stepped from,
+  // for re-solving it (the snapshots); empty otherwise.
+  std::vector<film::DeformationReference> sample_references;
   std::vector<ConvergenceEntry> history;
   CoarseStart coarse_start;
   PeriodicOutcome periodic;

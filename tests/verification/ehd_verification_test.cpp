@@ -255,6 +255,145 @@ TEST(EhdVerification, WinklerBoreConcentricLeakageIsExactOnEveryMesh) {
   }
 }
 
+// docs/theory.md, transient deformation: a concentric Winkler bore δ_b = k p after a step
+// of p_DC from 0 to P at t = 0. With k P ≪ c (1e−5 c here, so h = c to 1e−5) the film
+// pressure diffuses, k ∂p/∂t = (c³/12μ) ∂²p/∂ζ², and from p = 0 it is
+//   p(x, t) = P x/L + Σ_n 2P (−1)ⁿ/(nπ) sin(nπx/L) exp(−t/τ_n),  τ_n = 12 μ k L²/(c³ n² π²),
+// x from the case-side edge. Backward-Euler steps of Δt, each a coupled solve from the last
+// accepted deformation (FilmWorkspace::accept_deformation), reach t = τ_1 with an error of
+// first order in Δt: asserted as an observed order in [0.8, 1.2] over Δt = τ_1/4, /8, /16
+// and /32 (measured: 1.00 at every halving, the error 4.4e−3 P at τ_1/32, so the space
+// error of the 80 rows is well below the time error). A step of 1e3 τ_1 gives the steady profile P
+// x/L to 1e−3 P, the instant deformation's (what the step leaves of mode 1, τ_1/Δt, is 1e−3).
+TEST(EhdVerification, TransientWinklerBoreRelaxesAtTheDiffusionTimeWithFirstOrderSteps) {
+  const double k = 1e-5 * c / p_dc;
+  const double tau1 = 12 * mu * k * L * L / (c * c * c * kPi * kPi);
+  const auto exact = [&](double x, double t) {
+    double p = p_dc * x / L;
+    for (int n = 1; n <= 400; ++n) {
+      p += 2 * p_dc * (n % 2 == 0 ? 1.0 : -1.0) / (n * kPi) * std::sin(n * kPi * x / L) *
+           std::exp(-t * n * n / tau1);
+    }
+    return p;
+  };
+  const io::Case cs =
+      smooth_case(8, 80,
+                  {"elastic.model=\"local\"", "elastic.deformation_rate=\"transient\"",
+                   "elastic.deformation_step=0 deg",
+                   "elastic.bore_compliance=" + std::to_string(k * 1e9 * 1e6) + " nm/MPa",
+                   "elastic.piston_compliance=0 nm/MPa"});
+  // The largest nodal error against the series at t_end after `steps` steps of t_end/steps.
+  const auto run = [&](double t_end, int steps) {
+    film::FilmSolver solver(cs);
+    film::FilmState s = concentric_gap();
+    s.chamber_pressure = 0.0;
+    s.time = 0.0;
+    solver.solve(s);  // no clock yet: the instant deformation, 0 at p = 0
+    EXPECT_EQ(solver.workspace().deformation_rate_weight(), 0.0);
+    solver.workspace().accept_deformation(0.0);
+    s.chamber_pressure = p_dc;
+    for (int m = 1; m <= steps; ++m) {
+      s.time = t_end * m / steps;
+      solver.solve(s);
+      EXPECT_NEAR(solver.workspace().deformation_rate_weight(), steps / t_end,
+                  1e-9 * steps / t_end);
+      solver.workspace().accept_deformation(s.time);
+    }
+    const film::FilmFields f = solver.fields();
+    double err = 0.0;
+    for (int j = 0; j < f.n_rows; ++j) {
+      const double x = f.zeta[static_cast<std::size_t>(j)] + 0.5 * L;
+      err = std::max(err, std::abs(f.p[static_cast<std::size_t>(j * f.n_theta)] - exact(x, t_end)));
+    }
+    return err / p_dc;
+  };
+  std::vector<double> errors;
+  for (int steps : {4, 8, 16, 32}) errors.push_back(run(tau1, steps));
+  for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
+    const double order = observed_order(errors[i], errors[i + 1]);
+    std::printf("transient Winkler bore: Δt = τ1/%d, error %.3e P, observed order %.2f\n", 4 << i,
+                errors[i], order);
+    EXPECT_GT(order, 0.8) << i;
+    EXPECT_LT(order, 1.2) << i;
+  }
+  EXPECT_LT(errors.back(), 1e-2);
+  std::printf(
+      "VERIFY | transient Winkler bore, p at t = τ1 (Δt = τ1/32) | series | max error "
+      "%.2e P | %.2e | %.2f |\n",
+      errors.back(), errors.back(), observed_order(errors[2], errors[3]));
+  EXPECT_LT(run(1e3 * tau1, 1), 1e-3);
+}
+
+// The transient deformation's history and its hand-over (docs/theory.md): a local bed at
+// the example pose moving in ζ and e_y, solved at accepted times 0, L/2, …, 2L (L the lag,
+// elastic.deformation_step = 0.1 deg) and then at 2.3 L, which steps from the history at
+// 1.3 L (between the entries at L and 1.5 L) over L. The same solve in a workspace warm-
+// started from it (the dynamic model's probe) and in a fresh one with the reference pinned
+// (an output sample, a snapshot) gives the same loads: to 1e−7 of F_ref, the coupled
+// tolerance 1e−9 times the contact's amplification (docs/theory.md, coupled solver).
+TEST(EhdVerification, TransientHistoryIsHandedOnToProbesAndPinnedResolves) {
+  const io::Case cs = io::load_case(pg::testing::baseline_case(),
+                                    {"elastic.model=\"local\"", "elastic.tolerance=1e-9",
+                                     "elastic.deformation_rate=\"transient\"",
+                                     "film.elements_circumferential=20", "film.elements_axial=20"})
+                          .value;
+  film::FilmSolver a(cs);
+  const film::FilmModel& m = a.model();
+  const double lag = m.transient_lag();
+  EXPECT_NEAR(lag, 0.1 * kPi / 180.0 / cs.pump.shaft_speed, 1e-18);
+  const auto state_at = [&](double t) {
+    film::FilmState s = example_state(m);
+    s.time = t;
+    s.ecc_y += 2e-6 * t / lag;  // 2 µm per lag: a squeeze of about 0.2 m/s
+    s.ecc_y_rate = 2e-6 / lag;
+    return s;
+  };
+  for (int k = 0; k <= 4; ++k) {
+    const double t = 0.5 * k * lag;
+    a.solve(state_at(t));
+    // The history starts at t = 0 and is a lag long only at t = L.
+    if (k < 2) {
+      EXPECT_EQ(a.workspace().deformation_rate_weight(), 0.0) << k;
+    } else {
+      EXPECT_NEAR(a.workspace().deformation_rate_weight(), 1.0 / lag, 1e-6 / lag) << k;
+    }
+    EXPECT_TRUE(a.workspace().wants_deformation(t));
+    a.workspace().accept_deformation(t);
+  }
+  const film::FilmState s = state_at(2.3 * lag);
+  const film::FilmLoads la = a.solve(s);
+  EXPECT_NEAR(a.workspace().deformation_rate_weight(), 1.0 / lag, 1e-6 / lag);
+  const double f_ref = std::max(std::abs(la.force_x), std::abs(la.force_y));
+  ASSERT_GT(f_ref, 1.0);
+
+  film::FilmWorkspace probe(m);
+  probe.warm_start_from(a.workspace());
+  const film::FilmLoads lp = film::solve(m, probe, s);
+  EXPECT_NEAR(lp.force_x, la.force_x, 1e-7 * f_ref);
+  EXPECT_NEAR(lp.force_y, la.force_y, 1e-7 * f_ref);
+
+  film::DeformationReference ref = a.workspace().make_deformation_reference();
+  ASSERT_TRUE(a.workspace().last_reference(ref));
+  EXPECT_NEAR(ref.time, 1.3 * lag, 1e-9 * lag);
+  film::FilmSolver c(std::make_shared<const film::FilmModel>(cs));
+  c.workspace().pin_deformation_reference(ref);
+  const film::FilmLoads lc = c.solve(s);
+  EXPECT_NEAR(c.workspace().deformation_rate_weight(), 1.0 / lag, 1e-6 / lag);
+  EXPECT_NEAR(lc.force_x, la.force_x, 1e-7 * f_ref);
+  EXPECT_NEAR(lc.force_y, la.force_y, 1e-7 * f_ref);
+  EXPECT_NEAR(lc.leakage_outer_poiseuille, la.leakage_outer_poiseuille,
+              1e-7 * std::abs(la.leakage_outer_poiseuille));
+
+  // Without the clock the same state is solved with the deformation instant, and the loads
+  // differ: the squeeze of the deformation's change carries load.
+  film::FilmSolver d(std::make_shared<const film::FilmModel>(cs));
+  const film::FilmLoads ld = d.solve(s);
+  EXPECT_EQ(d.workspace().deformation_rate_weight(), 0.0);
+  EXPECT_GT(std::abs(ld.force_y - la.force_y), 1e-3 * f_ref);
+  std::printf("transient history at 2.3 L: F_y %.6g N (probe %.6g, pinned %.6g, instant %.6g)\n",
+              la.force_y, lp.force_y, lc.force_y, ld.force_y);
+}
+
 // E → ∞ and α → 0: the coupled path (its assembly, loads, Newton or Picard loop) reproduces
 // the rigid, constant-viscosity film at a loaded pose with rough surfaces and cavitation, to
 // 1e−6 on forces, moments, leakage and friction (the bound; the differences are the

@@ -301,3 +301,92 @@ TEST(StiffIntegrator, CreepRestartsLeaveTheFailureRestartsTheirOwnBudget) {
   EXPECT_NEAR(y[0], std::sin(1.0), 1e-6);
   std::printf("%d creep and %d failure restarts\n", creep, failed);
 }
+
+// on_step (the transient deformation's clock, docs/theory.md): CVODE's steps one at a time.
+// The solution at the output times is the one CV_NORMAL gives (the same steps, the same
+// interpolation: to round-off, 1e−12 relative), the callback sees every accepted step once,
+// in increasing time, with the state CVODE accepted (on the exact solution to the
+// tolerance), and the steps it counts are the integrator's.
+TEST(StiffIntegrator, OnStepSeesEveryAcceptedStepAndLeavesTheSolutionAsItIs) {
+  const StiffSystem sys;
+  const Eigen::Vector3d y0(1.0, -2.0, 0.5);
+  auto rhs = [&](double, const double* y, double* ydot) {
+    Eigen::Map<Eigen::Vector3d> out(ydot);
+    out = sys.a * Eigen::Map<const Eigen::Vector3d>(y);
+  };
+  auto jac = [&](double, const double*, const double*, double* j) {
+    Eigen::Map<Eigen::Matrix3d> out(j);
+    out = sys.a;
+  };
+  dyn::StiffIntegrator plain(3, rhs, jac, options(1e-8));
+  dyn::StiffIntegrator stepped(3, rhs, jac, options(1e-8));
+  long calls = 0;
+  double last_t = 0.0;
+  double worst_step_error = 0.0;
+  stepped.on_step = [&](double t, const double* y) {
+    ++calls;
+    EXPECT_GT(t, last_t);
+    last_t = t;
+    const Eigen::Vector3d e = sys.exact(t, y0);
+    worst_step_error =
+        std::max(worst_step_error,
+                 (Eigen::Map<const Eigen::Vector3d>(y) - e).norm() / std::max(e.norm(), 1e-3));
+  };
+  plain.reset(0.0, y0.data());
+  stepped.reset(0.0, y0.data());
+  Eigen::Vector3d ya, yb;
+  for (double t : {1e-6, 1e-4, 1e-2, 0.5, 1.0, 3.0}) {
+    plain.advance_to(t, ya.data());
+    stepped.advance_to(t, yb.data());
+    EXPECT_LE((ya - yb).norm(), 1e-12 * std::max(ya.norm(), 1e-3)) << t;
+  }
+  EXPECT_EQ(calls, stepped.steps());
+  EXPECT_EQ(plain.steps(), stepped.steps());
+  EXPECT_GE(last_t, 3.0);  // the step that passed the last output time
+  EXPECT_LT(worst_step_error, 1e-5);
+}
+
+TEST(StiffIntegrator, OnStepKeepsTheStepLimitsAndNamesAFailureAtTheAcceptedStep) {
+  // The creeping problem of CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp, with
+  // on_step: the step limit is counted per call as CVODE counts it (three creep restarts,
+  // then the exact solution).
+  dyn::IntegratorOptions o;
+  o.relative_tolerance = 1e-10;
+  o.absolute_tolerance = {1e-12};
+  o.max_restarts = 3;
+  o.creep_steps = 20;
+  constexpr double kLambda = 1e3;
+  auto f = [](double t, const double* y, double* ydot) {
+    ydot[0] = -kLambda * (y[0] - std::sin(t)) + std::cos(t);
+  };
+  auto j = [](double, const double*, const double*, double* jac) { jac[0] = -kLambda; };
+  {
+    dyn::StiffIntegrator integ(1, f, j, o);
+    integ.on_step = [](double, const double*) {};
+    const double y0[1] = {0.0};
+    integ.reset(0.0, y0);
+    double y[1];
+    ASSERT_NO_THROW(integ.advance_to(1.0, y));
+    ASSERT_EQ(integ.stats().restarts.size(), 3u);
+    EXPECT_NE(integ.stats().restarts[0].reason.find("creeping (20 steps"), std::string::npos);
+    EXPECT_NEAR(y[0], std::sin(1.0), 1e-8);
+  }
+  {
+    // A pg::SolverError from the callback ends the integration, naming the step's time.
+    dyn::StiffIntegrator integ(1, f, j, o);
+    integ.on_step = [](double t, const double*) {
+      if (t > 0.25) throw pg::SolverError("film failed");
+    };
+    const double y0[1] = {0.0};
+    integ.reset(0.0, y0);
+    double y[1];
+    try {
+      integ.advance_to(1.0, y);
+      FAIL() << "no error";
+    } catch (const pg::SolverError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("at the accepted step: film failed"), std::string::npos) << what;
+      EXPECT_NE(what.find("t = 2."), std::string::npos) << what;  // t just past 0.25
+    }
+  }
+}
