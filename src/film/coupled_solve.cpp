@@ -1082,11 +1082,6 @@ void FilmWorkspace::clear_deformation_clock() {
   clock_.pinned = false;
 }
 
-void FilmWorkspace::set_deformation_clock(const DeformationClock& clock) {
-  if (!model_->transient_deformation()) return;
-  clock_ = clock;  // equal sizes: no allocation
-}
-
 bool FilmWorkspace::last_reference(DeformationReference& out) const {
   out.valid = false;
   if (!model_->transient_deformation() || inv_dt_ <= 0.0 || !geometry_valid_) return false;

@@ -66,7 +66,6 @@ class FilmWorkspace {
   /// accepted (a run's start, a restart from a state without a past).
   void clear_deformation_clock();
   const DeformationClock& deformation_clock() const { return clock_; }
-  void set_deformation_clock(const DeformationClock& clock);
   /// The reference the last solve stepped from, on its mesh (false, out.valid = false: it
   /// took the deformation as instant). `out` must come from make_deformation_reference().
   bool last_reference(DeformationReference& out) const;

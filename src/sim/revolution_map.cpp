@@ -63,7 +63,7 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
     };
     sample_refs_.assign(static_cast<std::size_t>(samples_),
                         workspace.film.make_deformation_reference());
-    saved_clock_ = workspace.film.deformation_clock();
+    sample_snapshots_.resize(static_cast<std::size_t>(samples_));
   }
   const double omega = model.omega();
   integrator_.describe_time = [omega](double t) {
@@ -95,13 +95,14 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
     interval_steps_[static_cast<std::size_t>(k)] = steps_now - steps_so_far_;
     steps_so_far_ = steps_now;
     std::copy(y.begin(), y.end(), states_.begin() + static_cast<std::ptrdiff_t>(k) * n_);
-    stored_ = k + 1;
     if (!sample_refs_.empty()) {
-      // The deformation this sample's film steps from, on its mesh: evaluate_samples() and
-      // the snapshots re-solve the film from it (one film evaluation per sample).
-      model_.evaluate(t, y.data(), workspace_);
+      // A transient deformation: the film at a sample depends on the run's history there,
+      // so the sample is evaluated now (one film evaluation each) and kept, with the
+      // reference it stepped from for the snapshots' re-solves (docs/theory.md).
+      sample_snapshots_[static_cast<std::size_t>(k)] = model_.evaluate(t, y.data(), workspace_);
       workspace_.film.last_reference(sample_refs_[static_cast<std::size_t>(k)]);
     }
+    stored_ = k + 1;
     if (const auto v = model_.micro_velocity(t, y.data())) {
       for (std::size_t i = 0; i < 4; ++i) rate_max_[i] = std::max(rate_max_[i], std::abs((*v)[i]));
     }
@@ -114,23 +115,12 @@ void RevolutionMap::evaluate_samples(int rev, std::vector<dynamics::PistonSnapsh
   out.clear();
   out.reserve(static_cast<std::size_t>(stored_));
   const double t0 = (rev - 1) * period_;
-  // Each sample's film steps from the deformation the run had there; the run's own clock is
-  // restored after (also when an evaluation throws).
   const bool transient = !sample_refs_.empty();
-  struct ClockGuard {
-    const RevolutionMap& map;
-    bool on;
-    ~ClockGuard() {
-      if (on) map.workspace_.film.set_deformation_clock(map.saved_clock_);
-    }
-  } guard{*this, transient};
-  if (transient) saved_clock_ = workspace_.film.deformation_clock();
   for (int k = 0; k < stored_; ++k) {
-    if (transient) {
-      workspace_.film.pin_deformation_reference(sample_refs_[static_cast<std::size_t>(k)]);
-    }
-    out.push_back(model_.evaluate(t0 + k * dt_, states_.data() + static_cast<std::size_t>(k * n_),
-                                  workspace_));
+    out.push_back(transient ? sample_snapshots_[static_cast<std::size_t>(k)]
+                            : model_.evaluate(t0 + k * dt_,
+                                              states_.data() + static_cast<std::size_t>(k * n_),
+                                              workspace_));
     out.back().shaft_angle = k * case_.output.sample_interval;
     out.back().integrator_steps = interval_steps_[static_cast<std::size_t>(k)];
   }

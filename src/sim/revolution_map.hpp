@@ -48,7 +48,9 @@ class RevolutionMap {
 
   /// The model evaluated at the samples of revolution `rev` stored by the last advance() (all
   /// of them unless it failed midway): one film solve or force balance each, in the map's
-  /// workspace; on a failing evaluation, those before it.
+  /// workspace; on a failing evaluation, those before it. With a transient deformation the
+  /// samples were evaluated during advance() (their film depends on the run's history) and
+  /// are returned as they were.
   void evaluate_samples(int rev, std::vector<dynamics::PistonSnapshot>& out) const;
 
   /// Largest |rate| of each micro-velocity over the last revolution (dynamic model).
@@ -71,11 +73,11 @@ class RevolutionMap {
   std::vector<double> states_;        // [samples × n] of the last revolution
   std::vector<long> interval_steps_;  // BDF steps in the interval ending at each sample
   std::vector<double> scales_;        // the model's state scales
-  // Transient deformation (docs/theory.md): the reference deformation each sample of the last
-  // revolution steps from, for evaluate_samples(), and the run's clock it restores after.
-  // Preallocated (copies of the workspace's references).
+  // Transient deformation (docs/theory.md): each sample of the last revolution evaluated as
+  // the run passed it (its film depends on the run's history there) and the reference
+  // deformation it stepped from (the snapshots re-solve from it). Preallocated.
+  std::vector<dynamics::PistonSnapshot> sample_snapshots_;
   std::vector<film::DeformationReference> sample_refs_;
-  mutable film::DeformationClock saved_clock_;
   long steps_so_far_ = 0;
   int stored_ = 0;
   std::array<double, 4> rate_max_{};

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "io/loader.hpp"
@@ -147,4 +148,44 @@ TEST(PumpSimulation, CoarseStartIsSkippedOnACoarseMesh) {
   ASSERT_EQ(m.result.status, pg::RunStatus::kConverged);
   EXPECT_FALSE(m.result.coarse_start.used);
   EXPECT_NE(m.result.coarse_start.note.find("not finer"), std::string::npos);
+}
+
+// A transient deformation (docs/theory.md) through the whole run: the integrator's steps one
+// by one, the history accepted at its steps, each sample evaluated as the run passes it. With
+// bodies 1e6 times stiffer than steel (a local bed of 1e−6 nm/MPa: δ ~ 1e−14 m) it must
+// reproduce the same bodies with the deformation instant: the same revolutions and the
+// means to 1e−3 (both runs stop at the periodic tolerance 0.01, which leaves the means
+// uncertain at that level, cf. HalvingTheIntegratorTolerancesChangesTheMeansLittle;
+// measured 6e−5, 2.4e−4 and 5e−6). (Against the rigid run the min MOFT differs by 2.6 %,
+// at 100° instead of 83°, for either: two near-equal minima and the same periodic
+// tolerance, not the transient term.) The samples after the first lag step from a history
+// (their references are valid), and the reference at 90° is a lag back.
+TEST(PumpSimulation, TransientDeformationOfStiffBodiesReproducesTheInstantOne) {
+  const std::vector<std::string> stiff = {"elastic.model=\"local\"",
+                                          "elastic.bore_compliance=1e-6 nm/MPa",
+                                          "elastic.piston_compliance=1e-6 nm/MPa"};
+  std::vector<std::string> transient = stiff;
+  transient.push_back("elastic.deformation_rate=\"transient\"");
+  const Means r = run(stiff);
+  const Means t = run(transient);
+  ASSERT_EQ(r.result.status, pg::RunStatus::kConverged) << r.result.failure;
+  ASSERT_EQ(t.result.status, pg::RunStatus::kConverged) << t.result.failure;
+  EXPECT_EQ(t.result.revolutions, r.result.revolutions);
+  constexpr double kPeriodicTol = 1e-3;
+  EXPECT_LT(rel(t.friction_power, r.friction_power), kPeriodicTol);
+  EXPECT_LT(rel(t.leakage, r.leakage), kPeriodicTol);
+  EXPECT_LT(rel(t.moft_min, r.moft_min), kPeriodicTol);
+  ASSERT_EQ(t.result.samples.size(), 720u);
+  ASSERT_EQ(t.result.sample_references.size(), 720u);
+  EXPECT_TRUE(r.result.sample_references.empty());
+  EXPECT_FALSE(t.result.sample_references[0].valid);  // the run's start: no history yet
+  const auto& ref90 = t.result.sample_references[180];
+  ASSERT_TRUE(ref90.valid);
+  const double lag = 0.1 * std::numbers::pi / 180.0 / (1500.0 * 2 * std::numbers::pi / 60.0);
+  EXPECT_NEAR(t.result.samples[180].time - ref90.time, lag, 1e-9);
+  std::printf(
+      "transient against instant, stiff bodies: friction power %.3e, leakage %.3e, min "
+      "MOFT %.3e\n",
+      rel(t.friction_power, r.friction_power), rel(t.leakage, r.leakage),
+      rel(t.moft_min, r.moft_min));
 }
