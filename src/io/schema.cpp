@@ -672,13 +672,14 @@ std::vector<Field> build_schema() {
            "have no past and take the deformation as instant."},
       {"ignored", "transient"}, [](auto& c) -> auto& { return c.elastic.deformation_rate; }));
   f.push_back(quantity(
-      Spec{"elastic.deformation_step", P::kDefaulted, "\"0.1 deg\"",
-           "Shortest backward-Euler step of a transient deformation, as a shaft angle (0.1 deg "
-           "is 11 µs at 1500 rpm): a solve steps from the newest accepted deformation at least "
-           "this far back, and takes the deformation as instant until there is one (the first "
-           "step of a run). Steps much shorter than the bodies' relaxation times are accurate "
-           "(0.3–20 ms on the EHD baseline, docs/theory.md); far shorter ones make the coupled "
-           "solve ill-conditioned (the deformation's error over the step is a squeeze rate)."},
+      Spec{"elastic.deformation_step", P::kDefaulted, "\"0.5 deg\"",
+           "The lag L of a transient deformation's backward-Euler step, as a shaft angle (0.5 "
+           "deg is 56 µs at 1500 rpm): ∂δ/∂t ≈ (δ(t) − δ(t − L))/L, δ(t − L) from the run's "
+           "history; the deformation is instant until the history is L long (the start of a "
+           "run). Much shorter than the bodies' relaxation times (0.3–20 ms on the EHD "
+           "baseline, docs/theory.md) it is accurate to O(L/τ); a shorter L makes the coupled "
+           "solves harder (the deformation's error over L is a squeeze rate): the EHD "
+           "baseline's first 85 deg took 1300 s at 0.1 deg and 150 deg 540 s at 0.5 deg."},
       u::kAngle, "deg", right_open(0.0, 360.0 * kDeg),
       [](auto& c) -> auto& { return c.elastic.deformation_step; }));
   f.push_back(optional_quantity(

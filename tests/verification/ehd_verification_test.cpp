@@ -326,7 +326,7 @@ TEST(EhdVerification, TransientWinklerBoreRelaxesAtTheDiffusionTimeWithFirstOrde
 
 // The transient deformation's history and its hand-over (docs/theory.md): a local bed at
 // the example pose moving in ζ and e_y, solved at accepted times 0, L/2, …, 2L (L the lag,
-// elastic.deformation_step = 0.1 deg) and then at 2.3 L, which steps from the history at
+// elastic.deformation_step, 0.5 deg by default) and then at 2.3 L, which steps from the history at
 // 1.3 L (between the entries at L and 1.5 L) over L. The same solve in a workspace warm-
 // started from it (the dynamic model's probe) and in a fresh one with the reference pinned
 // (an output sample, a snapshot) gives the same loads: to 1e−7 of F_ref, the coupled
@@ -340,11 +340,12 @@ TEST(EhdVerification, TransientHistoryIsHandedOnToProbesAndPinnedResolves) {
   film::FilmSolver a(cs);
   const film::FilmModel& m = a.model();
   const double lag = m.transient_lag();
-  EXPECT_NEAR(lag, 0.1 * kPi / 180.0 / cs.pump.shaft_speed, 1e-18);
+  EXPECT_NEAR(lag, cs.elastic.deformation_step / cs.pump.shaft_speed, 1e-18);
+  EXPECT_NEAR(cs.elastic.deformation_step, 0.5 * kPi / 180.0, 1e-15);  // the documented default
   const auto state_at = [&](double t) {
     film::FilmState s = example_state(m);
     s.time = t;
-    s.ecc_y += 2e-6 * t / lag;  // 2 µm per lag: a squeeze of about 0.2 m/s
+    s.ecc_y += 2e-6 * t / lag;  // 2 µm per lag: a squeeze of about 0.04 m/s
     s.ecc_y_rate = 2e-6 / lag;
     return s;
   };

@@ -156,7 +156,7 @@ TEST(PumpSimulation, CoarseStartIsSkippedOnACoarseMesh) {
 // reproduce the same bodies with the deformation instant: the same revolutions and the
 // means to 1e−3 (both runs stop at the periodic tolerance 0.01, which leaves the means
 // uncertain at that level, cf. HalvingTheIntegratorTolerancesChangesTheMeansLittle;
-// measured 6e−5, 2.4e−4 and 5e−6). (Against the rigid run the min MOFT differs by 2.6 %,
+// measured 3.7e−4, 1.2e−4 and 1.7e−5). (Against the rigid run the min MOFT differs by 2.6 %,
 // at 100° instead of 83°, for either: two near-equal minima and the same periodic
 // tolerance, not the transient term.) The samples after the first lag step from a history
 // (their references are valid), and the reference at 90° is a lag back.
@@ -181,7 +181,8 @@ TEST(PumpSimulation, TransientDeformationOfStiffBodiesReproducesTheInstantOne) {
   EXPECT_FALSE(t.result.sample_references[0].valid);  // the run's start: no history yet
   const auto& ref90 = t.result.sample_references[180];
   ASSERT_TRUE(ref90.valid);
-  const double lag = 0.1 * std::numbers::pi / 180.0 / (1500.0 * 2 * std::numbers::pi / 60.0);
+  // elastic.deformation_step's default, 0.5°, at 1500 rpm.
+  const double lag = 0.5 * std::numbers::pi / 180.0 / (1500.0 * 2 * std::numbers::pi / 60.0);
   EXPECT_NEAR(t.result.samples[180].time - ref90.time, lag, 1e-9);
   std::printf(
       "transient against instant, stiff bodies: friction power %.3e, leakage %.3e, min "
