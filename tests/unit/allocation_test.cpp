@@ -131,10 +131,23 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
   // velocity sensitivities) and with deformable ones (the finite-element path with a synthetic
   // circulant operator, and the local bed: Newton–Krylov): the iterations, the transfers and the
   // FFTs allocate nothing once the workspace is built.
-  for (const char* model : {"rigid", "local", "finite_element"}) {
+  // The transient deformation's history (docs/theory.md) too: solves a third of the lag
+  // apart, each accepted, so that both of its branches (one step from the newest entry, and
+  // interpolation between two) run, and a sample's reference kept and pinned.
+  struct Variant {
+    const char* model;
+    bool transient;
+  };
+  for (const Variant v :
+       {Variant{"rigid", false}, Variant{"local", false}, Variant{"finite_element", false},
+        Variant{"local", true}, Variant{"finite_element", true}}) {
+    const char* model = v.model;
+    const bool transient = v.transient;
     const pg::io::Case c = pg::io::load_case(pg::testing::baseline_case(),
                                              {std::string("elastic.model=\"") + model + "\"",
-                                              "fluid.viscosity_law=\"roelands\""})
+                                              "fluid.viscosity_law=\"roelands\"",
+                                              std::string("elastic.deformation_rate=\"") +
+                                                  (transient ? "transient" : "ignored") + "\""})
                                .value;
     auto g = std::make_shared<pg::film::GapElasticity>();
     g->model = c.elastic.model;
@@ -158,20 +171,39 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
     }
     if (c.elastic.model == pg::io::ElasticModel::kRigid) g = nullptr;  // μ(p) alone
     pg::film::FilmSolver solver(std::make_shared<const pg::film::FilmModel>(c, nullptr, g));
+    const double lag = solver.model().transient_lag();
     auto state = [&](int k) {
       pg::film::FilmState s = solver.nominal_state(kTwoPi * k / kAngles);
       s.ecc_y = 3e-6;
       s.tilt_x = 2e-4;
+      s.time = k * lag / 3.0;
       return s;
     };
+    auto& ws = solver.workspace();
+    pg::film::DeformationReference kept = ws.make_deformation_reference();
     solver.solve(state(0));  // first use of the bands
+    ws.accept_deformation(0.0);
+    int stepped = 0;
     const long n = allocations_during([&] {
-      for (int k = 0; k < kAngles; ++k) {
+      for (int k = 1; k < kAngles; ++k) {
         const auto& r = solver.solve(state(k));
         EXPECT_GE(r.coupled_iterations, g ? 1 : 0);
         if (!g) solver.velocity_derivatives();
+        if (transient) {
+          if (ws.deformation_rate_weight() > 0.0) ++stepped;
+          ws.accept_deformation(state(k).time);
+          if (k == kAngles / 2) ws.last_reference(kept);
+        }
+      }
+      if (transient) {
+        ws.pin_deformation_reference(kept);
+        solver.solve(state(kAngles / 2));
       }
     });
-    EXPECT_EQ(n, 0) << model;
+    EXPECT_EQ(n, 0) << model << (transient ? " (transient)" : "");
+    if (transient) {
+      EXPECT_TRUE(kept.valid);
+      EXPECT_GE(stepped, kAngles - 4) << model;  // all but the first lag's
+    }
   }
 }
