@@ -1065,7 +1065,12 @@ void FilmWorkspace::accept_deformation(double time) {
   }
   if (clock_.pinned) clear_deformation_clock();
   clock_.newest = (clock_.newest + 1) % DeformationClock::kSize;
-  DeformationReference& r = clock_.refs[static_cast<std::size_t>(clock_.newest)];
+  record_reference(time, delta_, clock_.refs[static_cast<std::size_t>(clock_.newest)]);
+}
+
+// r = (time, the current mesh, the nodal field): the sizes are the workspace's (no allocation).
+void FilmWorkspace::record_reference(double time, const Eigen::VectorXd& field,
+                                     DeformationReference& r) const {
   r.valid = true;
   r.time = time;
   r.row_lo = fem_.row_lo();
@@ -1073,7 +1078,7 @@ void FilmWorkspace::accept_deformation(double time) {
   std::copy(theta_.begin(), theta_.end(), r.theta.begin());
   const auto& y = fem_.row_y();
   std::copy(y.begin(), y.end(), r.zeta.begin());
-  std::copy(delta_.begin(), delta_.end(), r.delta.begin());
+  std::copy(field.begin(), field.end(), r.delta.begin());
 }
 
 void FilmWorkspace::clear_deformation_clock() {
@@ -1085,14 +1090,7 @@ void FilmWorkspace::clear_deformation_clock() {
 bool FilmWorkspace::last_reference(DeformationReference& out) const {
   out.valid = false;
   if (!model_->transient_deformation() || inv_dt_ <= 0.0 || !geometry_valid_) return false;
-  out.valid = true;
-  out.time = last_state_.time - 1.0 / inv_dt_;
-  out.row_lo = fem_.row_lo();
-  out.row_hi = fem_.row_hi();
-  std::copy(theta_.begin(), theta_.end(), out.theta.begin());
-  const auto& y = fem_.row_y();
-  std::copy(y.begin(), y.end(), out.zeta.begin());
-  std::copy(delta_ref_.begin(), delta_ref_.end(), out.delta.begin());
+  record_reference(last_state_.time - 1.0 / inv_dt_, delta_ref_, out);
   return true;
 }
 

@@ -156,6 +156,7 @@ class FilmWorkspace {
   // interpolated to the nodes placed for s); inv_dt_ = 0 with no such reference.
   void transient_reference(const FilmModel& m, const FilmState& s);
   void add_reference(const DeformationReference& r, double weight);
+  void record_reference(double time, const Eigen::VectorXd& field, DeformationReference& r) const;
   // node_load_ (p + p_c) → response_bore_, response_piston_ over the gap's nodes.
   void elastic_response(const FilmModel& m, const FilmState& s);
   void remove_rigid_motion(std::span<double> patch_delta) const;

@@ -252,23 +252,30 @@ TEST(StiffIntegrator, RepeatedRecoverableFailuresAreRestartedFromTheLastReachedS
   }
 }
 
-TEST(StiffIntegrator, CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp) {
-  // y' = −λ (y − sin t) + cos t, y(0) = 0: y = sin t. At rtol 1e-10 one advance over
-  // [0, 1] takes far more than 20 steps, so with a creep limit of 20 every call "creeps":
-  // the first three are restarts (reason named), then the limit is dropped and the
-  // integration finishes on the exact solution instead of failing.
+namespace {
+// y' = −λ (y − sin t) + cos t, y(0) = 0: y = sin t. At rtol 1e-10 one advance over [0, 1]
+// takes far more than 20 steps, so with a creep limit of 20 every call "creeps".
+constexpr double kCreepLambda = 1e3;
+std::unique_ptr<dyn::StiffIntegrator> creeping_integrator() {
   dyn::IntegratorOptions o;
   o.relative_tolerance = 1e-10;
   o.absolute_tolerance = {1e-12};
   o.max_restarts = 3;
   o.creep_steps = 20;
-  constexpr double kLambda = 1e3;
-  dyn::StiffIntegrator integ(
+  return std::make_unique<dyn::StiffIntegrator>(
       1,
       [](double t, const double* y, double* f) {
-        f[0] = -kLambda * (y[0] - std::sin(t)) + std::cos(t);
+        f[0] = -kCreepLambda * (y[0] - std::sin(t)) + std::cos(t);
       },
-      [](double, const double*, const double*, double* j) { j[0] = -kLambda; }, o);
+      [](double, const double*, const double*, double* j) { j[0] = -kCreepLambda; }, o);
+}
+}  // namespace
+
+TEST(StiffIntegrator, CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp) {
+  // The first three creeping calls are restarts (reason named), then the limit is dropped
+  // and the integration finishes on the exact solution instead of failing.
+  auto owned = creeping_integrator();
+  dyn::StiffIntegrator& integ = *owned;
   const double y0[1] = {0.0};
   integ.reset(0.0, y0);
   double y[1];
@@ -347,41 +354,30 @@ TEST(StiffIntegrator, OnStepSeesEveryAcceptedStepAndLeavesTheSolutionAsItIs) {
 }
 
 TEST(StiffIntegrator, OnStepKeepsTheStepLimitsAndNamesAFailureAtTheAcceptedStep) {
-  // The creeping problem of CreepingIsRestartedAndThenToleratedOnceRestartsAreUsedUp, with
-  // on_step: the step limit is counted per call as CVODE counts it (three creep restarts,
-  // then the exact solution).
-  dyn::IntegratorOptions o;
-  o.relative_tolerance = 1e-10;
-  o.absolute_tolerance = {1e-12};
-  o.max_restarts = 3;
-  o.creep_steps = 20;
-  constexpr double kLambda = 1e3;
-  auto f = [](double t, const double* y, double* ydot) {
-    ydot[0] = -kLambda * (y[0] - std::sin(t)) + std::cos(t);
-  };
-  auto j = [](double, const double*, const double*, double* jac) { jac[0] = -kLambda; };
+  // The creeping problem with on_step: the step limit is counted per call as CVODE counts
+  // it (three creep restarts, then the exact solution).
   {
-    dyn::StiffIntegrator integ(1, f, j, o);
-    integ.on_step = [](double, const double*) {};
+    auto integ = creeping_integrator();
+    integ->on_step = [](double, const double*) {};
     const double y0[1] = {0.0};
-    integ.reset(0.0, y0);
+    integ->reset(0.0, y0);
     double y[1];
-    ASSERT_NO_THROW(integ.advance_to(1.0, y));
-    ASSERT_EQ(integ.stats().restarts.size(), 3u);
-    EXPECT_NE(integ.stats().restarts[0].reason.find("creeping (20 steps"), std::string::npos);
+    ASSERT_NO_THROW(integ->advance_to(1.0, y));
+    ASSERT_EQ(integ->stats().restarts.size(), 3u);
+    EXPECT_NE(integ->stats().restarts[0].reason.find("creeping (20 steps"), std::string::npos);
     EXPECT_NEAR(y[0], std::sin(1.0), 1e-8);
   }
   {
     // A pg::SolverError from the callback ends the integration, naming the step's time.
-    dyn::StiffIntegrator integ(1, f, j, o);
-    integ.on_step = [](double t, const double*) {
+    auto integ = creeping_integrator();
+    integ->on_step = [](double t, const double*) {
       if (t > 0.25) throw pg::SolverError("film failed");
     };
     const double y0[1] = {0.0};
-    integ.reset(0.0, y0);
+    integ->reset(0.0, y0);
     double y[1];
     try {
-      integ.advance_to(1.0, y);
+      integ->advance_to(1.0, y);
       FAIL() << "no error";
     } catch (const pg::SolverError& e) {
       const std::string what = e.what();
