@@ -8,8 +8,9 @@
 // A model is immutable and may be shared; every evaluation writes only into the workspace
 // it is given (make_workspace()), which holds the film workspace and the model's own warm
 // starts. An evaluation is a function of (t, y) and that workspace (with a transient
-// deformation, of the deformation's history in it, which only accept_step() advances). A periodic-orbit solver
-// (docs/architecture.md) drives a model through the same rhs/jacobian calls.
+// deformation, of the deformation's history in it, which only accept_step() advances). A
+// periodic-orbit solver (docs/architecture.md) drives a model through the same rhs/jacobian
+// calls.
 #pragma once
 
 #include <array>
