@@ -111,9 +111,9 @@ void warn_if_viscosity_capped(const sim::RunResult& r) {
   fmt::print(stderr,
              "warning: μ(p) is at its cap of {:g} μ0 in {} of {} samples (up to {:.3g} % of the "
              "gap): there the film's reduced pressure exceeds the viscosity law's limit and the "
-             "pressures are the cap's, not the oil's; with rigid bodies at edge contact expect "
-             "this (timeseries: viscosity_capped_area_fraction; docs/theory.md, piezoviscous "
-             "limit)\n",
+             "pressures are the cap's, not the oil's; expected at edge contact with rigid bodies "
+             "and in the Hertzian films of elastic ones (timeseries: "
+             "viscosity_capped_area_fraction; docs/theory.md, piezoviscous limit)\n",
              film::FilmModel::kMaxViscosityRatio, capped, r.samples.size(), 100 * largest);
 }
 
