@@ -230,6 +230,8 @@ Diagnosis diagnose(const io::Case& c, const std::vector<double>& changes,
     d.kind = "growing whirl";
   } else if (whirl) {
     d.kind = "sustained whirl";
+  } else if (ratios == 0 && nk < 3) {
+    d.kind = "too few revolutions";  // one change, no tail: nothing to call a trend
   } else {
     d.kind = "irregular";
   }
@@ -241,6 +243,11 @@ Diagnosis diagnose(const io::Case& c, const std::vector<double>& changes,
         d.contraction, std::max(d.revolutions_needed, 1), c.periodic.tolerance);
   } else if (d.kind == "period doubling") {
     t += "each revolution repeats the one before the last, not the last";
+  } else if (d.kind == "too few revolutions") {
+    t += fmt::format(
+        "{} revolution(s) give no trend (last change {:.3g}); allow more "
+        "(periodic.max_revolutions)",
+        changes.size(), changes.empty() ? 0.0 : changes.back());
   } else {
     t += fmt::format("the change per revolution goes {:.3f}× a revolution", d.contraction);
   }

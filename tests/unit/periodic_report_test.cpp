@@ -55,6 +55,25 @@ pg::io::Case tolerance_case() {
 
 }  // namespace
 
+TEST(PeriodicDiagnosis, OneRevolutionIsTooFewForATrend) {
+  // periodic.max_revolutions = 1: one change, one kept revolution. Before, this read
+  // "irregular: the change per revolution goes 0.000× a revolution".
+  auto s = make(0.8, 0.0);
+  s.changes.resize(1);
+  std::vector<pg::sim::TailSample> one;
+  for (const auto& t : s.tail) {
+    if (t.revolution == s.tail.front().revolution) one.push_back(t);
+  }
+  const auto d = pg::sim::diagnose(tolerance_case(), s.changes, {}, one);
+  EXPECT_EQ(d.kind, "too few revolutions") << d.text;
+  EXPECT_NE(d.text.find("1 revolution(s) give no trend"), std::string::npos) << d.text;
+  EXPECT_NE(d.text.find("periodic.max_revolutions"), std::string::npos) << d.text;
+  // Two changes are a trend again.
+  auto two = make(0.8, 0.0);
+  two.changes.resize(2);
+  EXPECT_NE(pg::sim::diagnose(tolerance_case(), two.changes, {}, one).kind, "too few revolutions");
+}
+
 TEST(PeriodicDiagnosis, GeometricDecayWithoutWhirlIsSlowConvergenceWithRevolutionsNeeded) {
   const auto s = make(0.8, 0.0);
   const auto d = pg::sim::diagnose(tolerance_case(), s.changes, {}, s.tail);
