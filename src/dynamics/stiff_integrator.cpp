@@ -371,9 +371,7 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
       ++taken;
       try {
         on_step(t_cur, N_VGetArrayPointer(m.y));
-      } catch (const Interrupted&) {
-        throw;
-      } catch (const SolverError& e) {
+      } catch (const SolverError& e) {  // pg::Interrupted is not one: it passes as it is
         throw SolverError(fmt::format("integration failed at {}: at the accepted step: {}",
                                       describe_time(t_cur), e.what()));
       }

@@ -1021,28 +1021,33 @@ void FilmWorkspace::transient_reference(const FilmModel& m, const FilmState& s) 
 void FilmWorkspace::add_reference(const DeformationReference& r, double weight) {
   if (weight == 0.0) return;
   const int nt = fem_.n_theta();
-  const auto& y = fem_.row_y();
-  const auto lo = r.zeta.begin() + r.row_lo;
-  const auto hi = r.zeta.begin() + r.row_hi + 1;
+  // Each current column's bracket in r's columns (which increase from 0 to 2π), once.
   for (int i = 0; i < nt; ++i) {
-    // r's columns increase from 0 to 2π.
     const double th = theta_[static_cast<std::size_t>(i)];
     const auto it = std::upper_bound(r.theta.begin(), r.theta.end(), th);
     const int a = std::clamp(static_cast<int>(it - r.theta.begin()) - 1, 0, nt - 1);
     const double t0 = r.theta[static_cast<std::size_t>(a)];
     const double t1 = r.theta[static_cast<std::size_t>(a) + 1];
-    const double wa = std::clamp((th - t0) / (t1 - t0), 0.0, 1.0);
-    const int a1 = (a + 1) % nt;
-    for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
-      const double z = y[static_cast<std::size_t>(j)];
-      const int b = std::clamp(static_cast<int>(std::upper_bound(lo, hi, z) - r.zeta.begin()) - 1,
-                               r.row_lo, r.row_hi - 1);
-      const double z0 = r.zeta[static_cast<std::size_t>(b)];
-      const double z1 = r.zeta[static_cast<std::size_t>(b) + 1];
-      const double wb = std::clamp((z - z0) / (z1 - z0), 0.0, 1.0);
-      const auto at = [&](int col, int row) {
-        return r.delta[static_cast<std::size_t>(fem_.node(col, row))];
-      };
+    ref_column_[static_cast<std::size_t>(i)] = a;
+    ref_column_weight_[static_cast<std::size_t>(i)] = std::clamp((th - t0) / (t1 - t0), 0.0, 1.0);
+  }
+  const auto& y = fem_.row_y();
+  const auto lo = r.zeta.begin() + r.row_lo;
+  const auto hi = r.zeta.begin() + r.row_hi + 1;
+  const auto at = [&](int col, int row) {
+    return r.delta[static_cast<std::size_t>(fem_.node(col, row))];
+  };
+  for (int j = fem_.row_lo(); j <= fem_.row_hi(); ++j) {
+    const double z = y[static_cast<std::size_t>(j)];
+    const int b = std::clamp(static_cast<int>(std::upper_bound(lo, hi, z) - r.zeta.begin()) - 1,
+                             r.row_lo, r.row_hi - 1);
+    const double z0 = r.zeta[static_cast<std::size_t>(b)];
+    const double z1 = r.zeta[static_cast<std::size_t>(b) + 1];
+    const double wb = std::clamp((z - z0) / (z1 - z0), 0.0, 1.0);
+    for (int i = 0; i < nt; ++i) {
+      const int a = ref_column_[static_cast<std::size_t>(i)];
+      const int a1 = (a + 1) % nt;
+      const double wa = ref_column_weight_[static_cast<std::size_t>(i)];
       delta_ref_[fem_.node(i, j)] +=
           weight * ((1.0 - wb) * ((1.0 - wa) * at(a, b) + wa * at(a1, b)) +
                     wb * ((1.0 - wa) * at(a, b + 1) + wa * at(a1, b + 1)));

@@ -120,6 +120,8 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
         r.delta.assign(static_cast<std::size_t>(n), 0.0);
       }
       delta_ref_ = Eigen::VectorXd::Zero(n);
+      ref_column_.assign(static_cast<std::size_t>(nt), 0);
+      ref_column_weight_.assign(static_cast<std::size_t>(nt), 0.0);
     }
     for (auto& h : history_) h = converged_;
     // The full-system Newton's storage (docs/theory.md, coupled solver): dense over the

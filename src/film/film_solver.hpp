@@ -65,7 +65,6 @@ class FilmWorkspace {
   /// Forgets the clock: the next solves take the deformation as instant, until one is
   /// accepted (a run's start, a restart from a state without a past).
   void clear_deformation_clock();
-  const DeformationClock& deformation_clock() const { return clock_; }
   /// The reference the last solve stepped from, on its mesh (false, out.valid = false: it
   /// took the deformation as instant). `out` must come from make_deformation_reference().
   bool last_reference(DeformationReference& out) const;
@@ -258,6 +257,8 @@ class FilmWorkspace {
   DeformationClock clock_;
   Eigen::VectorXd delta_ref_;
   double inv_dt_ = 0.0;
+  std::vector<int> ref_column_;            // add_reference(): each column's bracket in r's
+  std::vector<double> ref_column_weight_;  // and its weight
   // A converged coupled solve: its deformation (nodal, and the bodies' patch fields), nodal
   // pressure, cavitated set and state.
   struct ConvergedFilm {

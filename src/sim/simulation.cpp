@@ -202,14 +202,12 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
     result.samples.clear();
     result.sample_references.clear();
     if (evaluate_samples_ && rev > 0) {
-      // The references first: a failing evaluation keeps the samples before it.
+      map.evaluate_samples(rev, result.samples);
+      // A transient deformation: each stored sample's reference, for the snapshots.
       const auto& refs = map.sample_references();
       if (!refs.empty()) {
-        result.sample_references.assign(
-            refs.begin(),
-            refs.begin() + std::min<std::ptrdiff_t>(map.stored_samples(), std::ssize(refs)));
+        result.sample_references.assign(refs.begin(), refs.begin() + map.stored_samples());
       }
-      map.evaluate_samples(rev, result.samples);
     }
   };
   int last_rev = 0;
