@@ -54,6 +54,7 @@ struct RunOptions {
   std::string out_dir;     // "" = results/<case name>
   bool quiet = false;      // no progress output
   bool overwrite = false;  // replace an existing result folder whole
+  bool rigid_reference = false;  // bench: also time the case rigid, constant viscosity
   std::string command_line;
 };
 

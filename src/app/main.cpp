@@ -66,6 +66,9 @@ int run(int argc, char** argv) {
   bench_cmd->add_option("case", bench.case_path, "Case file (TOML)")->required();
   bench_cmd->add_option("--set", bench.overrides,
                         "Override a case key: --set KEY=VALUE (repeatable)");
+  bench_cmd->add_flag("--rigid-reference", bench.rigid_reference,
+                      "Then time the same case with rigid bodies, constant viscosity and a "
+                      "Newtonian shear, and print the ratios");
 
   pg::app::ElasticOptions elastic;
   auto* elastic_cmd = app.add_subcommand(

@@ -6,8 +6,12 @@
 #include <filesystem>
 #include <functional>
 #include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "app/api.hpp"
@@ -239,13 +243,20 @@ int run_simulation(const RunOptions& options) {
   return r.status == RunStatus::kInterrupted ? interrupt_exit_code() : kExitFailure;
 }
 
-int run_bench(const RunOptions& options) {
-  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
-  const io::Case& c = loaded.value;
-  fmt::print("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
-             io::choice_name(c, "dynamics.model"), io::choice_name(c, "film.mesh"),
-             c.film.elements_circumferential, c.film.elements_axial);
-  ensure_elastic_operators(options.case_path, options.overrides, c, options.quiet);
+namespace {
+
+// One timed run of `bench`, printed as its block; what the rigid reference is compared on.
+struct BenchFigures {
+  bool periodic = false;
+  double wall_time_s = 0.0;
+  double per_revolution_s = 0.0;
+  double per_film_solve_ms = 0.0;
+  std::string failure;
+};
+
+BenchFigures bench_once(const io::Case& c, const std::string& case_path,
+                        const std::vector<std::string>& overrides, bool quiet) {
+  ensure_elastic_operators(case_path, overrides, c, quiet);
   sim::Simulation simulation(c);
   const sim::RunResult r = simulation.run();
   const double revs = std::max(r.revolutions, 1);
@@ -287,13 +298,57 @@ int run_bench(const RunOptions& options) {
              r.film_solves > 0
                  ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)
                  : 0.0);
+  BenchFigures f;
+  f.periodic = is_periodic(r.status);
+  f.wall_time_s = r.wall_time_s;
+  f.per_revolution_s = own_time / revs;
+  f.per_film_solve_ms =
+      r.film_solves > 0 ? 1e3 * own_time / static_cast<double>(r.film_solves) : 0.0;
+  f.failure = r.failure;
   fmt::print(
       "  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
-      r.film_solves > 0 ? 1e3 * own_time / static_cast<double>(r.film_solves) : 0.0);
-  if (!is_periodic(r.status)) {
-    fmt::print(stderr, "error: {}\n", r.failure);
+      f.per_film_solve_ms);
+  return f;
+}
+
+// The rigid reference of `bench --rigid-reference` (docs/user-guide.md, bench): the same
+// case with rigid bodies, the paper's constant viscosity and a Newtonian shear.
+const std::vector<std::string> kRigidReference = {
+    "elastic.model=\"rigid\"", "fluid.viscosity_law=\"constant\"", "fluid.shear_limit=\"none\""};
+
+}  // namespace
+
+int run_bench(const RunOptions& options) {
+  const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
+  const io::Case& c = loaded.value;
+  // The reference's case is loaded (and checked) before the timed run: a bad override fails
+  // at once, not after minutes.
+  std::vector<std::string> reference_overrides = options.overrides;
+  reference_overrides.insert(reference_overrides.end(), kRigidReference.begin(),
+                             kRigidReference.end());
+  std::optional<io::Case> reference;
+  if (options.rigid_reference) {
+    reference = load_checked_case(options.case_path, reference_overrides).value;
+  }
+  fmt::print("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
+             io::choice_name(c, "dynamics.model"), io::choice_name(c, "film.mesh"),
+             c.film.elements_circumferential, c.film.elements_axial);
+  const BenchFigures f = bench_once(c, options.case_path, options.overrides, options.quiet);
+  if (!f.periodic) {
+    fmt::print(stderr, "error: {}\n", f.failure);
     return kExitFailure;
   }
+  if (!reference) return kExitOk;
+  fmt::print("rigid reference in the same sitting: {}\n", fmt::join(kRigidReference, " "));
+  const BenchFigures g = bench_once(*reference, options.case_path, reference_overrides, true);
+  if (!g.periodic) {
+    fmt::print(stderr, "error: the rigid reference: {}\n", g.failure);
+    return kExitFailure;
+  }
+  fmt::print("  case / rigid reference     wall time {:.1f}×, per revolution {:.1f}×, per film "
+             "solve {:.1f}×\n",
+             f.wall_time_s / g.wall_time_s, f.per_revolution_s / g.per_revolution_s,
+             g.per_film_solve_ms > 0 ? f.per_film_solve_ms / g.per_film_solve_ms : 0.0);
   return kExitOk;
 }
 

@@ -181,6 +181,31 @@ TEST(BenchCli, PrintsPerRevolutionCounts) {
   }
 }
 
+// --rigid-reference times the same case again with rigid bodies, constant viscosity and a
+// Newtonian shear and prints the ratios (the issue-17 speed bound is stated against that
+// run). A Roelands case, so that the reference's overrides change something.
+TEST(BenchCli, RigidReferencePrintsTheRatios) {
+  const auto dir = scratch_dir("bench-ref");
+  const auto r = run_cli("bench " + quoted(baseline_case()) +
+                             " --set film.elements_circumferential=12 --set film.elements_axial=8"
+                             " --set 'dynamics.model=\"quasistatic\"'"
+                             " --set 'fluid.viscosity_law=\"roelands\"' --rigid-reference",
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto ref = r.out.find("rigid reference in the same sitting");
+  ASSERT_NE(ref, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fluid.viscosity_law=\"constant\"", ref), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("converged", ref), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("case / rigid reference     wall time"), std::string::npos) << r.out;
+  // A bad override is refused before anything is timed.
+  const auto bad = run_cli("bench " + quoted(baseline_case()) +
+                               " --set bore.clearance=\"-1 um\" --rigid-reference",
+                           dir);
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("bore.clearance"), std::string::npos);
+  EXPECT_EQ(bad.out.find("status"), std::string::npos) << bad.out;
+}
+
 // The quasistatic model with a coupled film (local bodies): its force balance is closed to
 // elastic.tolerance, the accuracy of the coupled film's loads, not to the rigid film's 1e-8
 // (with that, the balance stalled at 1.4e-7 of the load scale and the run failed at 0°).
