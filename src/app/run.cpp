@@ -33,8 +33,12 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // Progress: a bar on a terminal, plain lines otherwise.
 class ProgressPrinter {
  public:
-  ProgressPrinter(bool quiet, double tolerance)
-      : quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), tol_(tolerance) {}
+  ProgressPrinter(bool quiet, double tolerance, int coarse_nc, int coarse_na)
+      : quiet_(quiet),
+        tty_(isatty(fileno(stderr)) != 0),
+        tol_(tolerance),
+        coarse_nc_(coarse_nc),
+        coarse_na_(coarse_na) {}
   void update(const sim::Progress& p) {
     if (quiet_) return;
     if (!p.message.empty()) {
@@ -89,13 +93,14 @@ class ProgressPrinter {
     return fmt::format("change {:.2g}, ETA ~{:.0f} s", last, std::max(left, 0.0));
   }
   std::string prefix() const {
-    return coarse_ ? fmt::format("coarse start ({} × {}): ", sim::kCoarseElementsCircumferential,
-                                 sim::kCoarseElementsAxial)
+    return coarse_ ? fmt::format("coarse start ({} × {}): ", coarse_nc_, coarse_na_)
                    : std::string();
   }
   bool quiet_;
   bool tty_;
   double tol_;
+  int coarse_nc_;
+  int coarse_na_;
   bool coarse_ = false;
   double phase_start_ = 0.0;
   int revolution_ = 0;
@@ -193,7 +198,9 @@ int run_simulation(const RunOptions& options) {
   }
   ensure_elastic_operators(options.case_path, options.overrides, c, options.quiet);
   sim::Simulation simulation(c);
-  ProgressPrinter printer(options.quiet, c.periodic.tolerance);
+  ProgressPrinter printer(options.quiet, c.periodic.tolerance,
+                          c.periodic.coarse_elements_circumferential,
+                          c.periodic.coarse_elements_axial);
   const sim::RunResult r = simulation.run([&](const sim::Progress& p) { printer.update(p); },
                                           [] { return interrupt_reason(); });
   printer.finish();

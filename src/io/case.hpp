@@ -131,6 +131,8 @@ struct PeriodicSpec {
   double tolerance = 0;  // ε
   int max_revolutions = 0;
   PeriodicStart start = PeriodicStart::kConcentric;
+  int coarse_elements_circumferential = 0;  // the coarse start's mesh
+  int coarse_elements_axial = 0;
   PeriodicMethod method = PeriodicMethod::kAnderson;
   PeriodicStability stability = PeriodicStability::kEstimate;
 };

@@ -574,13 +574,27 @@ std::vector<Field> build_schema() {
       Spec{"periodic.start", P::kDefaulted, "\"concentric\"",
            "State the first revolution starts from. \"concentric\": piston centred and "
            "aligned, moving with the nominal motion. \"coarse\": the periodic state of the "
-           "same case on a 16 × 10 mesh, found first (about 3 % of the run time); it saves "
-           "revolutions where the motion converges slowly (short cylinders: 6 → 3 on "
-           "α_L = 0.5), none on the baseline, and made the dynamic baseline slower "
-           "(docs/performance.md). A case whose mesh is not finer than 16 × 10, or whose "
-           "coarse run fails, starts concentric. Periodicity is judged on the case's own "
-           "mesh either way."},
+           "same case on a coarser mesh (periodic.coarse_elements_circumferential × "
+           "periodic.coarse_elements_axial, 16 × 10 by default), found first (about 3 % of "
+           "the run time at 16 × 10); it saves revolutions where the motion converges slowly "
+           "(short cylinders: 6 → 3 on α_L = 0.5), none on the baseline, and made the dynamic "
+           "baseline slower (docs/performance.md). A case whose mesh is not finer than the "
+           "coarse one in both directions, or whose coarse run fails, starts concentric. "
+           "Periodicity is judged on the case's own mesh either way."},
       {"coarse", "concentric"}, [](auto& c) -> auto& { return c.periodic.start; }));
+  f.push_back(integer(
+      Spec{"periodic.coarse_elements_circumferential", P::kDefaulted, "16",
+           "Elements around the circumference of the coarse start's mesh (periodic.start = "
+           "\"coarse\"). A mesh study starts its fine run from the periodic state of the "
+           "coarser one, e.g. 40 for an 80 × 80 run of the EHD baseline "
+           "(docs/results-ehd.md)."},
+      closed(4, 4000),
+      [](auto& c) -> auto& { return c.periodic.coarse_elements_circumferential; }));
+  f.push_back(integer(
+      Spec{"periodic.coarse_elements_axial", P::kDefaulted, "10",
+           "Elements along the lubricated length of the coarse start's mesh (periodic.start = "
+           "\"coarse\")."},
+      closed(2, 4000), [](auto& c) -> auto& { return c.periodic.coarse_elements_axial; }));
   f.push_back(choice(
       Spec{"periodic.method", P::kDefaulted, "\"anderson\"",
            "How the revolution map y(kT) → y((k+1)T) is driven to its fixed point "

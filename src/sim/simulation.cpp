@@ -30,17 +30,18 @@ void Simulation::initial_state(double* y, RunResult& result,
   model_->initial_state(y);
   CoarseStart& cs = result.coarse_start;
   if (case_.periodic.start != io::PeriodicStart::kCoarse) return;
-  if (case_.film.elements_circumferential <= kCoarseElementsCircumferential &&
-      case_.film.elements_axial <= kCoarseElementsAxial) {
+  const int coarse_nc = case_.periodic.coarse_elements_circumferential;
+  const int coarse_na = case_.periodic.coarse_elements_axial;
+  if (case_.film.elements_circumferential <= coarse_nc && case_.film.elements_axial <= coarse_na) {
     cs.note = "the case mesh is not finer than the coarse mesh";
     return;
   }
   io::Case coarse_case = case_;
-  coarse_case.film.elements_circumferential = kCoarseElementsCircumferential;
-  coarse_case.film.elements_axial = kCoarseElementsAxial;
+  coarse_case.film.elements_circumferential = coarse_nc;
+  coarse_case.film.elements_axial = coarse_na;
   coarse_case.periodic.start = io::PeriodicStart::kConcentric;
-  cs.elements_circumferential = kCoarseElementsCircumferential;
-  cs.elements_axial = kCoarseElementsAxial;
+  cs.elements_circumferential = coarse_nc;
+  cs.elements_axial = coarse_na;
   RunResult r;
   try {
     Simulation coarse(coarse_case);

@@ -64,10 +64,6 @@ struct CoarseStart {
   double wall_time_s = 0;
 };
 
-/// Mesh of the coarse-mesh start.
-inline constexpr int kCoarseElementsCircumferential = 16;
-inline constexpr int kCoarseElementsAxial = 10;
-
 struct RunResult {
   RunStatus status = RunStatus::kFailed;
   std::string failure;  // why it stopped, if it did

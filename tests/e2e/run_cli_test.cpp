@@ -113,6 +113,28 @@ TEST(RunCli, NotPeriodicKeepsResultsAndExitsNonZero) {
   EXPECT_EQ(count_lines(read_file(out / "last_revolutions.csv")), 1 + 720);
 }
 
+// The coarse start's mesh is a case key (a mesh study starts its fine run from the coarser
+// run's periodic state): the coarse run is on that mesh, its state is used, and the summary
+// says so.
+TEST(RunCli, CoarseStartRunsOnTheConfiguredMesh) {
+  const auto dir = scratch_dir("run-coarse-mesh");
+  const auto out = dir / "o";
+  const auto r = run_cli("run " + quoted(baseline_case()) + kCoarse +
+                             " --set 'dynamics.model=\"quasistatic\"' --set "
+                             "'periodic.start=\"coarse\"' --set "
+                             "periodic.coarse_elements_circumferential=8 --set "
+                             "periodic.coarse_elements_axial=4 --out " +
+                             quoted(out),
+                         dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  const auto& cr = s["periodic_convergence"]["start"]["coarse_run"];
+  EXPECT_EQ(s["periodic_convergence"]["start"]["kind"], "coarse");
+  EXPECT_EQ(cr["used"], true) << cr.dump(2);
+  EXPECT_EQ(cr["elements_circumferential"], 8);
+  EXPECT_EQ(cr["elements_axial"], 4);
+}
+
 TEST(RunCli, ShootingPrintsAndWritesMethodWorkMultipliersAndVerdict) {
   const auto dir = scratch_dir("run-shooting");
   const auto out = dir / "o";
