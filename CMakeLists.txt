@@ -39,6 +39,8 @@ if(PISTONGAP_FUZZ)
   return()
 endif()
 
+include(cmake/Arch.cmake)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED)
 find_package(tomlplusplus REQUIRED)

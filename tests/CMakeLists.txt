@@ -73,6 +73,10 @@ pg_test_suite(pg_regression_tests regression
   regression/baseline_regression_test.cpp
 )
 target_link_libraries(pg_regression_tests PRIVATE pg_sim nlohmann_json::nlohmann_json)
+# The instruction set this build's optimised code is for (cmake/Arch.cmake): the golden
+# values name theirs.
+target_compile_definitions(pg_regression_tests PRIVATE
+                           PG_BUILD_ARCH="$<$<CONFIG:Release,RelWithDebInfo>:${pg_arch}>")
 
 pg_test_suite(pg_e2e_tests e2e
   e2e/cli_test.cpp

@@ -5,6 +5,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "io/loader.hpp"
@@ -13,10 +15,19 @@
 
 namespace {
 
-// Golden values come from the same deterministic code path on this machine kind; 1e-6
-// relative admits libm/optimiser rounding differences and catches any behaviour change
-// (a 0.1 % physics change is 1000 times larger).
+// Golden values come from the same deterministic code path on this machine kind, built for
+// the instruction set the golden file names (its "build_arch", PG_BUILD_ARCH of this
+// build: cmake/Arch.cmake); 1e-6 relative admits libm/optimiser rounding differences and
+// catches any behaviour change (a 0.1 % physics change is 1000 times larger).
 constexpr double kGoldenRelTol = 1e-6;
+// A build for another instruction set rounds differently (fused multiply-adds), and the
+// revolutions' iterations carry that to their own tolerances: measured 2026-12-24, the
+// x86-64-v3 build against the default-target golden values, up to 5e-4 relative on the
+// means, 6.9e-3 on the dynamic model's force peak (an edge-contact extremum), the MOFT
+// minimum three samples (1.5°) away. Such a build is checked to twice that, 1.5e-2, and ±5
+// samples: a gross change still shows; the 1e-6 check is the same-instruction-set one.
+constexpr double kCrossArchRelTol = 1.5e-2;
+constexpr int kCrossArchSamples = 5;
 
 // Plain iteration, the method the golden values were made with: Anderson (the default since
 // issue 18) lands on another revolution within ε of the same orbit, which is a different
@@ -65,11 +76,20 @@ TEST(BaselineRegression, ShortenedBaselineMatchesGoldenValues) {
   const auto path = pg::testing::source_dir() / "tests" / "data" / "golden_baseline_coarse.json";
   nlohmann::ordered_json now;
   for (const char* model : {"quasistatic", "dynamic"}) now[model] = measure(model);
+  now["build_arch"] = PG_BUILD_ARCH;
   if (std::getenv("PG_UPDATE_GOLDEN") != nullptr) {
     std::ofstream(path) << now.dump(2) << "\n";
     GTEST_SKIP() << "golden values rewritten: " << path;
   }
   const auto golden_file = nlohmann::json::parse(pg::testing::read_file(path));
+  const std::string golden_arch = golden_file.value("build_arch", "");
+  const bool same_arch = golden_arch == PG_BUILD_ARCH;
+  const double tol = same_arch ? kGoldenRelTol : kCrossArchRelTol;
+  const int samples = same_arch ? 0 : kCrossArchSamples;
+  if (!same_arch) {
+    std::cout << "golden values of a build for '" << golden_arch << "', this one for '"
+              << PG_BUILD_ARCH << "': checked to " << tol << " relative\n";
+  }
   for (const char* model : {"quasistatic", "dynamic"}) {
     SCOPED_TRACE(model);
     ASSERT_TRUE(golden_file.contains(model));
@@ -77,12 +97,13 @@ TEST(BaselineRegression, ShortenedBaselineMatchesGoldenValues) {
     const auto& got = now[model];
     EXPECT_EQ(got["status"], golden["status"]);
     EXPECT_EQ(got["revolutions"], golden["revolutions"]);
-    EXPECT_EQ(got["min_moft_sample"], golden["min_moft_sample"]);
+    EXPECT_LE(std::abs(got["min_moft_sample"].get<int>() - golden["min_moft_sample"].get<int>()),
+              samples);
     for (const char* k :
          {"mean_friction_power_W", "mean_leakage_m3_s", "mean_contact_force_N", "min_moft_m",
           "min_force_y_N", "ecc_y_at_90deg_m", "tilt_x_at_90deg_rad"}) {
       const double g = golden[k].get<double>();
-      EXPECT_NEAR(got[k].get<double>(), g, kGoldenRelTol * std::abs(g)) << k;
+      EXPECT_NEAR(got[k].get<double>(), g, tol * std::abs(g)) << k;
     }
   }
 }

@@ -44,9 +44,12 @@ TEST(ElasticLame, ClosedFormHoldsItsBoundaryConditions) {
   // u(b) = 0, and σ_rr(a) = −p from u = A r + B/r: a closed form that is itself right.
   const double b = kBushing.outer_radius;
   const double a = kBushing.inner_radius;
-  EXPECT_EQ(pg::elastic::lame_radial_displacement(kBushing, kPressure, b), 0.0);
   const double h = 1e-9;
   const double u = pg::elastic::lame_radial_displacement(kBushing, kPressure, a);
+  // u(b) = A b + B/b cancels to round-off of its two terms (each about |u(a)|): exactly 0
+  // without fused multiply-adds, 1.8e-22 m with them (x86-64-v3, docs/performance.md).
+  EXPECT_NEAR(pg::elastic::lame_radial_displacement(kBushing, kPressure, b), 0.0,
+              1e-12 * std::abs(u));
   const double du = (pg::elastic::lame_radial_displacement(kBushing, kPressure, a + h) -
                      pg::elastic::lame_radial_displacement(kBushing, kPressure, a - h)) /
                     (2 * h);
