@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "app/console.hpp"
 #include "app/api.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -45,7 +46,7 @@ double physical_memory_bytes() {
 
 int report_failure(const std::exception& e) {
   std::fflush(stdout);
-  fmt::print(stderr, "error: {}\n", e.what());
+  eprint("error: {}\n", e.what());
   return dynamic_cast<const InputError*>(&e) != nullptr ? kExitInvalidInput : kExitFailure;
 }
 
@@ -222,8 +223,8 @@ int run_check(const CheckOptions& options) {
   const io::LoadedCase loaded = load_checked_case(options.case_path, options.overrides);
   const io::Case& c = loaded.value;
 
-  fmt::print("pistongap {} ({}): case {} is valid.\n", kVersion, kGitCommit, options.case_path);
-  fmt::print("\nResolved case (display units; values not in the file are marked):\n");
+  oprint("pistongap {} ({}): case {} is valid.\n", kVersion, kGitCommit, options.case_path);
+  oprint("\nResolved case (display units; values not in the file are marked):\n");
   for (const auto& section : io::case_sections()) {
     bool header = false;
     for (const auto& f : io::case_schema()) {
@@ -231,17 +232,17 @@ int run_check(const CheckOptions& options) {
       const auto v = f.get(c);
       if (!v) continue;
       if (!header) {
-        fmt::print("[{}]\n", section.name);
+        oprint("[{}]\n", section.name);
         header = true;
       }
-      fmt::print("  {:<26} {}{}\n", f.key.substr(f.key.find('.') + 1), display(f, *v),
+      oprint("  {:<26} {}{}\n", f.key.substr(f.key.find('.') + 1), display(f, *v),
                  origin_tag(loaded, f.key));
     }
   }
 
-  fmt::print("\nDerived quantities:\n");
+  oprint("\nDerived quantities:\n");
   for (const DerivedQuantity& d : derived_quantities(c)) {
-    fmt::print("  {:<34} {}\n", d.label, d.text);
+    oprint("  {:<34} {}\n", d.label, d.text);
   }
 
   if (!options.resolved_out.empty()) {
@@ -249,18 +250,18 @@ int run_check(const CheckOptions& options) {
         io::resolved_case_toml(c, {fmt::format("pistongap {} ({})", kVersion, kGitCommit),
                                    fmt::format("from {}", options.case_path)});
     io::write_text_atomically(options.resolved_out, text);
-    fmt::print("\nResolved case written to {}\n", options.resolved_out);
+    oprint("\nResolved case written to {}\n", options.resolved_out);
   }
   return kExitOk;
 }
 
 int run_case_reference() {
-  fmt::print("{}", io::case_reference_markdown());
+  oprint("{}", io::case_reference_markdown());
   return kExitOk;
 }
 
 int run_output_reference(bool json) {
-  fmt::print("{}", json ? sim::outputs_json() : sim::outputs_markdown());
+  oprint("{}", json ? sim::outputs_json() : sim::outputs_markdown());
   return kExitOk;
 }
 

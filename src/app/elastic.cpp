@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/console.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
@@ -140,7 +141,7 @@ void ensure_elastic_operators(const std::string& case_path,
     const fs::path file = cache_dir / elastic::cache_file_name(spec, description);
     const elastic::CacheRead r = elastic::read_operator(file, description);
     if (r.status != elastic::CacheStatus::kLoaded) {
-      fmt::print("  {} operator: {} ({}): building it with the finite-element helper\n",
+      oprint("  {} operator: {} ({}): building it with the finite-element helper\n",
                  spec.name(), elastic::to_string(r.status), r.reason);
       to_build.emplace_back(spec.name());
     }
@@ -199,11 +200,11 @@ int run_elastic(const ElasticOptions& options) {
                                            estimated_vtu_bytes(bodies)});
   }
 
-  fmt::print("pistongap {}: elastic bodies of {} (cache {})\n", kVersion, c.name,
+  oprint("pistongap {}: elastic bodies of {} (cache {})\n", kVersion, c.name,
              cache_dir.string());
   for (const auto& b : bodies) {
     if (b.first_status != elastic::CacheStatus::kLoaded) {
-      fmt::print("  {}: {} operator, {} ({}): building\n", b.spec.name(),
+      oprint("  {}: {} operator, {} ({}): building\n", b.spec.name(),
                  b.spec.axisymmetric() ? "circulant" : "dense", elastic::to_string(b.first_status),
                  b.first_reason);
     }
@@ -218,15 +219,13 @@ int run_elastic(const ElasticOptions& options) {
     const int code = run_helper(args);
     if (code != kExitOk) {
       if (code > 128) {
-        fmt::print(stderr,
-                   "error: the finite-element helper ended by signal {}; the bodies "
+        eprint("error: the finite-element helper ended by signal {}; the bodies "
                    "built before it stay in the cache\n",
                    code - 128);
         if (code == 128 + SIGTERM) return kExitTerminated;
         return code == 128 + SIGHUP ? kExitHangup : kExitInterrupted;
       }
-      fmt::print(stderr,
-                 "error: the finite-element helper failed (exit {}); nothing written "
+      eprint("error: the finite-element helper failed (exit {}); nothing written "
                  "to --out, the bodies built before the failure stay in the cache\n",
                  code);
       return code == kExitInvalidInput ? kExitInvalidInput : kExitFailure;
@@ -265,12 +264,12 @@ int run_elastic(const ElasticOptions& options) {
     }
   }
 
-  fmt::print("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9} {:>7}  {:>14} {:>14} {:>14}\n", "body",
+  oprint("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9} {:>7}  {:>14} {:>14} {:>14}\n", "body",
              "operator", "grid", "cells", "dofs", "build [s]", "cache", "uniform um/MPa",
              "patch um/MPa", "p_DC um/MPa");
   for (const auto& b : bodies) {
     const auto& d = b.op->data();
-    fmt::print("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9.2f} {:>7}  {:>14.5f} {:>14.5f} {:>14.5f}\n",
+    oprint("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9.2f} {:>7}  {:>14.5f} {:>14.5f} {:>14.5f}\n",
                b.spec.name(), d.form == elastic::OperatorForm::kCirculant ? "circulant" : "dense",
                fmt::format("{}x{}", d.grid.n_theta, d.grid.n_axial), d.cells, d.dofs,
                d.build_seconds,
@@ -313,7 +312,7 @@ int run_elastic(const ElasticOptions& options) {
     io::write_text_atomically(dir / "elastic.json", j.dump(2) + "\n");
     io::write_case_provenance(dir, c, options.command_line);
     folder->commit();
-    fmt::print("  wrote {}\n", folder->target().string());
+    oprint("  wrote {}\n", folder->target().string());
   }
   return kExitOk;
 }

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "app/console.hpp"
 #include "app/api.hpp"
 #include "app/commands.hpp"
 #include "core/error.hpp"
@@ -122,7 +123,7 @@ std::string path_csv(const film::FilmSolver& solver, const std::vector<PathRow>&
 
 void print_path_row(const film::FilmSolver& solver, const PathRow& r) {
   const film::FilmLoads& l = r.loads;
-  fmt::print(
+  oprint(
       "  {:5d} {:7.4f} {:6d} {:12.4f} {:12.4f} {:11.5f} {:11.5f} {:11.3f} {:10.4f} "
       "{:9.3f} {:9.3f}\n",
       r.step, r.lambda, path_solves(solver, l), l.force_x, l.force_y, l.moment_x, l.moment_y,
@@ -214,9 +215,9 @@ int run_film(const FilmOptions& options) {
     const film::FilmState from = film_state_for_pose(solver, *from_pose, options.from_pose_path);
     const int n = options.path_steps;
     path.reserve(static_cast<std::size_t>(n) + 1);
-    fmt::print("pistongap {}: film path from {} to {} in {} steps\n", kVersion,
+    oprint("pistongap {}: film path from {} to {} in {} steps\n", kVersion,
                options.from_pose_path, options.pose_path, n);
-    fmt::print("  {:>5} {:>7} {:>6} {:>12} {:>12} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n",
+    oprint("  {:>5} {:>7} {:>6} {:>12} {:>12} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n",
                "step", "lambda", "solves", "F_x [N]", "F_y [N]", "M_x [N m]", "M_y [N m]",
                "p_max [MPa]", "MOFT [um]", "dp_min", "dp_max");
     for (int k = 0; k <= n; ++k) {
@@ -239,7 +240,7 @@ int run_film(const FilmOptions& options) {
           io::write_text_atomically(folder->staging() / "results.json", f.dump(2) + "\n");
           write_inputs(folder->staging());
           folder->commit();
-          fmt::print(stderr, "  wrote the {} completed step(s) to {} (status failed)\n", k,
+          eprint("  wrote the {} completed step(s) to {} (status failed)\n", k,
                      folder->target().string());
         }
         throw SolverError(why);
@@ -264,33 +265,33 @@ int run_film(const FilmOptions& options) {
   }
   const std::string json_text = j.dump(2) + "\n";
 
-  fmt::print("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",
+  oprint("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",
              kVersion, pose.shaft_angle * 180.0 / std::numbers::pi, io::choice_name(c, "film.mesh"),
              solver.fem().n_theta(), solver.fem().row_hi() - solver.fem().row_lo() + 1);
-  fmt::print(
+  oprint(
       "  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
       loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3, state.axial_velocity,
       state.sliding_velocity, state.chamber_pressure * 1e-6);
-  fmt::print("  force x/y        {:12.4f} {:12.4f} N      moment x/y {:12.5f} {:12.5f} N m\n",
+  oprint("  force x/y        {:12.4f} {:12.4f} N      moment x/y {:12.5f} {:12.5f} N m\n",
              loads.force_x, loads.force_y, loads.moment_x, loads.moment_y);
-  fmt::print("  friction axial   {:12.4f} N (viscous {:.4f}, contact {:.4f})\n",
+  oprint("  friction axial   {:12.4f} N (viscous {:.4f}, contact {:.4f})\n",
              loads.friction_force_axial, loads.friction_axial_viscous,
              loads.friction_axial_contact);
-  fmt::print("  leakage outer    {:12.4e} m^3/s (Poiseuille {:.4e}, Couette {:.4e})\n",
+  oprint("  leakage outer    {:12.4e} m^3/s (Poiseuille {:.4e}, Couette {:.4e})\n",
              loads.leakage_outer_poiseuille + loads.leakage_outer_couette,
              loads.leakage_outer_poiseuille, loads.leakage_outer_couette);
-  fmt::print("  power loss       {:12.4f} W (viscous {:.4f}, contact {:.4f})\n",
+  oprint("  power loss       {:12.4f} W (viscous {:.4f}, contact {:.4f})\n",
              loads.power_loss_viscous + loads.power_loss_contact, loads.power_loss_viscous,
              loads.power_loss_contact);
-  fmt::print(
+  oprint(
       "  MOFT             {:12.4f} um at θ {:.1f} deg, ζ {:.3f} mm; contact force {:.3f} N\n",
       loads.moft * 1e6, loads.moft_theta * 180 / std::numbers::pi, loads.moft_zeta * 1e3,
       loads.contact_force);
-  fmt::print(
+  oprint(
       "  cavitated        {:12.4f} of the area; p_max {:.3f} MPa; {} factorisation(s), {:.2f} ms\n",
       loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
   if (solver.model().coupled()) {
-    fmt::print(
+    oprint(
         "  coupled          {} evaluation(s){}, residual {:.2e} (elastic.tolerance); δ_bore "
         "{:.3f} … {:.3f} um, δ_piston {:.3f} … {:.3f} um\n",
         loads.coupled_iterations,
@@ -301,10 +302,9 @@ int run_film(const FilmOptions& options) {
         loads.piston_deformation_min * 1e6, loads.piston_deformation_max * 1e6);
   }
   if (solver.model().variable_viscosity()) {
-    fmt::print("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);
+    oprint("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);
     if (loads.viscosity_capped_area_fraction > 0) {
-      fmt::print(stderr,
-                 "warning: μ(p) is at its cap ({:g} μ0, above {:.0f} MPa) on {:.3g} % of the gap: "
+      eprint("warning: μ(p) is at its cap ({:g} μ0, above {:.0f} MPa) on {:.3g} % of the gap: "
                  "the film's reduced pressure there exceeds {:.2f} MPa, about the viscosity law's "
                  "limit q(∞), beyond which the oil's pressure has no finite value; the pressures "
                  "and loads there are the cap's (docs/theory.md, piezoviscous limit)\n",
@@ -327,7 +327,7 @@ int run_film(const FilmOptions& options) {
     }
     write_inputs(dir);
     folder->commit();
-    fmt::print("  wrote {}\n", folder->target().string());
+    oprint("  wrote {}\n", folder->target().string());
   }
   return kExitOk;
 }

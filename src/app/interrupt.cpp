@@ -60,6 +60,10 @@ void install_interrupt_handlers() {
   // its command SIGTERM and then SIGKILL within a second, which no handler survives:
   // measured 2026-12-22 with strace.)
   sigaction(SIGHUP, &action, nullptr);
+  // A closed pipe on standard output or error (`pistongap run … 2>&1 | head`, a reader that
+  // died): a failed write (EPIPE) instead of the default end of the process, so that the run
+  // goes on and writes its folder (its messages are dropped, app/console.hpp).
+  signal(SIGPIPE, SIG_IGN);
 }
 
 int interrupt_signal() { return g_signal.load(); }

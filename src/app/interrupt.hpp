@@ -8,7 +8,7 @@
 
 namespace pg::app {
 
-/// Installs the handlers for SIGINT, SIGTERM and SIGHUP (idempotent).
+/// Installs the handlers for SIGINT, SIGTERM and SIGHUP, and ignores SIGPIPE (idempotent).
 void install_interrupt_handlers();
 
 /// The signal received (SIGINT, SIGTERM, SIGHUP), or 0.

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "app/console.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
@@ -174,12 +175,12 @@ int main(int argc, char** argv) {
   try {
     code = run(argc, argv);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    pg::app::eprint("error: {}\n", e.what());
     return pg::kExitFailure;
   }
   // Output that could not be written (a full disk, a closed pipe) is a failure, not success.
   if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
-    fmt::print(stderr, "error: cannot write the standard output: {}\n", std::strerror(errno));
+    pg::app::eprint("error: cannot write the standard output: {}\n", std::strerror(errno));
     return code == pg::kExitOk ? pg::kExitFailure : code;
   }
   return code;

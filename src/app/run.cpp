@@ -14,6 +14,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "app/console.hpp"
 #include "app/api.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
@@ -42,7 +43,7 @@ class ProgressPrinter {
   void update(const sim::Progress& p) {
     if (quiet_) return;
     if (!p.message.empty()) {
-      fmt::print(stderr, "{}{}\n", tty_ ? "\r\033[K" : "", p.message);
+      eprint("{}{}\n", tty_ ? "\r\033[K" : "", p.message);
       return;
     }
     if (p.coarse_start != coarse_) {
@@ -58,7 +59,7 @@ class ProgressPrinter {
         history_.push_back(p.last_change);
         rev_times_.push_back(p.elapsed_s - phase_start_);
         if (!tty_) {
-          fmt::print(stderr, "{}revolution {}: change {:.3g} (ε = {}), {:.1f} s\n", prefix(),
+          eprint("{}revolution {}: change {:.3g} (ε = {}), {:.1f} s\n", prefix(),
                      revolution_, p.last_change, tol_, p.elapsed_s);
         }
       }
@@ -70,12 +71,12 @@ class ProgressPrinter {
     const int filled = static_cast<int>(frac * width);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(static_cast<std::size_t>(width), '.');
-    fmt::print(stderr, "\r  {}revolution {:>3}/{} [{}] {:6.1f} deg  {:7.1f} s  {}   ", prefix(),
+    eprint("\r  {}revolution {:>3}/{} [{}] {:6.1f} deg  {:7.1f} s  {}   ", prefix(),
                p.revolution, p.max_revolutions, bar, p.shaft_angle_deg, p.elapsed_s, eta(p));
     std::fflush(stderr);
   }
   void finish() {
-    if (!quiet_ && tty_) fmt::print(stderr, "\n");
+    if (!quiet_ && tty_) eprint("\n");
   }
 
  private:
@@ -117,8 +118,7 @@ void warn_if_viscosity_capped(const sim::RunResult& r) {
     largest = std::max(largest, sample.loads.viscosity_capped_area_fraction);
   }
   if (capped == 0) return;
-  fmt::print(stderr,
-             "warning: μ(p) is at its cap of {:g} μ0 in {} of {} samples (up to {:.3g} % of the "
+  eprint("warning: μ(p) is at its cap of {:g} μ0 in {} of {} samples (up to {:.3g} % of the "
              "gap): there the film's reduced pressure exceeds the viscosity law's limit and the "
              "pressures are the cap's, not the oil's; expected at edge contact with rigid bodies "
              "and in the Hertzian films of elastic ones (timeseries: "
@@ -190,9 +190,8 @@ int run_simulation(const RunOptions& options) {
   io::ResultFolder folder(
       dir, {"--out", options.overwrite, "summary.json", sim::estimated_run_folder_bytes(c)});
   if (!options.quiet) {
-    if (!folder.notice().empty()) fmt::print(stderr, "note: {}\n", folder.notice());
-    fmt::print(
-        stderr, "pistongap {}: {} model, {} × {} elements, ε = {}, up to {} revolutions → {}\n",
+    if (!folder.notice().empty()) eprint("note: {}\n", folder.notice());
+    eprint("pistongap {}: {} model, {} × {} elements, ε = {}, up to {} revolutions → {}\n",
         kVersion, io::choice_name(c, "dynamics.model"), c.film.elements_circumferential,
         c.film.elements_axial, c.periodic.tolerance, c.periodic.max_revolutions, dir.string());
   }
@@ -211,14 +210,14 @@ int run_simulation(const RunOptions& options) {
   try {
     summary = commit_run_folder(folder, c, r, simulation.film_model(), info);
   } catch (const SolverError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
+    eprint("error: {}\n", e.what());
     return kExitFailure;
   }
   const auto& stats = summary["statistics"];
 
   if (is_periodic(r.status)) {
     if (!options.quiet) {
-      fmt::print(
+      oprint(
           "{} after {} revolutions (change {:.3g} < ε = {}) in {:.1f} s; {} steps, {} film "
           "solves{}\n",
           r.status == RunStatus::kConverged ? "converged" : "converged to an UNSTABLE orbit",
@@ -228,22 +227,22 @@ int run_simulation(const RunOptions& options) {
               ? std::string()
               : fmt::format(", {} integrator restart(s) (summary.json: solver.restarts)",
                             r.integrator.restarts.size()));
-      fmt::print("  {}\n", periodic_line(c, r));
+      oprint("  {}\n", periodic_line(c, r));
       if (!r.samples.empty()) {
-        fmt::print(
+        oprint(
             "  MOFT min {:.3f} um, mean leakage {:.4g} m^3/s, mean friction power {:.4g} W\n",
             stats["moft"]["min"].get<double>() * 1e6,
             summary["mean_leakage"]["value"].get<double>(),
             summary["mean_friction_power"]["value"].get<double>());
       }
-      fmt::print("  results in {}\n", dir.string());
+      oprint("  results in {}\n", dir.string());
     }
     return kExitOk;
   }
-  fmt::print(stderr, "error: run {} after {} revolution(s): {}\n  partial results in {}\n",
+  eprint("error: run {} after {} revolution(s): {}\n  partial results in {}\n",
              to_string(r.status), r.revolutions, r.failure, dir.string());
   if (r.status == RunStatus::kNotPeriodic && !options.quiet) {
-    fmt::print(stderr, "  {}\n  the last {} revolutions: {}\n", periodic_line(c, r),
+    eprint("  {}\n  the last {} revolutions: {}\n", periodic_line(c, r),
                std::min<int>(r.revolutions, sim::kTailRevolutions),
                (dir / "last_revolutions.csv").string());
   }
@@ -271,37 +270,37 @@ BenchFigures bench_once(const io::Case& c, const std::string& case_path,
   // The coarse start is part of the wall time; the per-revolution and per-solve figures are
   // of the case's own mesh.
   const double own_time = r.wall_time_s - cs.wall_time_s;
-  fmt::print("  status                     {} after {} revolutions\n", to_string(r.status),
+  oprint("  status                     {} after {} revolutions\n", to_string(r.status),
              r.revolutions);
-  fmt::print("  wall time                  {:.2f} s\n", r.wall_time_s);
-  fmt::print(
+  oprint("  wall time                  {:.2f} s\n", r.wall_time_s);
+  oprint(
       "  periodic method            {} ({} revolutions with sensitivities, {} Newton "
       "iterations)\n",
       io::choice_name(c, "periodic.method"), r.periodic.sensitivity_revolutions,
       r.periodic.newton_iterations);
   if (r.periodic.stability) {
-    fmt::print("  stability                  {}\n", r.periodic.stability->description);
+    oprint("  stability                  {}\n", r.periodic.stability->description);
   }
   if (cs.used) {
-    fmt::print(
+    oprint(
         "  coarse start               {:.2f} s ({} × {}, {} after {} revolutions, {} film "
         "solves)\n",
         cs.wall_time_s, cs.elements_circumferential, cs.elements_axial,
         cs.status ? to_string(*cs.status) : "", cs.revolutions, cs.film_solves);
   } else {
-    fmt::print("  coarse start               none{}\n",
+    oprint("  coarse start               none{}\n",
                cs.note.empty() ? "" : " (" + cs.note + ")");
   }
-  fmt::print("  time per revolution        {:.3f} s (case mesh)\n", own_time / revs);
-  fmt::print("  steps per revolution       {:.0f}\n",
+  oprint("  time per revolution        {:.3f} s (case mesh)\n", own_time / revs);
+  oprint("  steps per revolution       {:.0f}\n",
              static_cast<double>(r.integrator.steps) / revs);
-  fmt::print("  RHS per revolution         {:.0f}\n",
+  oprint("  RHS per revolution         {:.0f}\n",
              static_cast<double>(r.integrator.rhs_evaluations) / revs);
-  fmt::print("  Jacobians per revolution   {:.1f}\n",
+  oprint("  Jacobians per revolution   {:.1f}\n",
              static_cast<double>(r.integrator.jacobian_evaluations) / revs);
-  fmt::print("  film solves per revolution {:.0f}\n", static_cast<double>(r.film_solves) / revs);
-  fmt::print("  integrator restarts        {}\n", r.integrator.restarts.size());
-  fmt::print("  factorisations per solve   {:.2f} (numeric LDLT of the Reynolds matrix)\n",
+  oprint("  film solves per revolution {:.0f}\n", static_cast<double>(r.film_solves) / revs);
+  oprint("  integrator restarts        {}\n", r.integrator.restarts.size());
+  oprint("  factorisations per solve   {:.2f} (numeric LDLT of the Reynolds matrix)\n",
              r.film_solves > 0
                  ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)
                  : 0.0);
@@ -312,7 +311,7 @@ BenchFigures bench_once(const io::Case& c, const std::string& case_path,
   f.per_film_solve_ms =
       r.film_solves > 0 ? 1e3 * own_time / static_cast<double>(r.film_solves) : 0.0;
   f.failure = r.failure;
-  fmt::print(
+  oprint(
       "  time per film solve        {:.3f} ms (wall time / film solves, all overheads included)\n",
       f.per_film_solve_ms);
   return f;
@@ -337,22 +336,22 @@ int run_bench(const RunOptions& options) {
   if (options.rigid_reference) {
     reference = load_checked_case(options.case_path, reference_overrides).value;
   }
-  fmt::print("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
+  oprint("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
              io::choice_name(c, "dynamics.model"), io::choice_name(c, "film.mesh"),
              c.film.elements_circumferential, c.film.elements_axial);
   const BenchFigures f = bench_once(c, options.case_path, options.overrides, options.quiet);
   if (!f.periodic) {
-    fmt::print(stderr, "error: {}\n", f.failure);
+    eprint("error: {}\n", f.failure);
     return kExitFailure;
   }
   if (!reference) return kExitOk;
-  fmt::print("rigid reference in the same sitting: {}\n", fmt::join(kRigidReference, " "));
+  oprint("rigid reference in the same sitting: {}\n", fmt::join(kRigidReference, " "));
   const BenchFigures g = bench_once(*reference, options.case_path, reference_overrides, true);
   if (!g.periodic) {
-    fmt::print(stderr, "error: the rigid reference: {}\n", g.failure);
+    eprint("error: the rigid reference: {}\n", g.failure);
     return kExitFailure;
   }
-  fmt::print("  case / rigid reference     wall time {:.1f}×, per revolution {:.1f}×, per film "
+  oprint("  case / rigid reference     wall time {:.1f}×, per revolution {:.1f}×, per film "
              "solve {:.1f}×\n",
              f.wall_time_s / g.wall_time_s, f.per_revolution_s / g.per_revolution_s,
              g.per_film_solve_ms > 0 ? f.per_film_solve_ms / g.per_film_solve_ms : 0.0);

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "app/console.hpp"
 #include "app/commands.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
@@ -44,23 +45,21 @@ std::string self_executable() {
 int finish(const study::Sweep& s, const study::RunnerOptions& o, bool quiet, int signal) {
   const study::SweepTally t = study::write_index(s, o.out_dir);
   if (signal != 0) {
-    fmt::print(stderr,
-               "error: sweep {} {}: {} of {} cases have a result; continue it with --resume\n",
+    eprint("error: sweep {} {}: {} of {} cases have a result; continue it with --resume\n",
                s.name, interrupt_reason(), t.done, t.total);
     return interrupt_exit_code();
   }
   if (!quiet) {
-    fmt::print("sweep {}: {} cases, {} done, {} not converged or invalid; index in {}\n", s.name,
+    oprint("sweep {}: {} cases, {} done, {} not converged or invalid; index in {}\n", s.name,
                t.total, t.done, t.failed, (o.out_dir / "index.csv").string());
   }
   if (t.done < t.total) {
-    fmt::print(stderr, "error: sweep {}: {} of {} cases have no result\n", s.name, t.total - t.done,
+    eprint("error: sweep {}: {} of {} cases have no result\n", s.name, t.total - t.done,
                t.total);
     return kExitFailure;
   }
   if (t.failed > 0) {
-    fmt::print(stderr,
-               "error: sweep {}: {} case(s) did not converge or were invalid (see the status and "
+    eprint("error: sweep {}: {} case(s) did not converge or were invalid (see the status and "
                "reason columns of index.csv)\n",
                s.name, t.failed);
     return kExitFailure;
@@ -98,7 +97,7 @@ int run_sweep(const SweepOptions& options) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     o.jobs = options.jobs > 0 ? options.jobs : cores;
     if (!o.quiet) {
-      fmt::print(stderr, "pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name,
+      eprint("pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name,
                  s.cases.size(), o.jobs, o.out_dir.string());
     }
     // One sweep at a time per folder: a second one is refused at once.
@@ -120,7 +119,7 @@ int run_sweep(const SweepOptions& options) {
   std::optional<io::FolderLock> lock;  // held by rank 0 for the whole job
   if (o.rank == 0) {
     if (!o.quiet) {
-      fmt::print(stderr, "pistongap sweep {}: {} cases over {} MPI ranks × {} worker(s) → {}\n",
+      eprint("pistongap sweep {}: {} cases over {} MPI ranks × {} worker(s) → {}\n",
                  s.name, s.cases.size(), o.ranks, o.jobs, o.out_dir.string());
     }
     try {
@@ -134,7 +133,7 @@ int run_sweep(const SweepOptions& options) {
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (ok == 0) {
-    if (o.rank == 0) fmt::print(stderr, "error: {}\n", message);
+    if (o.rank == 0) eprint("error: {}\n", message);
     MPI_Finalize();
     return kExitInvalidInput;
   }
@@ -142,7 +141,7 @@ int run_sweep(const SweepOptions& options) {
   try {
     signal = study::run_cases(s, o).signal;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: [rank {}] {}\n", o.rank, e.what());
+    eprint("error: [rank {}] {}\n", o.rank, e.what());
     code = kExitFailure;
   }
   MPI_Barrier(MPI_COMM_WORLD);

@@ -265,8 +265,17 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
   }
   ordered_json summary = run_summary(c, r, info);
   // Field snapshots at the requested angles and at the minimum MOFT (paper Fig. 10, 12).
+  // Each is a film solve from cold; with a coupled film at 80 × 80 one takes minutes (dense
+  // factorisations of the full system, docs/performance.md), so an interrupted run, whose
+  // user asked it to stop, writes none (nor does a failed one).
   ordered_json snaps = ordered_json::array();
-  if (!r.samples.empty() && r.status != RunStatus::kFailed) {  // snapshots
+  if (r.status == RunStatus::kInterrupted || r.status == RunStatus::kFailed) {
+    summary["snapshots_note"] = fmt::format(
+        "no field snapshots: the run {} (they are film solves at the sample poses, from cold)",
+        r.status == RunStatus::kInterrupted ? "was interrupted" : "failed");
+  }
+  if (!r.samples.empty() && r.status != RunStatus::kFailed &&
+      r.status != RunStatus::kInterrupted) {  // snapshots
     std::filesystem::create_directories(dir / "snapshots");
     std::vector<std::pair<std::string, std::size_t>> wanted;
     for (double a : c.output.snapshot_angles) {

@@ -40,6 +40,11 @@ void Simulation::initial_state(double* y, RunResult& result,
   coarse_case.film.elements_circumferential = coarse_nc;
   coarse_case.film.elements_axial = coarse_na;
   coarse_case.periodic.start = io::PeriodicStart::kConcentric;
+  // periodic.max_revolutions bounds the case's own mesh: a mesh study's one revolution of
+  // the fine mesh from the coarse orbit (max_revolutions = 1) still starts from a periodic
+  // coarse state (docs/theory.md, start).
+  coarse_case.periodic.max_revolutions =
+      std::max(case_.periodic.max_revolutions, kCoarseMaxRevolutions);
   cs.elements_circumferential = coarse_nc;
   cs.elements_axial = coarse_na;
   RunResult r;

@@ -64,6 +64,10 @@ struct CoarseStart {
   double wall_time_s = 0;
 };
 
+/// Revolutions the coarse-mesh start may take at least (periodic.max_revolutions bounds the
+/// case's own mesh).
+inline constexpr int kCoarseMaxRevolutions = 50;
+
 struct RunResult {
   RunStatus status = RunStatus::kFailed;
   std::string failure;  // why it stopped, if it did

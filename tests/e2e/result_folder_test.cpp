@@ -7,6 +7,7 @@
 #include <sys/mount.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -193,6 +194,9 @@ TEST(ResultFolder, SigintAndSigtermMarkTheFolderInterrupted) {
     EXPECT_NE(s["failure"].get<std::string>().find("during revolution"), std::string::npos);
     EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
     EXPECT_TRUE(fs::exists(out / "case.resolved.toml"));
+    // No snapshot solves after a stop request (minutes each with a fine coupled film).
+    EXPECT_TRUE(s["snapshots"].empty()) << s["snapshots"];
+    EXPECT_NE(s["snapshots_note"].get<std::string>().find("interrupted"), std::string::npos);
     EXPECT_EQ(count_prefixed(dir, ".out."), 0) << "staging folder or lock left behind";
     EXPECT_NE(read_file(run.err).find("interrupted"), std::string::npos);
   }
@@ -241,6 +245,38 @@ TEST(ResultFolder, SigkillLeavesTheOlderResultWholeAndTheNextRunCleansUp) {
 }
 
 // Issue 15, defect 5: a read-only file system is found before anything is computed.
+// A terminal or pipe that goes away mid-run (a closed ssh session, `| head`): the messages
+// are dropped, and the run still computes and writes its folder whole. Until 2026-12-24 the
+// first failed write of the progress (fmt::print throws, or SIGPIPE's default action) ended
+// the run and removed its staging folder: an 80 × 80 EHD run lost 37 minutes that way.
+TEST(ResultFolder, AClosedOutputPipeDoesNotEndTheRun) {
+  const auto dir = scratch_dir("rf-pipe");
+  const auto out = dir / "out";
+  std::vector<std::string> args = {"run",
+                                   baseline_case().string(),
+                                   "--set",
+                                   "film.elements_circumferential=12",
+                                   "--set",
+                                   "film.elements_axial=8",
+                                   "--set",
+                                   "dynamics.model=\"quasistatic\"",
+                                   "--out",
+                                   out.string()};
+  // The reader (head -c 0) is gone before the run starts; stdout and stderr both go to it.
+  const auto code_file = dir / "code.txt";
+  const std::string cmd = "( sleep 0.3; '" + std::string(PG_BINARY) + "'" + shell_args(args) +
+                          " 2>&1; echo $? > '" + code_file.string() + "' ) | head -c 0";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  // Exit 1: the results on standard output could not be written (main.cpp: output that
+  // could not be written is a failure), not 141 (killed by SIGPIPE).
+  EXPECT_EQ(read_file(code_file), "1\n");
+  const auto s = summary_of(out);
+  EXPECT_EQ(s["status"], "converged");
+  EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
+  EXPECT_FALSE(s["snapshots"].empty());
+  EXPECT_EQ(count_prefixed(dir, ".out."), 0) << "staging folder or lock left behind";
+}
+
 TEST(ResultFolder, AReadOnlyTargetIsRefusedBeforeComputing) {
   const auto dir = scratch_dir("rf-readonly");
   Tmpfs ro(dir / "ro", "ro,size=1m");

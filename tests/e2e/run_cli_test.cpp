@@ -115,7 +115,8 @@ TEST(RunCli, NotPeriodicKeepsResultsAndExitsNonZero) {
 
 // The coarse start's mesh is a case key (a mesh study starts its fine run from the coarser
 // run's periodic state): the coarse run is on that mesh, its state is used, and the summary
-// says so.
+// says so; with periodic.max_revolutions = 1, the fine mesh's one revolution from the coarse
+// orbit.
 TEST(RunCli, CoarseStartRunsOnTheConfiguredMesh) {
   const auto dir = scratch_dir("run-coarse-mesh");
   const auto out = dir / "o";
@@ -123,16 +124,24 @@ TEST(RunCli, CoarseStartRunsOnTheConfiguredMesh) {
                              " --set 'dynamics.model=\"quasistatic\"' --set "
                              "'periodic.start=\"coarse\"' --set "
                              "periodic.coarse_elements_circumferential=8 --set "
-                             "periodic.coarse_elements_axial=4 --out " +
+                             "periodic.coarse_elements_axial=4 --set "
+                             "periodic.max_revolutions=1 --out " +
                              quoted(out),
                          dir);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // One revolution of the case's mesh: not periodic (exit 1), its samples written.
+  ASSERT_EQ(r.exit_code, 1) << r.err;
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(s["status"], "not periodic");
+  EXPECT_EQ(s["revolutions"], 1);
   const auto& cr = s["periodic_convergence"]["start"]["coarse_run"];
   EXPECT_EQ(s["periodic_convergence"]["start"]["kind"], "coarse");
   EXPECT_EQ(cr["used"], true) << cr.dump(2);
   EXPECT_EQ(cr["elements_circumferential"], 8);
   EXPECT_EQ(cr["elements_axial"], 4);
+  // periodic.max_revolutions bounds the case's own mesh: the coarse run still became
+  // periodic (it needs 2 or more revolutions from the concentric start).
+  EXPECT_EQ(cr["status"], "converged") << cr.dump(2);
+  EXPECT_GE(cr["revolutions"].get<int>(), 2);
 }
 
 TEST(RunCli, ShootingPrintsAndWritesMethodWorkMultipliersAndVerdict) {
