@@ -10,9 +10,9 @@
 
 #include <fmt/format.h>
 
-#include "app/console.hpp"
 #include "app/api.hpp"
 #include "app/commands.hpp"
+#include "app/console.hpp"
 #include "core/error.hpp"
 #include "film/film_model.hpp"
 #include "io/fields.hpp"
@@ -236,7 +236,7 @@ int run_check(const CheckOptions& options) {
         header = true;
       }
       oprint("  {:<26} {}{}\n", f.key.substr(f.key.find('.') + 1), display(f, *v),
-                 origin_tag(loaded, f.key));
+             origin_tag(loaded, f.key));
     }
   }
 

@@ -51,9 +51,9 @@ int run_film(const FilmOptions& options);
 struct RunOptions {
   std::string case_path;
   std::vector<std::string> overrides;
-  std::string out_dir;     // "" = results/<case name>
-  bool quiet = false;      // no progress output
-  bool overwrite = false;  // replace an existing result folder whole
+  std::string out_dir;           // "" = results/<case name>
+  bool quiet = false;            // no progress output
+  bool overwrite = false;        // replace an existing result folder whole
   bool rigid_reference = false;  // bench: also time the case rigid, constant viscosity
   std::string command_line;
 };

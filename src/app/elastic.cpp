@@ -21,8 +21,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "app/console.hpp"
 #include "app/commands.hpp"
+#include "app/console.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "elastic/influence_operator.hpp"
@@ -141,8 +141,8 @@ void ensure_elastic_operators(const std::string& case_path,
     const fs::path file = cache_dir / elastic::cache_file_name(spec, description);
     const elastic::CacheRead r = elastic::read_operator(file, description);
     if (r.status != elastic::CacheStatus::kLoaded) {
-      oprint("  {} operator: {} ({}): building it with the finite-element helper\n",
-                 spec.name(), elastic::to_string(r.status), r.reason);
+      oprint("  {} operator: {} ({}): building it with the finite-element helper\n", spec.name(),
+             elastic::to_string(r.status), r.reason);
       to_build.emplace_back(spec.name());
     }
   }
@@ -200,13 +200,12 @@ int run_elastic(const ElasticOptions& options) {
                                            estimated_vtu_bytes(bodies)});
   }
 
-  oprint("pistongap {}: elastic bodies of {} (cache {})\n", kVersion, c.name,
-             cache_dir.string());
+  oprint("pistongap {}: elastic bodies of {} (cache {})\n", kVersion, c.name, cache_dir.string());
   for (const auto& b : bodies) {
     if (b.first_status != elastic::CacheStatus::kLoaded) {
       oprint("  {}: {} operator, {} ({}): building\n", b.spec.name(),
-                 b.spec.axisymmetric() ? "circulant" : "dense", elastic::to_string(b.first_status),
-                 b.first_reason);
+             b.spec.axisymmetric() ? "circulant" : "dense", elastic::to_string(b.first_status),
+             b.first_reason);
     }
   }
   if (!to_build.empty() || folder) {
@@ -219,15 +218,17 @@ int run_elastic(const ElasticOptions& options) {
     const int code = run_helper(args);
     if (code != kExitOk) {
       if (code > 128) {
-        eprint("error: the finite-element helper ended by signal {}; the bodies "
-                   "built before it stay in the cache\n",
-                   code - 128);
+        eprint(
+            "error: the finite-element helper ended by signal {}; the bodies "
+            "built before it stay in the cache\n",
+            code - 128);
         if (code == 128 + SIGTERM) return kExitTerminated;
         return code == 128 + SIGHUP ? kExitHangup : kExitInterrupted;
       }
-      eprint("error: the finite-element helper failed (exit {}); nothing written "
-                 "to --out, the bodies built before the failure stay in the cache\n",
-                 code);
+      eprint(
+          "error: the finite-element helper failed (exit {}); nothing written "
+          "to --out, the bodies built before the failure stay in the cache\n",
+          code);
       return code == kExitInvalidInput ? kExitInvalidInput : kExitFailure;
     }
   }
@@ -264,17 +265,16 @@ int run_elastic(const ElasticOptions& options) {
     }
   }
 
-  oprint("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9} {:>7}  {:>14} {:>14} {:>14}\n", "body",
-             "operator", "grid", "cells", "dofs", "build [s]", "cache", "uniform um/MPa",
-             "patch um/MPa", "p_DC um/MPa");
+  oprint("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9} {:>7}  {:>14} {:>14} {:>14}\n", "body", "operator",
+         "grid", "cells", "dofs", "build [s]", "cache", "uniform um/MPa", "patch um/MPa",
+         "p_DC um/MPa");
   for (const auto& b : bodies) {
     const auto& d = b.op->data();
     oprint("  {:<8} {:<9} {:>8} {:>6} {:>7} {:>9.2f} {:>7}  {:>14.5f} {:>14.5f} {:>14.5f}\n",
-               b.spec.name(), d.form == elastic::OperatorForm::kCirculant ? "circulant" : "dense",
-               fmt::format("{}x{}", d.grid.n_theta, d.grid.n_axial), d.cells, d.dofs,
-               d.build_seconds,
-               b.first_status == elastic::CacheStatus::kLoaded ? "loaded" : "built",
-               b.uniform_max * 1e6, b.patch_max * 1e6, b.chamber_max * 1e6);
+           b.spec.name(), d.form == elastic::OperatorForm::kCirculant ? "circulant" : "dense",
+           fmt::format("{}x{}", d.grid.n_theta, d.grid.n_axial), d.cells, d.dofs, d.build_seconds,
+           b.first_status == elastic::CacheStatus::kLoaded ? "loaded" : "built",
+           b.uniform_max * 1e6, b.patch_max * 1e6, b.chamber_max * 1e6);
   }
 
   if (folder) {

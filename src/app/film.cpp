@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "app/console.hpp"
 #include "app/api.hpp"
 #include "app/commands.hpp"
+#include "app/console.hpp"
 #include "core/error.hpp"
 #include "film/film_output.hpp"
 #include "film/film_solver.hpp"
@@ -215,11 +215,11 @@ int run_film(const FilmOptions& options) {
     const film::FilmState from = film_state_for_pose(solver, *from_pose, options.from_pose_path);
     const int n = options.path_steps;
     path.reserve(static_cast<std::size_t>(n) + 1);
-    oprint("pistongap {}: film path from {} to {} in {} steps\n", kVersion,
-               options.from_pose_path, options.pose_path, n);
-    oprint("  {:>5} {:>7} {:>6} {:>12} {:>12} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n",
-               "step", "lambda", "solves", "F_x [N]", "F_y [N]", "M_x [N m]", "M_y [N m]",
-               "p_max [MPa]", "MOFT [um]", "dp_min", "dp_max");
+    oprint("pistongap {}: film path from {} to {} in {} steps\n", kVersion, options.from_pose_path,
+           options.pose_path, n);
+    oprint("  {:>5} {:>7} {:>6} {:>12} {:>12} {:>11} {:>11} {:>11} {:>10} {:>9} {:>9}\n", "step",
+           "lambda", "solves", "F_x [N]", "F_y [N]", "M_x [N m]", "M_y [N m]", "p_max [MPa]",
+           "MOFT [um]", "dp_min", "dp_max");
     for (int k = 0; k <= n; ++k) {
       const double lambda = static_cast<double>(k) / n;
       try {
@@ -241,7 +241,7 @@ int run_film(const FilmOptions& options) {
           write_inputs(folder->staging());
           folder->commit();
           eprint("  wrote the {} completed step(s) to {} (status failed)\n", k,
-                     folder->target().string());
+                 folder->target().string());
         }
         throw SolverError(why);
       }
@@ -266,27 +266,24 @@ int run_film(const FilmOptions& options) {
   const std::string json_text = j.dump(2) + "\n";
 
   oprint("pistongap {}: film at shaft angle {:.2f} deg ({} mesh, {} × {} rows in the gap)\n",
-             kVersion, pose.shaft_angle * 180.0 / std::numbers::pi, io::choice_name(c, "film.mesh"),
-             solver.fem().n_theta(), solver.fem().row_hi() - solver.fem().row_lo() + 1);
-  oprint(
-      "  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
-      loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3, state.axial_velocity,
-      state.sliding_velocity, state.chamber_pressure * 1e-6);
+         kVersion, pose.shaft_angle * 180.0 / std::numbers::pi, io::choice_name(c, "film.mesh"),
+         solver.fem().n_theta(), solver.fem().row_hi() - solver.fem().row_lo() + 1);
+  oprint("  gap {:.3f} mm (ζ {:.3f} … {:.3f} mm), v_p {:.4f} m/s, u {:.4f} m/s, p_DC {:.3f} MPa\n",
+         loads.gap_length * 1e3, state.outer_edge * 1e3, state.inner_edge * 1e3,
+         state.axial_velocity, state.sliding_velocity, state.chamber_pressure * 1e-6);
   oprint("  force x/y        {:12.4f} {:12.4f} N      moment x/y {:12.5f} {:12.5f} N m\n",
-             loads.force_x, loads.force_y, loads.moment_x, loads.moment_y);
+         loads.force_x, loads.force_y, loads.moment_x, loads.moment_y);
   oprint("  friction axial   {:12.4f} N (viscous {:.4f}, contact {:.4f})\n",
-             loads.friction_force_axial, loads.friction_axial_viscous,
-             loads.friction_axial_contact);
+         loads.friction_force_axial, loads.friction_axial_viscous, loads.friction_axial_contact);
   oprint("  leakage outer    {:12.4e} m^3/s (Poiseuille {:.4e}, Couette {:.4e})\n",
-             loads.leakage_outer_poiseuille + loads.leakage_outer_couette,
-             loads.leakage_outer_poiseuille, loads.leakage_outer_couette);
+         loads.leakage_outer_poiseuille + loads.leakage_outer_couette,
+         loads.leakage_outer_poiseuille, loads.leakage_outer_couette);
   oprint("  power loss       {:12.4f} W (viscous {:.4f}, contact {:.4f})\n",
-             loads.power_loss_viscous + loads.power_loss_contact, loads.power_loss_viscous,
-             loads.power_loss_contact);
-  oprint(
-      "  MOFT             {:12.4f} um at θ {:.1f} deg, ζ {:.3f} mm; contact force {:.3f} N\n",
-      loads.moft * 1e6, loads.moft_theta * 180 / std::numbers::pi, loads.moft_zeta * 1e3,
-      loads.contact_force);
+         loads.power_loss_viscous + loads.power_loss_contact, loads.power_loss_viscous,
+         loads.power_loss_contact);
+  oprint("  MOFT             {:12.4f} um at θ {:.1f} deg, ζ {:.3f} mm; contact force {:.3f} N\n",
+         loads.moft * 1e6, loads.moft_theta * 180 / std::numbers::pi, loads.moft_zeta * 1e3,
+         loads.contact_force);
   oprint(
       "  cavitated        {:12.4f} of the area; p_max {:.3f} MPa; {} factorisation(s), {:.2f} ms\n",
       loads.cavitated_area_fraction, loads.pressure_max * 1e-6, loads.factorizations, wall * 1e3);
@@ -304,14 +301,15 @@ int run_film(const FilmOptions& options) {
   if (solver.model().variable_viscosity()) {
     oprint("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);
     if (loads.viscosity_capped_area_fraction > 0) {
-      eprint("warning: μ(p) is at its cap ({:g} μ0, above {:.0f} MPa) on {:.3g} % of the gap: "
-                 "the film's reduced pressure there exceeds {:.2f} MPa, about the viscosity law's "
-                 "limit q(∞), beyond which the oil's pressure has no finite value; the pressures "
-                 "and loads there are the cap's (docs/theory.md, piezoviscous limit)\n",
-                 film::FilmModel::kMaxViscosityRatio,
-                 solver.model().reduced_pressure().cap_pressure() * 1e-6,
-                 100 * loads.viscosity_capped_area_fraction,
-                 solver.model().reduced_pressure().cap_reduced() * 1e-6);
+      eprint(
+          "warning: μ(p) is at its cap ({:g} μ0, above {:.0f} MPa) on {:.3g} % of the gap: "
+          "the film's reduced pressure there exceeds {:.2f} MPa, about the viscosity law's "
+          "limit q(∞), beyond which the oil's pressure has no finite value; the pressures "
+          "and loads there are the cap's (docs/theory.md, piezoviscous limit)\n",
+          film::FilmModel::kMaxViscosityRatio,
+          solver.model().reduced_pressure().cap_pressure() * 1e-6,
+          100 * loads.viscosity_capped_area_fraction,
+          solver.model().reduced_pressure().cap_reduced() * 1e-6);
     }
   }
 

@@ -8,8 +8,8 @@
 #include <cerrno>
 #include <cstring>
 
-#include "app/console.hpp"
 #include "app/commands.hpp"
+#include "app/console.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "pistongap/version.hpp"

@@ -14,9 +14,9 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "app/console.hpp"
 #include "app/api.hpp"
 #include "app/commands.hpp"
+#include "app/console.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "film/film_model.hpp"
@@ -59,8 +59,8 @@ class ProgressPrinter {
         history_.push_back(p.last_change);
         rev_times_.push_back(p.elapsed_s - phase_start_);
         if (!tty_) {
-          eprint("{}revolution {}: change {:.3g} (ε = {}), {:.1f} s\n", prefix(),
-                     revolution_, p.last_change, tol_, p.elapsed_s);
+          eprint("{}revolution {}: change {:.3g} (ε = {}), {:.1f} s\n", prefix(), revolution_,
+                 p.last_change, tol_, p.elapsed_s);
         }
       }
       revolution_ = p.revolution;
@@ -71,8 +71,8 @@ class ProgressPrinter {
     const int filled = static_cast<int>(frac * width);
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(static_cast<std::size_t>(width), '.');
-    eprint("\r  {}revolution {:>3}/{} [{}] {:6.1f} deg  {:7.1f} s  {}   ", prefix(),
-               p.revolution, p.max_revolutions, bar, p.shaft_angle_deg, p.elapsed_s, eta(p));
+    eprint("\r  {}revolution {:>3}/{} [{}] {:6.1f} deg  {:7.1f} s  {}   ", prefix(), p.revolution,
+           p.max_revolutions, bar, p.shaft_angle_deg, p.elapsed_s, eta(p));
     std::fflush(stderr);
   }
   void finish() {
@@ -118,12 +118,13 @@ void warn_if_viscosity_capped(const sim::RunResult& r) {
     largest = std::max(largest, sample.loads.viscosity_capped_area_fraction);
   }
   if (capped == 0) return;
-  eprint("warning: μ(p) is at its cap of {:g} μ0 in {} of {} samples (up to {:.3g} % of the "
-             "gap): there the film's reduced pressure exceeds the viscosity law's limit and the "
-             "pressures are the cap's, not the oil's; expected at edge contact with rigid bodies "
-             "and in the Hertzian films of elastic ones (timeseries: "
-             "viscosity_capped_area_fraction; docs/theory.md, piezoviscous limit)\n",
-             film::FilmModel::kMaxViscosityRatio, capped, r.samples.size(), 100 * largest);
+  eprint(
+      "warning: μ(p) is at its cap of {:g} μ0 in {} of {} samples (up to {:.3g} % of the "
+      "gap): there the film's reduced pressure exceeds the viscosity law's limit and the "
+      "pressures are the cap's, not the oil's; expected at edge contact with rigid bodies "
+      "and in the Hertzian films of elastic ones (timeseries: "
+      "viscosity_capped_area_fraction; docs/theory.md, piezoviscous limit)\n",
+      film::FilmModel::kMaxViscosityRatio, capped, r.samples.size(), 100 * largest);
 }
 
 }  // namespace
@@ -192,8 +193,8 @@ int run_simulation(const RunOptions& options) {
   if (!options.quiet) {
     if (!folder.notice().empty()) eprint("note: {}\n", folder.notice());
     eprint("pistongap {}: {} model, {} × {} elements, ε = {}, up to {} revolutions → {}\n",
-        kVersion, io::choice_name(c, "dynamics.model"), c.film.elements_circumferential,
-        c.film.elements_axial, c.periodic.tolerance, c.periodic.max_revolutions, dir.string());
+           kVersion, io::choice_name(c, "dynamics.model"), c.film.elements_circumferential,
+           c.film.elements_axial, c.periodic.tolerance, c.periodic.max_revolutions, dir.string());
   }
   ensure_elastic_operators(options.case_path, options.overrides, c, options.quiet);
   sim::Simulation simulation(c);
@@ -229,22 +230,21 @@ int run_simulation(const RunOptions& options) {
                             r.integrator.restarts.size()));
       oprint("  {}\n", periodic_line(c, r));
       if (!r.samples.empty()) {
-        oprint(
-            "  MOFT min {:.3f} um, mean leakage {:.4g} m^3/s, mean friction power {:.4g} W\n",
-            stats["moft"]["min"].get<double>() * 1e6,
-            summary["mean_leakage"]["value"].get<double>(),
-            summary["mean_friction_power"]["value"].get<double>());
+        oprint("  MOFT min {:.3f} um, mean leakage {:.4g} m^3/s, mean friction power {:.4g} W\n",
+               stats["moft"]["min"].get<double>() * 1e6,
+               summary["mean_leakage"]["value"].get<double>(),
+               summary["mean_friction_power"]["value"].get<double>());
       }
       oprint("  results in {}\n", dir.string());
     }
     return kExitOk;
   }
-  eprint("error: run {} after {} revolution(s): {}\n  partial results in {}\n",
-             to_string(r.status), r.revolutions, r.failure, dir.string());
+  eprint("error: run {} after {} revolution(s): {}\n  partial results in {}\n", to_string(r.status),
+         r.revolutions, r.failure, dir.string());
   if (r.status == RunStatus::kNotPeriodic && !options.quiet) {
     eprint("  {}\n  the last {} revolutions: {}\n", periodic_line(c, r),
-               std::min<int>(r.revolutions, sim::kTailRevolutions),
-               (dir / "last_revolutions.csv").string());
+           std::min<int>(r.revolutions, sim::kTailRevolutions),
+           (dir / "last_revolutions.csv").string());
   }
   return r.status == RunStatus::kInterrupted ? interrupt_exit_code() : kExitFailure;
 }
@@ -271,7 +271,7 @@ BenchFigures bench_once(const io::Case& c, const std::string& case_path,
   // of the case's own mesh.
   const double own_time = r.wall_time_s - cs.wall_time_s;
   oprint("  status                     {} after {} revolutions\n", to_string(r.status),
-             r.revolutions);
+         r.revolutions);
   oprint("  wall time                  {:.2f} s\n", r.wall_time_s);
   oprint(
       "  periodic method            {} ({} revolutions with sensitivities, {} Newton "
@@ -288,22 +288,20 @@ BenchFigures bench_once(const io::Case& c, const std::string& case_path,
         cs.wall_time_s, cs.elements_circumferential, cs.elements_axial,
         cs.status ? to_string(*cs.status) : "", cs.revolutions, cs.film_solves);
   } else {
-    oprint("  coarse start               none{}\n",
-               cs.note.empty() ? "" : " (" + cs.note + ")");
+    oprint("  coarse start               none{}\n", cs.note.empty() ? "" : " (" + cs.note + ")");
   }
   oprint("  time per revolution        {:.3f} s (case mesh)\n", own_time / revs);
-  oprint("  steps per revolution       {:.0f}\n",
-             static_cast<double>(r.integrator.steps) / revs);
+  oprint("  steps per revolution       {:.0f}\n", static_cast<double>(r.integrator.steps) / revs);
   oprint("  RHS per revolution         {:.0f}\n",
-             static_cast<double>(r.integrator.rhs_evaluations) / revs);
+         static_cast<double>(r.integrator.rhs_evaluations) / revs);
   oprint("  Jacobians per revolution   {:.1f}\n",
-             static_cast<double>(r.integrator.jacobian_evaluations) / revs);
+         static_cast<double>(r.integrator.jacobian_evaluations) / revs);
   oprint("  film solves per revolution {:.0f}\n", static_cast<double>(r.film_solves) / revs);
   oprint("  integrator restarts        {}\n", r.integrator.restarts.size());
   oprint("  factorisations per solve   {:.2f} (numeric LDLT of the Reynolds matrix)\n",
-             r.film_solves > 0
-                 ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)
-                 : 0.0);
+         r.film_solves > 0
+             ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)
+             : 0.0);
   BenchFigures f;
   f.periodic = is_periodic(r.status);
   f.wall_time_s = r.wall_time_s;
@@ -337,8 +335,8 @@ int run_bench(const RunOptions& options) {
     reference = load_checked_case(options.case_path, reference_overrides).value;
   }
   oprint("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,
-             io::choice_name(c, "dynamics.model"), io::choice_name(c, "film.mesh"),
-             c.film.elements_circumferential, c.film.elements_axial);
+         io::choice_name(c, "dynamics.model"), io::choice_name(c, "film.mesh"),
+         c.film.elements_circumferential, c.film.elements_axial);
   const BenchFigures f = bench_once(c, options.case_path, options.overrides, options.quiet);
   if (!f.periodic) {
     eprint("error: {}\n", f.failure);
@@ -351,10 +349,11 @@ int run_bench(const RunOptions& options) {
     eprint("error: the rigid reference: {}\n", g.failure);
     return kExitFailure;
   }
-  oprint("  case / rigid reference     wall time {:.1f}×, per revolution {:.1f}×, per film "
-             "solve {:.1f}×\n",
-             f.wall_time_s / g.wall_time_s, f.per_revolution_s / g.per_revolution_s,
-             g.per_film_solve_ms > 0 ? f.per_film_solve_ms / g.per_film_solve_ms : 0.0);
+  oprint(
+      "  case / rigid reference     wall time {:.1f}×, per revolution {:.1f}×, per film "
+      "solve {:.1f}×\n",
+      f.wall_time_s / g.wall_time_s, f.per_revolution_s / g.per_revolution_s,
+      g.per_film_solve_ms > 0 ? f.per_film_solve_ms / g.per_film_solve_ms : 0.0);
   return kExitOk;
 }
 

@@ -9,8 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "app/console.hpp"
 #include "app/commands.hpp"
+#include "app/console.hpp"
 #include "app/interrupt.hpp"
 #include "core/error.hpp"
 #include "io/loader.hpp"
@@ -45,23 +45,23 @@ std::string self_executable() {
 int finish(const study::Sweep& s, const study::RunnerOptions& o, bool quiet, int signal) {
   const study::SweepTally t = study::write_index(s, o.out_dir);
   if (signal != 0) {
-    eprint("error: sweep {} {}: {} of {} cases have a result; continue it with --resume\n",
-               s.name, interrupt_reason(), t.done, t.total);
+    eprint("error: sweep {} {}: {} of {} cases have a result; continue it with --resume\n", s.name,
+           interrupt_reason(), t.done, t.total);
     return interrupt_exit_code();
   }
   if (!quiet) {
     oprint("sweep {}: {} cases, {} done, {} not converged or invalid; index in {}\n", s.name,
-               t.total, t.done, t.failed, (o.out_dir / "index.csv").string());
+           t.total, t.done, t.failed, (o.out_dir / "index.csv").string());
   }
   if (t.done < t.total) {
-    eprint("error: sweep {}: {} of {} cases have no result\n", s.name, t.total - t.done,
-               t.total);
+    eprint("error: sweep {}: {} of {} cases have no result\n", s.name, t.total - t.done, t.total);
     return kExitFailure;
   }
   if (t.failed > 0) {
-    eprint("error: sweep {}: {} case(s) did not converge or were invalid (see the status and "
-               "reason columns of index.csv)\n",
-               s.name, t.failed);
+    eprint(
+        "error: sweep {}: {} case(s) did not converge or were invalid (see the status and "
+        "reason columns of index.csv)\n",
+        s.name, t.failed);
     return kExitFailure;
   }
   return kExitOk;
@@ -97,8 +97,8 @@ int run_sweep(const SweepOptions& options) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     o.jobs = options.jobs > 0 ? options.jobs : cores;
     if (!o.quiet) {
-      eprint("pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name,
-                 s.cases.size(), o.jobs, o.out_dir.string());
+      eprint("pistongap sweep {}: {} cases, {} worker(s) → {}\n", s.name, s.cases.size(), o.jobs,
+             o.out_dir.string());
     }
     // One sweep at a time per folder: a second one is refused at once.
     const io::FolderLock lock(o.out_dir, "--out");
@@ -119,8 +119,8 @@ int run_sweep(const SweepOptions& options) {
   std::optional<io::FolderLock> lock;  // held by rank 0 for the whole job
   if (o.rank == 0) {
     if (!o.quiet) {
-      eprint("pistongap sweep {}: {} cases over {} MPI ranks × {} worker(s) → {}\n",
-                 s.name, s.cases.size(), o.ranks, o.jobs, o.out_dir.string());
+      eprint("pistongap sweep {}: {} cases over {} MPI ranks × {} worker(s) → {}\n", s.name,
+             s.cases.size(), o.ranks, o.jobs, o.out_dir.string());
     }
     try {
       lock.emplace(o.out_dir, "--out");

@@ -252,16 +252,11 @@ TEST(ResultFolder, SigkillLeavesTheOlderResultWholeAndTheNextRunCleansUp) {
 TEST(ResultFolder, AClosedOutputPipeDoesNotEndTheRun) {
   const auto dir = scratch_dir("rf-pipe");
   const auto out = dir / "out";
-  std::vector<std::string> args = {"run",
-                                   baseline_case().string(),
-                                   "--set",
-                                   "film.elements_circumferential=12",
-                                   "--set",
-                                   "film.elements_axial=8",
-                                   "--set",
-                                   "dynamics.model=\"quasistatic\"",
-                                   "--out",
-                                   out.string()};
+  std::vector<std::string> args = {"run",   baseline_case().string(),
+                                   "--set", "film.elements_circumferential=12",
+                                   "--set", "film.elements_axial=8",
+                                   "--set", "dynamics.model=\"quasistatic\"",
+                                   "--out", out.string()};
   // The reader (head -c 0) is gone before the run starts; stdout and stderr both go to it.
   const auto code_file = dir / "code.txt";
   const std::string cmd = "( sleep 0.3; '" + std::string(PG_BINARY) + "'" + shell_args(args) +

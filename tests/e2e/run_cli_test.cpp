@@ -229,9 +229,9 @@ TEST(BenchCli, RigidReferencePrintsTheRatios) {
   EXPECT_NE(r.out.find("converged", ref), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("case / rigid reference     wall time"), std::string::npos) << r.out;
   // A bad override is refused before anything is timed.
-  const auto bad = run_cli("bench " + quoted(baseline_case()) +
-                               " --set bore.clearance=\"-1 um\" --rigid-reference",
-                           dir);
+  const auto bad = run_cli(
+      "bench " + quoted(baseline_case()) + " --set bore.clearance=\"-1 um\" --rigid-reference",
+      dir);
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("bore.clearance"), std::string::npos);
   EXPECT_EQ(bad.out.find("status"), std::string::npos) << bad.out;
