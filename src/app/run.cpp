@@ -34,12 +34,12 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // Progress: a bar on a terminal, plain lines otherwise.
 class ProgressPrinter {
  public:
-  ProgressPrinter(bool quiet, double tolerance, int coarse_nc, int coarse_na)
+  ProgressPrinter(bool quiet, const io::PeriodicSpec& periodic)
       : quiet_(quiet),
         tty_(isatty(fileno(stderr)) != 0),
-        tol_(tolerance),
-        coarse_nc_(coarse_nc),
-        coarse_na_(coarse_na) {}
+        tol_(periodic.tolerance),
+        coarse_nc_(periodic.coarse_elements_circumferential),
+        coarse_na_(periodic.coarse_elements_axial) {}
   void update(const sim::Progress& p) {
     if (quiet_) return;
     if (!p.message.empty()) {
@@ -198,9 +198,7 @@ int run_simulation(const RunOptions& options) {
   }
   ensure_elastic_operators(options.case_path, options.overrides, c, options.quiet);
   sim::Simulation simulation(c);
-  ProgressPrinter printer(options.quiet, c.periodic.tolerance,
-                          c.periodic.coarse_elements_circumferential,
-                          c.periodic.coarse_elements_axial);
+  ProgressPrinter printer(options.quiet, c.periodic);
   const sim::RunResult r = simulation.run([&](const sim::Progress& p) { printer.update(p); },
                                           [] { return interrupt_reason(); });
   printer.finish();
@@ -327,11 +325,12 @@ int run_bench(const RunOptions& options) {
   const io::Case& c = loaded.value;
   // The reference's case is loaded (and checked) before the timed run: a bad override fails
   // at once, not after minutes.
-  std::vector<std::string> reference_overrides = options.overrides;
-  reference_overrides.insert(reference_overrides.end(), kRigidReference.begin(),
-                             kRigidReference.end());
+  std::vector<std::string> reference_overrides;
   std::optional<io::Case> reference;
   if (options.rigid_reference) {
+    reference_overrides = options.overrides;
+    reference_overrides.insert(reference_overrides.end(), kRigidReference.begin(),
+                               kRigidReference.end());
     reference = load_checked_case(options.case_path, reference_overrides).value;
   }
   oprint("pistongap {} bench: {} ({} model, {} mesh {} × {})\n", kVersion, options.case_path,

@@ -269,13 +269,12 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
   // factorisations of the full system, docs/performance.md), so an interrupted run, whose
   // user asked it to stop, writes none (nor does a failed one).
   ordered_json snaps = ordered_json::array();
-  if (r.status == RunStatus::kInterrupted || r.status == RunStatus::kFailed) {
+  const bool stopped = r.status == RunStatus::kInterrupted || r.status == RunStatus::kFailed;
+  if (stopped) {
     summary["snapshots_note"] = fmt::format(
         "no field snapshots: the run {} (they are film solves at the sample poses, from cold)",
         r.status == RunStatus::kInterrupted ? "was interrupted" : "failed");
-  }
-  if (!r.samples.empty() && r.status != RunStatus::kFailed &&
-      r.status != RunStatus::kInterrupted) {  // snapshots
+  } else if (!r.samples.empty()) {  // snapshots
     std::filesystem::create_directories(dir / "snapshots");
     std::vector<std::pair<std::string, std::size_t>> wanted;
     for (double a : c.output.snapshot_angles) {
