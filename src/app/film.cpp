@@ -297,6 +297,8 @@ int run_film(const FilmOptions& options) {
             : std::string(),
         loads.coupled_residual, loads.bore_deformation_min * 1e6, loads.bore_deformation_max * 1e6,
         loads.piston_deformation_min * 1e6, loads.piston_deformation_max * 1e6);
+    oprint("  full system      {} Schur factorisation(s), {} GMRES iteration(s) in all solves\n",
+           solver.workspace().schur_factorizations(), solver.workspace().schur_gmres_iterations());
   }
   if (solver.model().variable_viscosity()) {
     oprint("  viscosity        μ_max {:.4g} Pa s (fluid.viscosity_law)\n", loads.viscosity_max);

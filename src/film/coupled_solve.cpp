@@ -41,8 +41,6 @@ constexpr double kFullStallStepBound = 10.0;
 // Full-system Newton: the floor of the Reynolds rows' scale, in the largest flux that p_ref
 // drives through a free row.
 constexpr double kFullResidualScaleFloor = 1e-4;
-// Full-system Newton: steps of iterative refinement after a direct solve.
-constexpr int kFullRefinements = 2;
 // GMRES of the Newton step: iterations at most (the restart is FilmWorkspace::kGmresRestart).
 constexpr int kGmresMaxIterations = 90;
 // The full system from earlier converged films: how many of them at most.
@@ -185,7 +183,7 @@ void FilmWorkspace::elastic_response(const FilmModel& m, const FilmState& s) {
 
 void FilmWorkspace::compliance(const FilmModel& m, const Eigen::VectorXd& node_load,
                                double p_before, double p_after, double p_dc, Eigen::VectorXd& bore,
-                               Eigen::VectorXd& piston) {
+                               Eigen::VectorXd& piston, bool scratch) {
   const GapElasticity& el = *m.elasticity();
   const int nt = fem_.n_theta();
   const int rows = fem_.row_hi() - fem_.row_lo() + 1;
@@ -200,14 +198,18 @@ void FilmWorkspace::compliance(const FilmModel& m, const Eigen::VectorXd& node_l
   const std::span<const double> load(node_load.data() + n0, static_cast<std::size_t>(nb));
   const std::span<const double> rows_b(rows_bore_.data(), static_cast<std::size_t>(rows));
   const std::span<const double> rows_p(rows_piston_.data(), static_cast<std::size_t>(rows));
-  bushing_transfer_->to_patches(theta, rows_b, load, p_before, p_after, bore_patch_p_);
-  bushing_op_->apply(bore_patch_p_, p_dc, bore_patch_d_);
-  bushing_transfer_->to_film(bore_patch_d_, theta, rows_b,
+  std::vector<double>& bore_p = scratch ? scratch_bore_p_ : bore_patch_p_;
+  std::vector<double>& bore_d = scratch ? scratch_bore_d_ : bore_patch_d_;
+  std::vector<double>& piston_p = scratch ? scratch_piston_p_ : piston_patch_p_;
+  std::vector<double>& piston_d = scratch ? scratch_piston_d_ : piston_patch_d_;
+  bushing_transfer_->to_patches(theta, rows_b, load, p_before, p_after, bore_p);
+  bushing_op_->apply(bore_p, p_dc, bore_d);
+  bushing_transfer_->to_film(bore_d, theta, rows_b,
                              std::span<double>(bore.data() + n0, static_cast<std::size_t>(nb)));
-  piston_transfer_->to_patches(theta, rows_p, load, p_before, p_after, piston_patch_p_);
-  piston_op_->apply(piston_patch_p_, p_dc, piston_patch_d_);
-  if (el.remove_piston_rigid_motion) remove_rigid_motion(piston_patch_d_);
-  piston_transfer_->to_film(piston_patch_d_, theta, rows_p,
+  piston_transfer_->to_patches(theta, rows_p, load, p_before, p_after, piston_p);
+  piston_op_->apply(piston_p, p_dc, piston_d);
+  if (el.remove_piston_rigid_motion) remove_rigid_motion(piston_d);
+  piston_transfer_->to_film(piston_d, theta, rows_p,
                             std::span<double>(piston.data() + n0, static_cast<std::size_t>(nb)));
 }
 
@@ -502,8 +504,9 @@ double FilmWorkspace::full_residual(const FilmModel& m, const FilmState& s, doub
 // move), ∂R/∂x by residual_derivative() on a colouring of the nodes, D = −∂p_c/∂h. The
 // deformation is eliminated (M = I + Ĉ D c by Woodbury over the contact nodes) and the
 // Schur complement S = J_pp + J_px M⁻¹ Ĝ on the pressure is solved by GMRES, applied
-// matrix-free and preconditioned by a dense LU of an earlier S (refactorised, and the step
-// solved directly, when GMRES does not reach kFullGmresTolerance in kFullGmresIterations).
+// matrix-free (Ĝ by the bodies' operators) and preconditioned by a single-precision dense
+// LU of an earlier S (refactorised, and GMRES run again, when it does not reach
+// kFullGmresTolerance in kFullGmresIterations).
 // The interior rows: with `fischer`, the Fischer–Burmeister function of every node (no set
 // iterated on; the set read off the converged pressure); else the active-set rows, the
 // cavitated set updated each iteration as by the FEM's primal–dual active-set method (p ≤
@@ -565,7 +568,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
       if (j % nt == 0) check_stop(pr);
       nk_load_.setZero();
       nk_load_[n0 + j] = 1.0;
-      compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_);
+      compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_, true);
       fs_c_.col(j).head(nb) = (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
     }
     fs_c_lo_ = lo;
@@ -580,6 +583,16 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     }
   }
   const auto g_hat = fs_c_.block(0, nt, nb, ni);  // Ĝ / p_ref
+  // Ĝ w over the gap, into `out` (nb values): the bodies' operators applied (FFTs and the
+  // transfers, docs/theory.md), cheaper than the dense product with Ĝ (it streamed 20 MB
+  // from memory per product at 40 × 40, 330 MB at 80 × 80), and exact.
+  const auto apply_g = [&](const Eigen::Ref<const Eigen::VectorXd>& w,
+                           Eigen::Ref<Eigen::VectorXd> out) {
+    nk_load_.setZero();
+    nk_load_.segment(n0 + nt, ni) = p_ref * w;
+    compliance(m, nk_load_, 0.0, 0.0, 0.0, nk_bore_, nk_piston_, true);
+    out = (nk_bore_.segment(n0, nb) + nk_piston_.segment(n0, nb)) / c;
+  };
   // Colours of the nodes for ∂R/∂x: nodes of one colour share no triangle neighbour.
   int kc = nt;
   for (int k = 3; k <= nt; ++k) {
@@ -648,7 +661,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
   // S v = J_pp v + J_px M⁻¹ Ĝ v.
   const auto apply_schur = [&](const Eigen::Ref<const Eigen::VectorXd>& v,
                                Eigen::Ref<Eigen::VectorXd> out) {
-    fs_t1_.head(nb).noalias() = p_ref * (g_hat * v);
+    apply_g(v, fs_t1_.head(nb));
     apply_m_inverse(fs_t1_.head(nb));
     out.noalias() = fs_jpp_ * v;
     out.noalias() += fs_jpx_ * fs_t1_.head(nb);
@@ -768,18 +781,21 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     bool solved = false;
     // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
     const double linear_tolerance = std::clamp(0.1 * std::sqrt(merit), 1e-10, kFullGmresTolerance);
-    if (fs_lu_size_ == ni && !force_direct) {
+    const auto precondition = [&](const Eigen::Ref<const Eigen::VectorXd>& v,
+                                  Eigen::Ref<Eigen::VectorXd> out) {
+      fs_vf_.head(ni) = v.cast<float>();
+      fs_of_.head(ni) = fs_lu_.solve(fs_vf_.head(ni));
+      out = fs_of_.head(ni).cast<double>();
+    };
+    const auto solve_gmres = [&]() {
       double achieved = 1.0;
-      const int its = gmres_right(
-          apply_schur,
-          [&](const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
-            out = fs_lu_.solve(v);
-          },
-          fs_rhs_.head(ni), fs_dp_.head(ni), linear_tolerance, kFullGmresIterations, fs_krylov_,
-          fs_hessenberg_, fs_cs_, fs_sn_, fs_g_, fs_t2_, fs_t3_, achieved);
+      const int its = gmres_right(apply_schur, precondition, fs_rhs_.head(ni), fs_dp_.head(ni),
+                                  linear_tolerance, kFullGmresIterations, fs_krylov_,
+                                  fs_hessenberg_, fs_cs_, fs_sn_, fs_g_, fs_t2_, fs_t3_, achieved);
       fs_gmres_iterations_ += its;
-      solved = achieved <= linear_tolerance;
-    }
+      return achieved <= linear_tolerance;
+    };
+    if (fs_lu_size_ == ni && !force_direct) solved = solve_gmres();
     if (!solved) {
       auto y = fs_y_.topLeftCorner(nb, ni);
       y = p_ref * g_hat;
@@ -790,20 +806,18 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
       auto schur = fs_schur_.topLeftCorner(ni, ni);
       schur = fs_jpp_;
       schur.noalias() += fs_jpx_ * y;
-      fs_lu_.compute(schur);
+      fs_lu_.compute(schur.cast<float>());
       fs_lu_size_ = ni;
       ++fs_factorizations_;
-      fs_dp_.head(ni) = fs_lu_.solve(fs_rhs_.head(ni));
-      // Iterative refinement with the operator itself: S is badly scaled where the film is
-      // Hertzian (dQ/dp down to 1e−4), and the LU's solution is only as good as its pivots.
-      for (int refine = 0; refine < kFullRefinements; ++refine) {
-        apply_schur(fs_dp_.head(ni), fs_t2_.head(ni));
-        fs_t2_.head(ni) = fs_rhs_.head(ni) - fs_t2_.head(ni);
-        fs_dp_.head(ni) += fs_lu_.solve(fs_t2_.head(ni));
-      }
+      // GMRES again, preconditioned by the new LU: S is badly scaled where the film is
+      // Hertzian (dQ/dp down to 1e−4), and a single-precision LU's solution is only as good
+      // as its pivots; GMRES with the operator itself corrects it (as the double LU's two
+      // steps of iterative refinement did until 2026-12-24). Its iterate is taken even
+      // short of the linear tolerance: the backtracking below judges the step.
+      solve_gmres();
     }
     // dx = M⁻¹ Ĝ dp − z.
-    fs_dx_.head(nb).noalias() = p_ref * (g_hat * fs_dp_.head(ni));
+    apply_g(fs_dp_.head(ni), fs_dx_.head(nb));
     apply_m_inverse(fs_dx_.head(nb));
     fs_dx_.head(nb) -= fs_z_.head(nb);
     // Converged also when the whole Newton step is below the tolerance: the deformation's at

@@ -104,6 +104,10 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       bore_patch_d_.assign(bore_patch_p_.size(), 0.0);
       piston_patch_p_.assign(static_cast<std::size_t>(el->piston->grid.size()), 0.0);
       piston_patch_d_.assign(piston_patch_p_.size(), 0.0);
+      scratch_bore_p_ = bore_patch_p_;
+      scratch_bore_d_ = bore_patch_p_;
+      scratch_piston_p_ = piston_patch_p_;
+      scratch_piston_d_ = piston_patch_p_;
       converged_.bore_patch.assign(bore_patch_d_.size(), 0.0);
       converged_.piston_patch.assign(piston_patch_d_.size(), 0.0);
       const auto& g = el->piston->grid;
@@ -132,6 +136,8 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
       *v = Eigen::VectorXd::Zero(n);
     }
     for (Eigen::MatrixXd* a : {&fs_c_, &fs_y_, &fs_schur_}) *a = Eigen::MatrixXd::Zero(n, n);
+    fs_vf_ = Eigen::VectorXf::Zero(n);
+    fs_of_ = Eigen::VectorXf::Zero(n);
     fs_krylov_ = Eigen::MatrixXd::Zero(n, kFullGmresIterations + 1);
     fs_hessenberg_ = Eigen::MatrixXd::Zero(kFullGmresIterations + 1, kFullGmresIterations);
     fs_cs_ = Eigen::VectorXd::Zero(kFullGmresIterations);

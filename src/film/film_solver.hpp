@@ -47,6 +47,10 @@ class FilmWorkspace {
   /// Coupled solves and their Reynolds solves since construction.
   long coupled_solves() const { return coupled_solves_; }
   long coupled_iterations() const { return coupled_iterations_; }
+  /// Full-system Newton since construction: LU factorisations of the Schur complement (the
+  /// GMRES preconditioner) and GMRES iterations.
+  long schur_factorizations() const { return fs_factorizations_; }
+  long schur_gmres_iterations() const { return fs_gmres_iterations_; }
   /// A stop request asked once per iteration of a coupled solve (nullptr: none): when it
   /// answers a reason the solve throws pg::Interrupted with it, the last converged
   /// deformation kept for the next solve. The caller keeps it alive while it is set.
@@ -85,8 +89,10 @@ class FilmWorkspace {
   // GMRES of the coupled solve's Newton step: Krylov dimension before a restart.
   static constexpr int kGmresRestart = 30;
   // GMRES of the full-system Newton's pressure step: iterations and relative tolerance
-  // before the Schur complement is refactorised (docs/theory.md, coupled solver).
-  static constexpr int kFullGmresIterations = 40;
+  // before the Schur complement is refactorised (docs/theory.md, coupled solver). 80: an
+  // iteration costs about 1/100 of a refactorisation at 40 × 40 (40 until 2026-12-24, when
+  // an iteration streamed the dense Ĝ and LU from memory).
+  static constexpr int kFullGmresIterations = 80;
   static constexpr double kFullGmresTolerance = 1e-3;
 
   // One triangle of the active band and one of its quadrature points (docs/model.md §9).
@@ -165,9 +171,12 @@ class FilmWorkspace {
   void residual_derivative(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& v,
                            Eigen::VectorXd& out) const;
   // The bodies' displacement under a nodal load over the gap (load: all nodes), with
-  // p_before / p_after beyond the gap's rows and p_DC on the chamber-side surfaces.
+  // p_before / p_after beyond the gap's rows and p_DC on the chamber-side surfaces. Through
+  // the state's patch buffers (those save_converged() keeps), or, with `scratch`, through
+  // buffers of their own: a Jacobian product must not overwrite the iterate's.
   void compliance(const FilmModel& m, const Eigen::VectorXd& load, double p_before, double p_after,
-                  double p_dc, Eigen::VectorXd& bore, Eigen::VectorXd& piston);
+                  double p_dc, Eigen::VectorXd& bore, Eigen::VectorXd& piston,
+                  bool scratch = false);
   // J z for the Newton step in clearance units (docs/theory.md): z − C(dp + p_c′ c z) / c.
   void newton_operator(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& z,
                        Eigen::VectorXd& out);
@@ -250,6 +259,7 @@ class FilmWorkspace {
   long krylov_iterations_ = 0;
   std::vector<double> node_sin_, node_cos_;  // per column
   std::vector<double> bore_patch_p_, bore_patch_d_, piston_patch_p_, piston_patch_d_;
+  std::vector<double> scratch_bore_p_, scratch_bore_d_, scratch_piston_p_, scratch_piston_d_;
   std::vector<double> rows_bore_, rows_piston_;  // gap rows in body coordinates [m]
   std::vector<double> ring_cos_, ring_sin_;      // piston grid's patch columns
   bool coupled_warm_ = false;                    // the coupled fields hold a converged solve
@@ -300,7 +310,12 @@ class FilmWorkspace {
   Eigen::SparseMatrix<double, Eigen::RowMajor> fs_jpp_, fs_jpx_;
   std::vector<Eigen::Triplet<double>> fs_triplets_;
   std::vector<int> fs_contact_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> fs_lu_, fs_wlu_;
+  // The LU of the Schur complement, the GMRES preconditioner, in single precision
+  // (docs/theory.md, coupled solver): half the memory traffic of a GMRES iteration's
+  // preconditioning. The operator, the residuals and the steps are double.
+  Eigen::VectorXf fs_vf_, fs_of_;
+  Eigen::PartialPivLU<Eigen::MatrixXf> fs_lu_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> fs_wlu_;
   Eigen::Index fs_lu_size_ = -1;
   long fs_factorizations_ = 0, fs_gmres_iterations_ = 0;
   long coupled_solves_ = 0;

@@ -622,9 +622,12 @@ TEST(EhdVerification, FullSystemNewtonReachesTheFilmOfTheNewtonOnTheDeformation)
 // Reynolds rows' loads are round-off; they were the rows' scale, and the full system (the
 // only method of elastic.solver = "full_system") failed there with a "load residual" of 13.8
 // (a run stopped at t = 0). The scale now has a floor (the flux p_ref drives through a
-// row): the solve converges at once, to a film without loads (1e-9 N: round-off of
-// pressures of 0.1 MPa over the gap's 1.5e-3 m²).
+// row): the solve converges at once, to a film without loads. Their bound, 1e-7 N, is
+// 7e-10 of the 150 N that the pressures of 0.1 MPa carry over the gap's 1.5e-3 m²: the steps
+// are GMRES solves to a relative 1e-3 with a single-precision preconditioner (measured
+// 9e-9 N since 2026-12-24; 1e-9 N with the double LU's direct steps before).
 TEST(EhdVerification, FullSystemConvergesForAFilmWithoutSources) {
+  constexpr double kSymmetricForceTol = 1e-7;  // [N]
   const io::Case c = io::load_case(pg::testing::baseline_case(),
                                    {"elastic.model=\"local\"", "fluid.viscosity_law=\"roelands\"",
                                     "elastic.solver=\"full_system\""})
@@ -635,8 +638,8 @@ TEST(EhdVerification, FullSystemConvergesForAFilmWithoutSources) {
   const film::FilmLoads& r = f.solve(rest);
   EXPECT_LE(r.coupled_residual, c.elastic.tolerance);
   EXPECT_LE(r.coupled_iterations, 5);
-  EXPECT_NEAR(r.force_x, 0.0, 1e-9);
-  EXPECT_NEAR(r.force_y, 0.0, 1e-9);
+  EXPECT_NEAR(r.force_x, 0.0, kSymmetricForceTol);
+  EXPECT_NEAR(r.force_y, 0.0, kSymmetricForceTol);
 }
 
 // docs/theory.md (piezoviscous limit): with rigid bodies at the rigid baseline's deepest
