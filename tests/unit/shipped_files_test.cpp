@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "io/loader.hpp"
 #include "io/pose.hpp"
@@ -33,8 +34,13 @@ TEST(ShippedFiles, EveryCasePoseAndSweepInCasesLoads) {
   int cases = 0;
   int poses = 0;
   int sweeps = 0;
-  for (const auto& entry : fs::directory_iterator(pg::testing::source_dir() / "cases")) {
-    const fs::path file = entry.path();
+  std::vector<fs::path> files;
+  for (const char* dir : {"cases", "cases/poses"}) {
+    for (const auto& e : fs::directory_iterator(pg::testing::source_dir() / dir)) {
+      files.push_back(e.path());
+    }
+  }
+  for (const fs::path& file : files) {
     if (file.extension() != ".toml") continue;
     SCOPED_TRACE(file.string());
     switch (kind_of(file)) {
@@ -65,8 +71,9 @@ TEST(ShippedFiles, EveryCasePoseAndSweepInCasesLoads) {
       }
     }
   }
-  // The shipped set: the baseline, the example pose, the two studies of the paper.
+  // The shipped set: the baseline, the example pose, the two studies of the paper, and the
+  // EHD baseline's two poses of docs/performance.md.
   EXPECT_GE(cases, 1);
-  EXPECT_GE(poses, 1);
+  EXPECT_GE(poses, 3);
   EXPECT_GE(sweeps, 2);
 }
