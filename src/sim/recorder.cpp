@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
 #include "film/film_output.hpp"
 #include "io/fields.hpp"
 #include "io/loader.hpp"
@@ -292,12 +293,24 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
     std::string pvd = pvd_head;
     std::string pvd_wrapped = pvd_head;
     film::FilmSolver snapshot_film(film_model);
+    int failed_snapshots = 0;
     for (const auto& [label, k] : wanted) {
       // A transient deformation: from the reference the run's film stepped from there.
       if (k < r.sample_references.size()) {
         snapshot_film.workspace().pin_deformation_reference(r.sample_references[k]);
       }
-      snapshot_film.solve(r.samples[k].film);
+      // A snapshot whose solve fails (a cold coupled solve can, where the run's warm one
+      // converged: the 80 × 80 EHD baseline's minimum-MOFT pose, 2026-12-24) is recorded as
+      // such; the run's own results stay (until then the whole folder was lost).
+      try {
+        snapshot_film.solve(r.samples[k].film);
+      } catch (const SolverError& e) {
+        snaps.push_back({{"label", label},
+                         {"shaft_angle_deg", r.samples[k].shaft_angle * kRadToDeg},
+                         {"error", e.what()}});
+        ++failed_snapshots;
+        continue;
+      }
       const film::FilmFields fields = snapshot_film.fields();
       const std::string stem = "film_" + label;
       io::write_text_atomically(dir / "snapshots" / (stem + ".csv"), fields_csv(fields));
@@ -313,6 +326,12 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
       snaps.push_back({{"label", label},
                        {"shaft_angle_deg", r.samples[k].shaft_angle * kRadToDeg},
                        {"files", stem + "*"}});
+    }
+    if (failed_snapshots > 0) {
+      summary["snapshots_note"] = fmt::format(
+          "{} of {} field snapshots not written: their film solve (from cold) failed; the "
+          "time series is the run's own (snapshots[].error)",
+          failed_snapshots, wanted.size());
     }
     pvd += "</Collection>\n</VTKFile>\n";
     pvd_wrapped += "</Collection>\n</VTKFile>\n";

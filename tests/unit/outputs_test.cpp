@@ -1,6 +1,10 @@
 // The output table (sim/outputs.hpp) and the files generated from it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -8,7 +12,11 @@
 
 #include "core/error.hpp"
 #include "core/run_status.hpp"
+#include "film/film_solver.hpp"
+#include "io/loader.hpp"
 #include "sim/outputs.hpp"
+#include "sim/recorder.hpp"
+#include "sim/simulation.hpp"
 #include "test_support.hpp"
 
 namespace sim = pg::sim;
@@ -70,4 +78,45 @@ TEST(Outputs, RunStatusesRoundTrip) {
   const auto j = nlohmann::json::parse(sim::outputs_json());
   EXPECT_EQ(j["exit_codes"]["invalid_input"], pg::kExitInvalidInput);
   EXPECT_EQ(j["run_statuses"].size(), pg::kAllRunStatuses.size());
+}
+
+// A field snapshot whose film solve fails (a cold coupled solve can, where the run's warm
+// ones converged: the 80 × 80 EHD baseline's minimum-MOFT pose, 2026-12-24) is recorded in
+// the summary with the reason; the time series and the rest of the folder stay. Until then
+// the exception reached the folder's commit, which kept a failure record without samples.
+// Here the coupled solve is allowed one iteration (elastic.max_iterations = 1), which a
+// cold solve of a loaded pose cannot converge in.
+TEST(Outputs, ASnapshotWhoseFilmSolveFailsIsRecordedAndTheTimeSeriesKept) {
+  const pg::io::Case c =
+      pg::io::load_case(pg::testing::baseline_case(),
+                        {"elastic.model=\"local\"", "fluid.viscosity_law=\"roelands\"",
+                         "elastic.max_iterations=1", "output.snapshot_angles=[]"})
+          .value;
+  const auto model = std::make_shared<const pg::film::FilmModel>(c);
+  sim::RunResult r;
+  r.status = pg::RunStatus::kConverged;
+  r.revolutions = 1;
+  for (int k = 0; k < 2; ++k) {
+    pg::dynamics::PistonSnapshot snap;
+    snap.shaft_angle = (90.0 + k) * std::numbers::pi / 180.0;
+    snap.film = model->nominal_state(snap.shaft_angle);
+    snap.film.ecc_x = 6e-6;
+    snap.film.ecc_y = -8e-6;
+    snap.film.tilt_x = 2e-4;
+    snap.loads.moft = k == 0 ? 2e-6 : 1e-6;  // the minimum MOFT at the second sample
+    r.samples.push_back(snap);
+  }
+  const auto dir = pg::testing::scratch_dir("failed-snapshot");
+  nlohmann::ordered_json summary;
+  ASSERT_NO_THROW(summary = sim::write_run_folder(dir, c, r, model, {"case.toml", "run"}));
+  EXPECT_EQ(summary["status"], "converged");
+  ASSERT_EQ(summary["snapshots"].size(), 1u);
+  EXPECT_EQ(summary["snapshots"][0]["label"], "min_moft");
+  EXPECT_NE(summary["snapshots"][0]["error"].get<std::string>().find("did not converge"),
+            std::string::npos);
+  EXPECT_NE(summary["snapshots_note"].get<std::string>().find("1 of 1"), std::string::npos);
+  const std::string series = pg::testing::read_file(dir / "timeseries.csv");
+  EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 3);  // header and both samples
+  EXPECT_FALSE(std::filesystem::exists(dir / "snapshots" / "film_min_moft.csv"));
+  std::filesystem::remove_all(dir);
 }
