@@ -335,6 +335,25 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
     EXPECT_EQ(e.exit_code, 0) << e.err;
   }
   {
+    // A snapshot whose film solve failed is listed with its error and has no files
+    // (sim/recorder.cpp): the figures are drawn without it.
+    SCOPED_TRACE("failed snapshot");
+    const auto failed = dir / "failed-snapshot";
+    fs::copy(run, failed, fs::copy_options::recursive);
+    fs::remove_all(failed / "figures");
+    std::string s = read_file(failed / "summary.json");
+    const auto at = s.find("\"label\": \"min_moft\"");
+    ASSERT_NE(at, std::string::npos);
+    s.insert(at, "\"error\": \"coupled film solve did not converge\", ");
+    pg::testing::write_file(failed / "summary.json", s);
+    for (const char* f : {"film_min_moft.csv", "film_min_moft_unwrapped.vtu",
+                          "film_min_moft_wrapped.vtu"}) {
+      fs::remove(failed / "snapshots" / f);
+    }
+    const auto e = run_cli("plot " + quoted(failed), dir);
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+  }
+  {
     SCOPED_TRACE("pistongap compare");
     check_compare(dir, run);
   }

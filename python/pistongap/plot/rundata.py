@@ -48,7 +48,8 @@ class Run:
 
 
 def _listed_snapshots(summary, path):
-    """(label, shaft angle) of each snapshot listed in summary.json."""
+    """(label, shaft angle) of each snapshot listed in summary.json. An entry with an
+    "error" is a snapshot whose film solve failed: it has no files and is not drawn."""
     listed = summary.get("snapshots", [])
     if not isinstance(listed, list):
         raise PlotInputError(f"{path}: 'snapshots' is not a list")
@@ -56,6 +57,8 @@ def _listed_snapshots(summary, path):
     for s in listed:
         if not isinstance(s, dict) or not isinstance(s.get("label"), str):
             raise PlotInputError(f"{path}: a 'snapshots' entry has no label")
+        if "error" in s:
+            continue
         angle = s.get("shaft_angle_deg", math.nan)
         if not isinstance(angle, (int, float)):
             raise PlotInputError(f"{path}: snapshot {s['label']}: shaft_angle_deg is not a number")
