@@ -346,8 +346,8 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
     ASSERT_NE(at, std::string::npos);
     s.insert(at, "\"error\": \"coupled film solve did not converge\", ");
     pg::testing::write_file(failed / "summary.json", s);
-    for (const char* f : {"film_min_moft.csv", "film_min_moft_unwrapped.vtu",
-                          "film_min_moft_wrapped.vtu"}) {
+    for (const char* f :
+         {"film_min_moft.csv", "film_min_moft_unwrapped.vtu", "film_min_moft_wrapped.vtu"}) {
       fs::remove(failed / "snapshots" / f);
     }
     const auto e = run_cli("plot " + quoted(failed), dir);
