@@ -302,12 +302,13 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
       // A snapshot whose solve fails (a cold coupled solve can, where the run's warm one
       // converged: the 80 × 80 EHD baseline's minimum-MOFT pose, 2026-12-24) is recorded as
       // such; the run's own results stay (until then the whole folder was lost).
+      ordered_json entry = {{"label", label},
+                            {"shaft_angle_deg", r.samples[k].shaft_angle * kRadToDeg}};
       try {
         snapshot_film.solve(r.samples[k].film);
       } catch (const SolverError& e) {
-        snaps.push_back({{"label", label},
-                         {"shaft_angle_deg", r.samples[k].shaft_angle * kRadToDeg},
-                         {"error", e.what()}});
+        entry["error"] = e.what();
+        snaps.push_back(entry);
         ++failed_snapshots;
         continue;
       }
@@ -323,9 +324,8 @@ ordered_json write_run_folder(const std::filesystem::path& dir, const io::Case& 
         pvd_wrapped += fmt::format("<DataSet timestep=\"{:g}\" file=\"{}_wrapped.vtu\"/>\n",
                                    r.samples[k].shaft_angle * kRadToDeg, stem);
       }
-      snaps.push_back({{"label", label},
-                       {"shaft_angle_deg", r.samples[k].shaft_angle * kRadToDeg},
-                       {"files", stem + "*"}});
+      entry["files"] = stem + "*";
+      snaps.push_back(entry);
     }
     if (failed_snapshots > 0) {
       summary["snapshots_note"] = fmt::format(
