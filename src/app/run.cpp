@@ -300,6 +300,13 @@ BenchFigures bench_once(const io::Case& c, const std::string& case_path,
          r.film_solves > 0
              ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)
              : 0.0);
+  if (r.coupled.solves > 0) {
+    oprint(
+        "  coupled evaluations        {:.2f} per solve ({} solves, {} from the secant "
+        "predictor, {} of those restarted)\n",
+        static_cast<double>(r.coupled.evaluations) / static_cast<double>(r.coupled.solves),
+        r.coupled.solves, r.coupled.predicted, r.coupled.predictions_failed);
+  }
   BenchFigures f;
   f.periodic = is_periodic(r.status);
   f.wall_time_s = r.wall_time_s;

@@ -50,6 +50,7 @@ struct MotionWorkspace {
   /// Film solves and numeric factorisations in every film workspace of this one.
   virtual long film_solves() const { return film.solve_count(); }
   virtual long film_factorizations() const { return film.fem().total_factorizations(); }
+  virtual film::CoupledCounts coupled_counts() const { return film.coupled_counts(); }
   /// The stop request every film workspace of this one asks during long (coupled) solves;
   /// nullptr: none. The caller keeps it alive while it is set.
   virtual void set_stop(const StopCheck* stop) { film.set_stop(stop); }

@@ -16,6 +16,11 @@ struct QuasistaticWorkspace : MotionWorkspace {
   long film_factorizations() const override {
     return film.fem().total_factorizations() + probe.fem().total_factorizations();
   }
+  film::CoupledCounts coupled_counts() const override {
+    film::CoupledCounts c = film.coupled_counts();
+    c += probe.coupled_counts();
+    return c;
+  }
   void set_stop(const StopCheck* stop) override {
     film.set_stop(stop);
     probe.set_stop(stop);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <Eigen/Cholesky>
 
 #include "core/error.hpp"
 #include "film/film_solver.hpp"
@@ -45,6 +46,16 @@ constexpr double kFullResidualScaleFloor = 1e-4;
 constexpr int kGmresMaxIterations = 90;
 // The full system from earlier converged films: how many of them at most.
 constexpr int kHistoryTries = 3;
+// The secant predictor (docs/theory.md, coupled solver): history entries it combines at
+// most besides its base; the distances from s (state_distance) between which it predicts
+// (nearer, the base's deformation is the start; farther, no entry is near enough); the
+// ridge regularisation of its least-squares fit (relative to the fit's scale: weights along
+// nearly dependent secants stay small) and the largest sum of |weights| (extrapolation).
+constexpr int kPredictorSecants = 6;
+constexpr double kPredictorMinDistance = 1e-2;
+constexpr double kPredictorReach = 20.0;
+constexpr double kPredictorRegularisation = 1e-3;
+constexpr double kPredictorMaxWeight = 2.0;
 
 // Right-preconditioned GMRES, one cycle of at most max_it iterations (Saad, Iterative
 // Methods, §9.3.2), modified Gram–Schmidt and Givens rotations: A x = b with A v = apply(v)
@@ -332,11 +343,12 @@ bool FilmWorkspace::reynolds_at_iterate(const FilmModel& m, const FilmState& s,
 // derivative by one back-substitution with the Reynolds factorisation at the fixed active
 // set, times dP/dq; the contact's analytically; the bodies' by their operators), solved by
 // GMRES to 1e−2 relative, the step limited to kMaxCoupledStep clearances per node and to
-// closing no node's film by more than kMaxClosing of it, and halved while the residual does
-// not fall. Starts from delta_ on the geometry placed for s; counts its evaluations in
-// `iterations` up to `budget`. With `stall_exit`, three steps in a row that do not reduce
-// the residual even at 1/64 of their length end it early. A Reynolds failure ends it with
-// the reason in reynolds_failure_ (failure path only).
+// closing no node's film by more than kMaxClosing of it, and shortened (by the quadratic
+// model of the residual, to 0.1–0.5 of its length) while the residual does not fall; a new
+// step starts at twice the last accepted length. Starts from delta_ on the geometry placed for s;
+// counts its evaluations in `iterations` up to `budget`. With `stall_exit`, three steps in a row
+// that do not reduce the residual even at 1/64 of their length end it early. A Reynolds failure
+// ends it with the reason in reynolds_failure_ (failure path only).
 bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int budget,
                                    bool stall_exit, CoupledProgress& pr) {
   const int nt = fem_.n_theta();
@@ -401,16 +413,25 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
     load_prev = load;
     have_prev = true;
 
-    // Halved from the last accepted iterate while the residual does not fall.
+    // Shortened from the last accepted iterate while the residual does not fall.
     if (norm > (1.0 - 1e-4 * lambda) * accepted_norm && lambda > 1.0 / 64) {
-      lambda *= 0.5;
+      // The minimiser of the quadratic model of ½|f|² along the step (value and slope −|f₀|²
+      // of a Newton step at 0, the value at λ), within [0.1 λ, 0.5 λ] (Dennis and Schnabel,
+      // §6.3.2): a step into a thin film whose residual grew by orders of magnitude is cut
+      // tenfold at once.
+      const double phi0 = 0.5 * accepted_norm * accepted_norm;
+      const double phil = 0.5 * norm * norm;
+      const double t = phi0 * lambda / std::max(phil - phi0 + 2.0 * phi0 * lambda, 1e-300);
+      lambda = std::max(lambda * std::clamp(t, 0.1, 0.5), 1.0 / 64);
       x = x_accepted + lambda * step;
     } else {
       // A stall: the shortest step did not reduce the residual either.
       stalls = norm > (1.0 - 1e-4 * lambda) * accepted_norm ? stalls + 1 : 0;
       if (stall_exit && stalls >= kMaxStalls) return false;
       accepted_norm = norm;
-      lambda = 1.0;
+      // The next step starts at twice the length just accepted (at most 1): in a Hertzian
+      // film the steps stay short for several iterations, each halving an evaluation.
+      lambda = std::min(1.0, 2.0 * lambda);
       x_accepted = x;
       nk_b_.setZero();
       nk_b_.segment(n0, nb) = f;
@@ -430,7 +451,7 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
         if (closing * scale > room) scale = room / closing;
       }
       step *= scale;
-      x += step;
+      x += lambda * step;
     }
     delta_.segment(n0, nb) = c * x;
   }
@@ -982,6 +1003,89 @@ bool FilmWorkspace::coupled_from_history(const FilmModel& m, const FilmState& s,
   return false;
 }
 
+// The secant predictor's features of a state (docs/theory.md, coupled solver): the
+// eccentricities at both edges [c] and their rates [v_ref = c u/R], ζ_OLE [c], the axial
+// velocity's squeeze-like part v_p c/L [v_ref], p_DC [MPa] and, with a transient
+// deformation, the time [the lag].
+FilmWorkspace::Features FilmWorkspace::state_features(const FilmModel& m, const FilmState& a,
+                                                      double v_ref) const {
+  const double c = m.clearance_;
+  Features f = Features::Zero();
+  int k = 0;
+  for (const double zeta : {a.outer_edge, a.inner_edge}) {
+    f[k++] = a.ecc_x_at(zeta) / c;
+    f[k++] = a.ecc_y_at(zeta) / c;
+    f[k++] = a.ecc_x_rate_at(zeta) / v_ref;
+    f[k++] = a.ecc_y_rate_at(zeta) / v_ref;
+  }
+  f[k++] = a.outer_edge / c;
+  f[k++] = a.axial_velocity * c / std::max(a.inner_edge - a.outer_edge, c) / v_ref;
+  f[k++] = a.chamber_pressure * 1e-6;
+  f[k] = m.transient_deformation() ? a.time / m.transient_lag() : 0.0;
+  return f;
+}
+
+// The secant predictor (docs/theory.md, coupled solver): base b = the history entry nearest
+// to s, secants the next nearest ones (up to kPredictorSecants, each within kPredictorReach
+// of s and distinct from b); weights w fit φ(s) − φ(b) ≈ Σ w_i (φ(e_i) − φ(b)) in the least
+// squares (regularised, Σ|w| at most kPredictorMaxWeight), and the bodies' patch
+// deformation is predicted by the same combination. Finite-element bodies only (the local
+// bed's deformation is nodal on the moving mesh). Allocation-free.
+bool FilmWorkspace::predict_deformation(const FilmModel& m, const FilmState& s) {
+  const GapElasticity* el = m.elasticity();
+  if (el == nullptr || el->model != io::ElasticModel::kFiniteElement || history_count_ < 2) {
+    return false;
+  }
+  std::array<std::pair<double, int>, kHistory> order{};
+  for (int k = 0; k < history_count_; ++k) {
+    order[static_cast<std::size_t>(k)] = {
+        state_distance(m, s, history_[static_cast<std::size_t>(k)].state), k};
+  }
+  std::sort(order.begin(), order.begin() + history_count_);
+  const auto entry = [&](int a) -> const ConvergedFilm& {
+    return history_[static_cast<std::size_t>(order[static_cast<std::size_t>(a)].second)];
+  };
+  const ConvergedFilm& base = entry(0);
+  // Near the base its deformation is as good a start (the Jacobian's perturbed solves).
+  if (order[0].first < kPredictorMinDistance || order[0].first > kPredictorReach) return false;
+  const double v_ref = std::max(m.clearance_ * std::abs(s.sliding_velocity) / m.radius_, 1e-12);
+  const Features phi_b = state_features(m, base.state, v_ref);
+  Eigen::Matrix<double, kFeatures, kPredictorSecants> a =
+      Eigen::Matrix<double, kFeatures, kPredictorSecants>::Zero();
+  std::array<int, kPredictorSecants> used{};
+  int n = 0;
+  for (int k = 1; k < history_count_ && n < kPredictorSecants; ++k) {
+    if (order[static_cast<std::size_t>(k)].first > kPredictorReach) break;
+    if (state_distance(m, entry(k).state, base.state) <= kHistorySeparation) continue;
+    a.col(n) = state_features(m, entry(k).state, v_ref) - phi_b;
+    used[static_cast<std::size_t>(n++)] = k;
+  }
+  if (n == 0) return false;
+  const Features r = state_features(m, s, v_ref) - phi_b;
+  Eigen::Matrix<double, kPredictorSecants, kPredictorSecants> normal = a.transpose() * a;
+  const double scale = normal.trace() / n;
+  if (!(scale > 0.0)) return false;
+  normal.diagonal().array() += kPredictorRegularisation * scale;
+  for (int i = n; i < kPredictorSecants; ++i) normal(i, i) = 1.0;  // unused: weight 0
+  Eigen::Matrix<double, kPredictorSecants, 1> w = normal.ldlt().solve(a.transpose() * r);
+  const double total = w.head(n).cwiseAbs().sum();
+  if (!std::isfinite(total)) return false;
+  if (total > kPredictorMaxWeight) w *= kPredictorMaxWeight / total;
+  bore_patch_d_ = base.bore_patch;
+  piston_patch_d_ = base.piston_patch;
+  for (int i = 0; i < n; ++i) {
+    const ConvergedFilm& e = entry(used[static_cast<std::size_t>(i)]);
+    const double wi = w[i];
+    for (std::size_t j = 0; j < bore_patch_d_.size(); ++j) {
+      bore_patch_d_[j] += wi * (e.bore_patch[j] - base.bore_patch[j]);
+    }
+    for (std::size_t j = 0; j < piston_patch_d_.size(); ++j) {
+      piston_patch_d_[j] += wi * (e.piston_patch[j] - base.piston_patch[j]);
+    }
+  }
+  return true;
+}
+
 void FilmWorkspace::coupled_place(const FilmModel& m, const FilmState& s) {
   if (m.graded_columns_) place_columns(m, s);
   place_rows(m, s);
@@ -1190,9 +1294,22 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   const bool warm = coupled_warm_;
   const bool full = m.case_.elastic.solver == io::CoupledSolver::kFullSystem;
   CoupledProgress pr;
+  // Newton on the deformation from the secant predictor's (from the last converged one when
+  // there is none, or when the predicted start fails).
+  const bool predicted = warm && !full && secant_predictor_ && predict_deformation(m, s);
   coupled_place(m, s);
   bool converged = false;
   if (!full) converged = coupled_newton(m, s, max_iterations, true, pr);
+  if (predicted) {
+    ++predictions_;
+    if (!converged) {
+      ++predictions_failed_;
+      restore_converged();
+      coupled_place(m, s);
+      pr.reynolds_failure.clear();
+      converged = coupled_newton(m, s, pr.iterations + max_iterations, true, pr);
+    }
+  }
   if (!converged && warm) {
     // The full system from the last converged pressure and deformation.
     restore_converged();

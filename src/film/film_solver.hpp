@@ -44,9 +44,15 @@ class FilmWorkspace {
   /// Verification: every full-system attempt of a coupled solve with the Fischer–Burmeister
   /// rows (by default the active-set rows first, docs/theory.md, coupled solver).
   void set_fischer_burmeister_everywhere(bool on) { fischer_everywhere_ = on; }
+  /// Verification: warm coupled solves start from the secant predictor (the default) or
+  /// from the last converged deformation (docs/theory.md, coupled solver).
+  void set_secant_predictor(bool on) { secant_predictor_ = on; }
   /// Coupled solves and their Reynolds solves since construction.
   long coupled_solves() const { return coupled_solves_; }
   long coupled_iterations() const { return coupled_iterations_; }
+  CoupledCounts coupled_counts() const {
+    return {coupled_solves_, coupled_iterations_, predictions_, predictions_failed_};
+  }
   /// Full-system Newton since construction: LU factorisations of the Schur complement (the
   /// GMRES preconditioner) and GMRES iterations.
   long schur_factorizations() const { return fs_factorizations_; }
@@ -293,6 +299,13 @@ class FilmWorkspace {
   // The distance between two states for the history (docs/theory.md, coupled solver).
   double state_distance(const FilmModel& m, const FilmState& a, const FilmState& b) const;
   bool coupled_from_history(const FilmModel& m, const FilmState& s, CoupledProgress& pr);
+  // The secant predictor of a warm coupled solve (docs/theory.md, coupled solver): the
+  // bodies' patch deformation at s from the nearest history entries, linear in the state's
+  // features; false (the patch buffers untouched) when fewer than two entries are near.
+  bool predict_deformation(const FilmModel& m, const FilmState& s);
+  static constexpr int kFeatures = 12;
+  using Features = Eigen::Matrix<double, kFeatures, 1>;
+  Features state_features(const FilmModel& m, const FilmState& a, double v_ref) const;
   // Newton on the deformation [c]: the iterate, its residual, the last accepted iterate and
   // the step from it.
   Eigen::VectorXd x_, f_, x_accepted_, step_;
@@ -320,6 +333,8 @@ class FilmWorkspace {
   long fs_factorizations_ = 0, fs_gmres_iterations_ = 0;
   long coupled_solves_ = 0;
   long coupled_iterations_ = 0;
+  long predictions_ = 0, predictions_failed_ = 0;
+  bool secant_predictor_ = true;
   FilmLoads loads_;
   FilmState last_state_;
   bool geometry_valid_ = false;  // the per-point caches hold last_state_'s geometry

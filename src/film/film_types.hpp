@@ -90,6 +90,24 @@ struct DeformationClock {
 };
 
 /// Loads and diagnostics of one solve (docs/model.md §6), SI, signs as documented there.
+/// A workspace's coupled solves (FilmModel::coupled()) since construction: solves, their
+/// evaluations (Reynolds solves at an iterate, full-system residuals), the warm solves that
+/// started from the secant predictor and those of them that had to start again from the last
+/// converged deformation (docs/theory.md, coupled solver).
+struct CoupledCounts {
+  long solves = 0;
+  long evaluations = 0;
+  long predicted = 0;
+  long predictions_failed = 0;
+  CoupledCounts& operator+=(const CoupledCounts& o) {
+    solves += o.solves;
+    evaluations += o.evaluations;
+    predicted += o.predicted;
+    predictions_failed += o.predictions_failed;
+    return *this;
+  }
+};
+
 struct FilmLoads {
   // Normal forces and moments on the piston about the COM: film pressure plus contact.
   double force_x = 0, force_y = 0, moment_x = 0, moment_y = 0;

@@ -237,6 +237,16 @@ ordered_json run_summary(const io::Case& c, const RunResult& r, const RunInfo& i
                         {"reason", restart.reason}});
   }
   summary["solver"]["restarts"] = restarts;
+  if (r.coupled.solves > 0) {
+    const auto per_solve = [&](long v) {
+      return static_cast<double>(v) / static_cast<double>(r.coupled.solves);
+    };
+    summary["solver"]["coupled"] = {{"solves", r.coupled.solves},
+                                    {"evaluations", r.coupled.evaluations},
+                                    {"evaluations_per_solve", per_solve(r.coupled.evaluations)},
+                                    {"predicted", r.coupled.predicted},
+                                    {"predictions_failed", r.coupled.predictions_failed}};
+  }
   summary["wall_time_s"] = r.wall_time_s;
 
   return summary;

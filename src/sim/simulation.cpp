@@ -299,6 +299,7 @@ RunResult Simulation::run(const std::function<void(const Progress&)>& on_progres
   result.integrator = map.integrator().stats();
   result.film_solves = workspace_->film_solves();
   result.film_factorizations = workspace_->film_factorizations();
+  result.coupled = workspace_->coupled_counts();
   result.wall_time_s = elapsed();
   return result;
 }

@@ -83,6 +83,7 @@ struct RunResult {
   dynamics::IntegratorStats integrator;
   long film_solves = 0;
   long film_factorizations = 0;  // numeric LDLᵀ factorisations of the Reynolds matrix
+  film::CoupledCounts coupled;   // coupled film solves (all zero for a rigid, constant-μ film)
   double wall_time_s = 0;
 };
 

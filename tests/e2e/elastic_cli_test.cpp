@@ -246,13 +246,15 @@ TEST(ElasticCli, AFirstRunWithAnEmptyCacheBuildsTheOperatorsAndComputes) {
   EXPECT_EQ(nlohmann::json::parse(read_file(out / "summary.json"))["status"], "interrupted");
 }
 
-TEST(ElasticCli, ACockedPoseConvergesByContinuationFromTheCentredPiston) {
+TEST(ElasticCli, CockedPosesConvergeFromTheRigidFilmOrByContinuation) {
   // docs/theory.md (coupled solver, continuation in the pose): 0.7 of the way from the
   // centre to the pose where the EHD baseline's dynamic run stops (49.8°, docs/results-ehd.md),
   // with the baseline's finite-element brass bushing and steel piston and Roelands oil.
-  // Newton from the rigid film stalls there (before 2026-12-17 the solve failed, residual
-  // > 0.1 c after 200 evaluations); the continuation from the centred piston converges
-  // (measured: 107 Reynolds solves over 2 continuation states).
+  // Before 2026-12-17 the solve failed there (residual > 0.1 c after 200 evaluations); then
+  // Newton from the rigid film stalled and the continuation from the centred piston
+  // converged (107 Reynolds solves over 2 continuation states). Since the line search of
+  // 2026-12-25 (steps cut by the residual's quadratic model, the next started at twice the
+  // accepted length) Newton from the rigid film converges itself: measured 65 evaluations.
   const auto dir = scratch_dir("elastic-continuation");
   const auto cache = dir / "cache";
   const std::string ehd =
@@ -275,15 +277,17 @@ TEST(ElasticCli, ACockedPoseConvergesByContinuationFromTheCentredPiston) {
   ::unsetenv("PISTONGAP_CACHE_DIR");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "r.json"));
-  EXPECT_GT(j["solver"]["coupled_continuation_steps"].get<int>(), 0) << j["solver"].dump();
   EXPECT_LE(j["solver"]["coupled_residual"].get<double>(), 1e-6);  // elastic.tolerance
-  EXPECT_NE(r.out.find("continuation states"), std::string::npos) << r.out;
+  EXPECT_LE(j["solver"]["coupled_iterations"].get<int>(), 200) << j["solver"].dump();
   // The pose itself (τ = 1): the outer edge 6.5 µm into the bore for rigid bodies. Until the
   // full-system Newton (2026-12-17) no solve converged there (the continuation on the
   // deformation stalled at τ = 0.906, residual 0.03 c after 400 evaluations). Now the film
   // is a piezoviscous, Hertzian one: measured p_max 2.64 GPa (above the viscosity's cap at
-  // 703 MPa), MOFT +0.048 µm (the bodies take up the overlap), 665 evaluations over 18
-  // continuation states; elastic.max_iterations 1000 for this cold start.
+  // 703 MPa), MOFT +0.048 µm (the bodies take up the overlap); Newton from the rigid film
+  // stalls and the continuation from the centred piston converges: 665 evaluations over 18
+  // continuation states before the line search of 2026-12-25, 1369 over 16 since (its first
+  // attempt from the rigid film runs longer before it stalls); elastic.max_iterations 1000
+  // for this cold start.
   {
     std::ofstream pose(dir / "pose1.toml");
     pose << "[pose]\nshaft_angle = \"49.81 deg\"\nouter_edge = \"-0.0023 mm\"\n"
@@ -305,4 +309,6 @@ TEST(ElasticCli, ACockedPoseConvergesByContinuationFromTheCentredPiston) {
   EXPECT_LE(j1["solver"]["coupled_residual"].get<double>(), 1e-6);
   EXPECT_GT(j1["results"]["pressure_max"].get<double>(), 703e6) << j1["results"].dump();
   EXPECT_GT(j1["results"]["moft"].get<double>(), 0.0) << j1["results"].dump();
+  EXPECT_GT(j1["solver"]["coupled_continuation_steps"].get<int>(), 0) << j1["solver"].dump();
+  EXPECT_NE(r1.out.find("continuation states"), std::string::npos) << r1.out;
 }

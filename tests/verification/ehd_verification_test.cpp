@@ -467,6 +467,52 @@ TEST(EhdVerification, FiniteElementPathConvergesToItsFixedPoint) {
   EXPECT_NEAR(second.force_y, first.force_y, 1e-6 * std::abs(first.force_y));
 }
 
+// docs/theory.md (coupled solver, secant predictor): along a smooth path of poses the warm
+// solves start from the deformation extrapolated from the last converged films, an error of
+// second order in the pose's step where the last film's is of first order. The synthetic
+// compliant operator above, the pose moved by 0.03 c in e_x and 0.01 c in e_y per step (a
+// state distance of 0.04, above kPredictorMinDistance): the same films as the solves from
+// the last converged deformation (to 1e−6 of the loads: the coupled tolerance is 1e−9 of
+// the deformation), fewer evaluations over the path's 7 moves (measured 17 against 21), and
+// every solve after the second predicted, none restarted.
+TEST(EhdVerification, SecantPredictorStartsAPathsSolvesCloserToTheirFilms) {
+  const io::Case c3 = io::load_case(pg::testing::baseline_case(),
+                                    {"elastic.model=\"finite_element\"", "elastic.tolerance=1e-9"})
+                          .value;
+  auto g = std::make_shared<film::GapElasticity>();
+  g->model = io::ElasticModel::kFiniteElement;
+  g->bushing = synthetic_operator(film::bushing_body(c3), 2e-15);
+  g->piston = synthetic_operator(film::piston_body(c3), 2e-15);
+  auto model = std::make_shared<const film::FilmModel>(c3, nullptr, g);
+  film::FilmSolver predicted(model);
+  film::FilmSolver plain(model);
+  plain.workspace().set_secant_predictor(false);
+  film::FilmState state = example_state(*model);
+  const double c = c3.bore.clearance;
+  constexpr int kSteps = 8;
+  int evaluations_predicted = 0;
+  int evaluations_plain = 0;
+  for (int k = 0; k < kSteps; ++k) {
+    const film::FilmLoads a = predicted.solve(state);
+    const film::FilmLoads b = plain.solve(state);
+    if (k > 0) {
+      evaluations_predicted += a.coupled_iterations;
+      evaluations_plain += b.coupled_iterations;
+    }
+    expect_same_loads(a, b, 1e-6, "secant predictor");
+    state.ecc_x += 0.03 * c;
+    state.ecc_y -= 0.01 * c;
+  }
+  std::printf("path of %d moves: %d evaluations predicted, %d from the last film\n", kSteps - 1,
+              evaluations_predicted, evaluations_plain);
+  EXPECT_LT(evaluations_predicted, evaluations_plain);
+  const film::CoupledCounts counts = predicted.workspace().coupled_counts();
+  EXPECT_EQ(counts.solves, kSteps);
+  EXPECT_EQ(counts.predicted, kSteps - 2);  // the first is cold, the second has one entry
+  EXPECT_EQ(counts.predictions_failed, 0);
+  EXPECT_EQ(plain.workspace().coupled_counts().predicted, 0);
+}
+
 // The solve reports failure with the pose and the residuals instead of an unconverged answer.
 TEST(EhdVerification, UnconvergedSolveFailsWithThePoseAndTheResiduals) {
   const io::Case c1 = io::load_case(pg::testing::baseline_case(),
