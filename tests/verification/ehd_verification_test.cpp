@@ -131,6 +131,19 @@ std::shared_ptr<const el::OperatorData> synthetic_operator(const el::BodySpec& s
   return d;
 }
 
+// The baseline on the finite-element path with both bodies' operators synthetic (2 nm/MPa
+// on a patch), coupled tolerance 1e−9.
+std::shared_ptr<const film::FilmModel> synthetic_fe_model() {
+  const io::Case cs = io::load_case(pg::testing::baseline_case(),
+                                    {"elastic.model=\"finite_element\"", "elastic.tolerance=1e-9"})
+                          .value;
+  auto g = std::make_shared<film::GapElasticity>();
+  g->model = io::ElasticModel::kFiniteElement;
+  g->bushing = synthetic_operator(film::bushing_body(cs), 2e-15);
+  g->piston = synthetic_operator(film::piston_body(cs), 2e-15);
+  return std::make_shared<const film::FilmModel>(cs, nullptr, g);
+}
+
 }  // namespace
 
 // docs/model.md §13: Q = 2π R c³ (1 − e^(−α p_DC)) / (12 μ0 α L) for a Barus oil in a rigid
@@ -444,14 +457,7 @@ TEST(EhdVerification, StiffBodiesAndVanishingAlphaReproduceTheRigidFilm) {
 // the film it used is h_rigid + δ, and a second solve warm-started from the first takes
 // fewer iterations.
 TEST(EhdVerification, FiniteElementPathConvergesToItsFixedPoint) {
-  const io::Case c3 = io::load_case(pg::testing::baseline_case(),
-                                    {"elastic.model=\"finite_element\"", "elastic.tolerance=1e-9"})
-                          .value;
-  auto g = std::make_shared<film::GapElasticity>();
-  g->model = io::ElasticModel::kFiniteElement;
-  g->bushing = synthetic_operator(film::bushing_body(c3), 2e-15);  // 2 nm/MPa on a patch
-  g->piston = synthetic_operator(film::piston_body(c3), 2e-15);
-  auto model = std::make_shared<const film::FilmModel>(c3, nullptr, g);
+  const auto model = synthetic_fe_model();
   film::FilmSolver s(model);
   const film::FilmState state = example_state(*model);
   const film::FilmLoads first = s.solve(state);
@@ -476,14 +482,8 @@ TEST(EhdVerification, FiniteElementPathConvergesToItsFixedPoint) {
 // the deformation), fewer evaluations over the path's 7 moves (measured 17 against 21), and
 // every solve after the second predicted, none restarted.
 TEST(EhdVerification, SecantPredictorStartsAPathsSolvesCloserToTheirFilms) {
-  const io::Case c3 = io::load_case(pg::testing::baseline_case(),
-                                    {"elastic.model=\"finite_element\"", "elastic.tolerance=1e-9"})
-                          .value;
-  auto g = std::make_shared<film::GapElasticity>();
-  g->model = io::ElasticModel::kFiniteElement;
-  g->bushing = synthetic_operator(film::bushing_body(c3), 2e-15);
-  g->piston = synthetic_operator(film::piston_body(c3), 2e-15);
-  auto model = std::make_shared<const film::FilmModel>(c3, nullptr, g);
+  const auto model = synthetic_fe_model();
+  const io::Case& c3 = model->case_description();
   film::FilmSolver predicted(model);
   film::FilmSolver plain(model);
   plain.workspace().set_secant_predictor(false);
