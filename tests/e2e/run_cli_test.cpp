@@ -253,6 +253,17 @@ TEST(RunCli, QuasistaticCoupledFilmClosesItsBalanceToTheCoupledTolerance) {
   const auto s = nlohmann::json::parse(read_file(out / "summary.json"));
   const int rows = count_lines(read_file(out / "timeseries.csv")) - 1;
   EXPECT_GE(rows, 61) << s.dump(2);  // 0° to 30° at 0.5°
+  // The coupled solves' counts (docs/user-guide.md, summary.json → solver.coupled): every
+  // solve takes at least one evaluation; the local bed has no secant predictor.
+  const auto& counts = s["solver"]["coupled"];
+  ASSERT_TRUE(counts.is_object()) << s["solver"].dump(2);
+  const auto solves = counts["solves"].get<long>();
+  const auto evaluations = counts["evaluations"].get<long>();
+  EXPECT_GT(solves, 0);
+  EXPECT_GE(evaluations, solves);
+  EXPECT_DOUBLE_EQ(counts["evaluations_per_solve"].get<double>(),
+                   static_cast<double>(evaluations) / static_cast<double>(solves));
+  EXPECT_EQ(counts["predicted"].get<long>(), 0);
   if (r.exit_code != 0) {
     EXPECT_EQ(s["status"], "failed");
     EXPECT_NE(s["failure"].get<std::string>().find("deg"), std::string::npos);
