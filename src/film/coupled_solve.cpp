@@ -1294,6 +1294,12 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
   const bool warm = coupled_warm_;
   const bool full = m.case_.elastic.solver == io::CoupledSolver::kFullSystem;
   CoupledProgress pr;
+  // The next attempt starts from the last converged pressure and deformation.
+  const auto from_last_film = [&] {
+    restore_converged();
+    coupled_place(m, s);
+    pr.reynolds_failure.clear();
+  };
   // Newton on the deformation from the secant predictor's (from the last converged one when
   // there is none, or when the predicted start fails).
   const bool predicted = warm && !full && secant_predictor_ && predict_deformation(m, s);
@@ -1304,17 +1310,13 @@ const FilmLoads& FilmWorkspace::solve_coupled(const FilmModel& m, const FilmStat
     ++predictions_;
     if (!converged) {
       ++predictions_failed_;
-      restore_converged();
-      coupled_place(m, s);
-      pr.reynolds_failure.clear();
+      from_last_film();
       converged = coupled_newton(m, s, pr.iterations + max_iterations, true, pr);
     }
   }
   if (!converged && warm) {
     // The full system from the last converged pressure and deformation.
-    restore_converged();
-    coupled_place(m, s);
-    pr.reynolds_failure.clear();
+    from_last_film();
     converged = coupled_full_newton(m, s, pr.iterations + max_iterations, true, pr);
     if (!converged) converged = coupled_from_history(m, s, pr);
   }

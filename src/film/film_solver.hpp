@@ -47,9 +47,7 @@ class FilmWorkspace {
   /// Verification: warm coupled solves start from the secant predictor (the default) or
   /// from the last converged deformation (docs/theory.md, coupled solver).
   void set_secant_predictor(bool on) { secant_predictor_ = on; }
-  /// Coupled solves and their Reynolds solves since construction.
-  long coupled_solves() const { return coupled_solves_; }
-  long coupled_iterations() const { return coupled_iterations_; }
+  /// Coupled solves, their evaluations and the secant predictor's use since construction.
   CoupledCounts coupled_counts() const {
     return {coupled_solves_, coupled_iterations_, predictions_, predictions_failed_};
   }

@@ -272,15 +272,21 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
   }
   // Issue 15, defect 14: damaged run folders are refused before any figure is drawn, with
   // exit 3 and no traceback.
+  // `plot` on a copy of the run folder (without its figures and report) changed by `change`.
+  auto plot_altered = [&](const std::string& name,
+                          const std::function<void(const fs::path&)>& change) {
+    const auto copy = dir / name;
+    fs::copy(run, copy, fs::copy_options::recursive);
+    fs::remove_all(copy / "figures");
+    fs::remove(copy / "report.md");
+    change(copy);
+    return run_cli("plot " + quoted(copy), dir);
+  };
   auto damaged = [&](const std::string& name, const std::function<void(const fs::path&)>& damage,
                      const std::string& expected) {
     SCOPED_TRACE(name);
     const auto bad = dir / name;
-    fs::copy(run, bad, fs::copy_options::recursive);
-    fs::remove_all(bad / "figures");
-    fs::remove(bad / "report.md");
-    damage(bad);
-    const auto e = run_cli("plot " + quoted(bad), dir);
+    const auto e = plot_altered(name, damage);
     EXPECT_EQ(e.exit_code, 3) << e.err;
     EXPECT_NE(e.err.find(expected), std::string::npos) << e.err;
     EXPECT_EQ(e.err.find("Traceback"), std::string::npos) << e.err;
@@ -316,43 +322,36 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
         pg::testing::write_file(d / "summary.json", s);
       },
       "summary.json: NaN is not a number");
-  {
-    // A snapshot file not listed in summary.json (left by another run) is never drawn.
-    SCOPED_TRACE("stale snapshot");
-    const auto stale = dir / "stale";
-    fs::copy(run, stale, fs::copy_options::recursive);
-    fs::remove_all(stale / "figures");
-    std::string s = read_file(stale / "summary.json");
+  auto accepted = [&](const std::string& name, const std::function<void(const fs::path&)>& change) {
+    SCOPED_TRACE(name);
+    const auto e = plot_altered(name, change);
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+  };
+  // A snapshot file not listed in summary.json (left by another run) is never drawn.
+  accepted("stale-snapshot", [](const fs::path& d) {
+    std::string s = read_file(d / "summary.json");
     const auto at = s.find("\"label\": \"0deg\"");
     ASSERT_NE(at, std::string::npos);
     s.replace(at, 15, "\"label\": \"no_such\"");
-    pg::testing::write_file(stale / "summary.json", s);
-    pg::testing::write_file(stale / "snapshots" / "film_no_such.csv",
-                            read_file(stale / "snapshots" / "film_0deg.csv"));
-    fs::remove(stale / "snapshots" / "film_0deg.csv");
-    pg::testing::write_file(stale / "snapshots" / "film_0deg.csv", "garbage of another run\n");
-    const auto e = run_cli("plot " + quoted(stale), dir);
-    EXPECT_EQ(e.exit_code, 0) << e.err;
-  }
-  {
-    // A snapshot whose film solve failed is listed with its error and has no files
-    // (sim/recorder.cpp): the figures are drawn without it.
-    SCOPED_TRACE("failed snapshot");
-    const auto failed = dir / "failed-snapshot";
-    fs::copy(run, failed, fs::copy_options::recursive);
-    fs::remove_all(failed / "figures");
-    std::string s = read_file(failed / "summary.json");
+    pg::testing::write_file(d / "summary.json", s);
+    pg::testing::write_file(d / "snapshots" / "film_no_such.csv",
+                            read_file(d / "snapshots" / "film_0deg.csv"));
+    fs::remove(d / "snapshots" / "film_0deg.csv");
+    pg::testing::write_file(d / "snapshots" / "film_0deg.csv", "garbage of another run\n");
+  });
+  // A snapshot whose film solve failed is listed with its error and has no files
+  // (sim/recorder.cpp): the figures are drawn without it.
+  accepted("failed-snapshot", [](const fs::path& d) {
+    std::string s = read_file(d / "summary.json");
     const auto at = s.find("\"label\": \"min_moft\"");
     ASSERT_NE(at, std::string::npos);
     s.insert(at, "\"error\": \"coupled film solve did not converge\", ");
-    pg::testing::write_file(failed / "summary.json", s);
+    pg::testing::write_file(d / "summary.json", s);
     for (const char* f :
          {"film_min_moft.csv", "film_min_moft_unwrapped.vtu", "film_min_moft_wrapped.vtu"}) {
-      fs::remove(failed / "snapshots" / f);
+      fs::remove(d / "snapshots" / f);
     }
-    const auto e = run_cli("plot " + quoted(failed), dir);
-    EXPECT_EQ(e.exit_code, 0) << e.err;
-  }
+  });
   {
     SCOPED_TRACE("pistongap compare");
     check_compare(dir, run);
