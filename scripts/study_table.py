@@ -27,15 +27,15 @@ def main(folder):
             continue
         c = rundata.load_run(os.path.join(folder, row["folder"])).columns
         pump = c["axial_velocity"] > 0
-        e = np.hypot(c["ecc_x_com"], c["ecc_y_com"]) * 1e6
+        e = np.hypot(c["eccentricity_x"], c["eccentricity_y"]) * 1e6
         t = np.hypot(c["tilt_x"], c["tilt_y"]) * 1e3
         mixed = ", ".join(f"{a:g}–{b:g}°" for a, b in row["mixed_lubrication_intervals_deg"])
         cells += [f"{e[pump].mean():.2f}", f"{t[pump].mean():.3f}",
                   f"{c['moft'].min() * 1e6:.2f}", f"{c['moft'].mean() * 1e6:.2f}", mixed or "none",
                   f"{c['power_loss_viscous'].mean():.1f}", f"{c['power_loss_contact'].mean():.1f}",
                   f"{np.abs(c['friction_axial_viscous']).mean():.2f}",
-                  f"{c['leakage_poiseuille'].mean() * 6e7:.2f}",
-                  f"{c['leakage_couette'].mean() * 6e7:.3f}",
+                  f"{c['leakage_outer_poiseuille'].mean() * 6e7:.2f}",
+                  f"{c['leakage_outer_couette'].mean() * 6e7:.3f}",
                   f"{c['leakage_total'].mean() * 6e7:.2f}", f"{row['wall_time_s']:.0f}"]
         print("| " + " | ".join(cells) + " |")
 

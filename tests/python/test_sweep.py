@@ -51,3 +51,27 @@ def test_bad_sweep_arguments(pg, quick, tmp_path):
         pg.sweep(quick, [{}, "bore.clearance=1 um"])
     with pytest.raises(pg.InputError, match="index.json"):
         pg.read_sweep(tmp_path)
+
+
+def test_study_table_script_reads_a_sweep_folder(tmp_path):
+    # scripts/study_table.py makes the tables of docs/results-studies.md and
+    # docs/results-ehd.md from a sweep folder. It named the time-series columns of before
+    # the output table's renames (ecc_x_com, leakage_poiseuille) and failed on every folder
+    # since, unnoticed until 2026-12-25: one row per case, every cell filled.
+    import subprocess
+    import sys
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(SWEEP_TOML.format(case=f"{SOURCE}/cases/zhao2021_baseline.toml"))
+    cli("sweep", str(sweep_file), *sets(QUICK_SET), "--quiet", "-j", "2", "--out",
+        str(tmp_path / "cli"))
+    r = subprocess.run([sys.executable, f"{SOURCE}/scripts/study_table.py", str(tmp_path / "cli")],
+                       capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.strip().splitlines()
+    assert len(lines) == 4  # header, rule, two cases
+    for line in lines[2:]:
+        cells = [c.strip() for c in line.strip("|").split(" | ")]
+        assert len(cells) == 15 and cells[1] == "converged", line
+        assert all(cells), line
+        float(cells[3])  # mean |e| in pumping [µm]
+        float(cells[13])  # total leakage [mL/min]
