@@ -252,6 +252,41 @@ TEST(StiffIntegrator, RepeatedRecoverableFailuresAreRestartedFromTheLastReachedS
   }
 }
 
+// As above, but every evaluation fails once one beyond t = 0.5 has, the last reached state's
+// too (the EHD cylinder-length study's α_L = 0 and 0.25 designs, docs/results-ehd.md): the
+// restart's first evaluation fails, which CVODE cannot retry (CV_FIRST_RHSFUNC_ERR), and
+// the message says that it was the state the integrator restarted at.
+TEST(StiffIntegrator, AFailedFirstEvaluationAfterARestartIsFinalAndSaysSo) {
+  bool failing = false;
+  dyn::IntegratorOptions o;
+  o.relative_tolerance = 1e-8;
+  o.absolute_tolerance = {1e-10};
+  o.max_restarts = 10;
+  dyn::StiffIntegrator integ(
+      1,
+      [&](double t, const double* y, double* f) {
+        failing = failing || t > 0.5;
+        if (failing) throw pg::RecoverableSolverError("the film solve stalled");
+        f[0] = -y[0];
+      },
+      [](double, const double*, const double*, double* j) { j[0] = -1.0; }, o);
+  const double y0[1] = {1.0};
+  integ.reset(0.0, y0);
+  double y[1];
+  try {
+    integ.advance_to(1.0, y);
+    FAIL() << "expected a failure";
+  } catch (const pg::SolverError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("CV_FIRST_RHSFUNC_ERR"), std::string::npos) << what;
+    EXPECT_NE(what.find("the first evaluation after the restart"), std::string::npos) << what;
+    EXPECT_NE(what.find("the film solve stalled"), std::string::npos) << what;
+  }
+  const auto s = integ.stats();
+  ASSERT_EQ(s.restarts.size(), 1u);
+  EXPECT_EQ(s.restarts[0].reason, "CV_REPTD_RHSFUNC_ERR");
+}
+
 namespace {
 // y' = −λ (y − sin t) + cos t, y(0) = 0: y = sin t. At rtol 1e-10 one advance over [0, 1]
 // takes far more than 20 steps, so with a creep limit of 20 every call "creeps".
