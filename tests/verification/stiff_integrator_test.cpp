@@ -197,6 +197,21 @@ TEST(StiffIntegrator, RestartsAfterAFailedStepAndKeepsTheSolutionAndCounters) {
               s.restarts.size(), s.steps, s.nonlinear_failures, s.error_test_failures);
 }
 
+namespace {
+// The message of the SolverError that advance_to(1.0) ends with; a test failure, and "", if
+// it returns.
+std::string failure_to_one(dyn::StiffIntegrator& integ) {
+  double y[1];
+  try {
+    integ.advance_to(1.0, y);
+  } catch (const pg::SolverError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a failure";
+  return "";
+}
+}  // namespace
+
 // A right-hand side that fails recoverably (as a coupled film solve that does not converge
 // at a trial state) at every evaluation beyond the last reached state once a step has
 // crossed t = 0.5, so that no smaller step escapes it: CVODE retries at smaller steps and,
@@ -231,14 +246,9 @@ TEST(StiffIntegrator, RepeatedRecoverableFailuresAreRestartedFromTheLastReachedS
     integ.reset(0.0, y0);
     double y[1];
     if (max_restarts == 0) {
-      try {
-        integ.advance_to(1.0, y);
-        FAIL() << "expected a failure";
-      } catch (const pg::SolverError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("CV_REPTD_RHSFUNC_ERR"), std::string::npos) << what;
-        EXPECT_NE(what.find("the film solve did not converge"), std::string::npos) << what;
-      }
+      const std::string what = failure_to_one(integ);
+      EXPECT_NE(what.find("CV_REPTD_RHSFUNC_ERR"), std::string::npos) << what;
+      EXPECT_NE(what.find("the film solve did not converge"), std::string::npos) << what;
       continue;
     }
     integ.advance_to(1.0, y);
@@ -272,16 +282,10 @@ TEST(StiffIntegrator, AFailedFirstEvaluationAfterARestartIsFinalAndSaysSo) {
       [](double, const double*, const double*, double* j) { j[0] = -1.0; }, o);
   const double y0[1] = {1.0};
   integ.reset(0.0, y0);
-  double y[1];
-  try {
-    integ.advance_to(1.0, y);
-    FAIL() << "expected a failure";
-  } catch (const pg::SolverError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("CV_FIRST_RHSFUNC_ERR"), std::string::npos) << what;
-    EXPECT_NE(what.find("the first evaluation after the restart"), std::string::npos) << what;
-    EXPECT_NE(what.find("the film solve stalled"), std::string::npos) << what;
-  }
+  const std::string what = failure_to_one(integ);
+  EXPECT_NE(what.find("CV_FIRST_RHSFUNC_ERR"), std::string::npos) << what;
+  EXPECT_NE(what.find("the first evaluation after the restart"), std::string::npos) << what;
+  EXPECT_NE(what.find("the film solve stalled"), std::string::npos) << what;
   const auto s = integ.stats();
   ASSERT_EQ(s.restarts.size(), 1u);
   EXPECT_EQ(s.restarts[0].reason, "CV_REPTD_RHSFUNC_ERR");
