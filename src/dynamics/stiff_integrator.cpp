@@ -389,9 +389,10 @@ void StiffIntegrator::advance_to(double t_out, double* y) {
     std::string reason = flag_name(flag);
     if (!m.last_message.empty()) reason += ": " + m.last_message;
     if (m.non_finite) reason += " (the right-hand side was not finite)";
-    if (flag == CV_FIRST_RHSFUNC_ERR && m.failure_restarts + m.creep_restarts > 0) {
+    if (flag == CV_FIRST_RHSFUNC_ERR && !m.accumulated.restarts.empty() &&
+        m.accumulated.restarts.back().time == t_fail) {
       // CVODE can shorten a step after a failed evaluation, not its first one after a
-      // restart: the state there is the last reached one itself.
+      // restart (here, not after a reset()): the state there is the last reached one itself.
       reason +=
           " (the first evaluation after the restart at the last reached state, which no "
           "shorter step avoids)";

@@ -270,8 +270,6 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
     EXPECT_NE(e.err.find("timeseries.csv: line 5"), std::string::npos) << e.err;
     EXPECT_FALSE(fs::exists(bad / "figures"));
   }
-  // Issue 15, defect 14: damaged run folders are refused before any figure is drawn, with
-  // exit 3 and no traceback.
   // `plot` on a copy of the run folder (without its figures and report) changed by `change`.
   auto plot_altered = [&](const std::string& name,
                           const std::function<void(const fs::path&)>& change) {
@@ -282,6 +280,8 @@ TEST(PlotCli, RunFolderGetsFiguresReportAndParsableFields) {
     change(copy);
     return run_cli("plot " + quoted(copy), dir);
   };
+  // Issue 15, defect 14: damaged run folders are refused before any figure is drawn, with
+  // exit 3 and no traceback.
   auto damaged = [&](const std::string& name, const std::function<void(const fs::path&)>& damage,
                      const std::string& expected) {
     SCOPED_TRACE(name);

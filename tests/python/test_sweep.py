@@ -1,5 +1,8 @@
 """Sweeps from Python against `pistongap sweep` on the same variants: the same index rows."""
 
+import subprocess
+import sys
+
 import pytest
 
 from conftest import QUICK_SET, SOURCE, cli, sets
@@ -15,12 +18,19 @@ base = "{case}"
 """
 
 
-def test_rows_equal_the_cli_sweep_index(pg, quick, tmp_path):
-    sweep_file = tmp_path / "s.toml"
+@pytest.fixture(scope="module")
+def cli_sweep(tmp_path_factory):
+    """The folder of `pistongap sweep` on SWEEP_TOML (the quick mesh), run once."""
+    tmp = tmp_path_factory.mktemp("cli_sweep")
+    sweep_file = tmp / "s.toml"
     sweep_file.write_text(SWEEP_TOML.format(case=f"{SOURCE}/cases/zhao2021_baseline.toml"))
     cli("sweep", str(sweep_file), *sets(QUICK_SET), "--quiet", "-j", "2", "--out",
-        str(tmp_path / "cli"))
-    ref = pg.read_sweep(tmp_path / "cli")
+        str(tmp / "cli"))
+    return tmp / "cli"
+
+
+def test_rows_equal_the_cli_sweep_index(pg, quick, cli_sweep):
+    ref = pg.read_sweep(cli_sweep)
     seen = []
     got = pg.sweep(quick, pg.grid(**{"bore.clearance": ["12 um", "18 um"]}), jobs=2,
                    progress=lambda done, total, row: seen.append((done, total, row["id"])))
@@ -53,18 +63,12 @@ def test_bad_sweep_arguments(pg, quick, tmp_path):
         pg.read_sweep(tmp_path)
 
 
-def test_study_table_script_reads_a_sweep_folder(tmp_path):
+def test_study_table_script_reads_a_sweep_folder(cli_sweep):
     # scripts/study_table.py makes the tables of docs/results-studies.md and
     # docs/results-ehd.md from a sweep folder. It named the time-series columns of before
     # the output table's renames (ecc_x_com, leakage_poiseuille) and failed on every folder
     # since, unnoticed until 2026-12-25: one row per case, every cell filled.
-    import subprocess
-    import sys
-    sweep_file = tmp_path / "s.toml"
-    sweep_file.write_text(SWEEP_TOML.format(case=f"{SOURCE}/cases/zhao2021_baseline.toml"))
-    cli("sweep", str(sweep_file), *sets(QUICK_SET), "--quiet", "-j", "2", "--out",
-        str(tmp_path / "cli"))
-    r = subprocess.run([sys.executable, f"{SOURCE}/scripts/study_table.py", str(tmp_path / "cli")],
+    r = subprocess.run([sys.executable, f"{SOURCE}/scripts/study_table.py", str(cli_sweep)],
                        capture_output=True, text=True, check=False)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.strip().splitlines()

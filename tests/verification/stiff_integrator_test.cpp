@@ -289,6 +289,12 @@ TEST(StiffIntegrator, AFailedFirstEvaluationAfterARestartIsFinalAndSaysSo) {
   const auto s = integ.stats();
   ASSERT_EQ(s.restarts.size(), 1u);
   EXPECT_EQ(s.restarts[0].reason, "CV_REPTD_RHSFUNC_ERR");
+  // A failed first evaluation after reset() (a periodic method's next revolution) is not the
+  // restart's, though the run has restarted before.
+  integ.reset(0.75, y0);
+  const std::string after_reset = failure_to_one(integ);
+  EXPECT_NE(after_reset.find("CV_FIRST_RHSFUNC_ERR"), std::string::npos) << after_reset;
+  EXPECT_EQ(after_reset.find("after the restart"), std::string::npos) << after_reset;
 }
 
 namespace {
