@@ -148,10 +148,12 @@ TEST(SweepCli, KilledWithSigkillThenResumedLosesAndDuplicatesNothing) {
   const int before = completed_cases(out);
   ASSERT_GE(before, 1);
   ASSERT_LT(before, 6) << "the sweep finished before it was killed; the test proves nothing";
-  // Remember the completed cases, to check that resuming leaves them alone.
+  // Remember the completed cases, to check that resuming leaves them alone. A staged
+  // folder (.cNNN.tmp-PID) may hold its record already if the kill came just before its
+  // rename: that case is not complete, and resuming rightly runs it again.
   std::map<std::string, std::string> records;
   for (const auto& e : fs::directory_iterator(out / "cases")) {
-    if (fs::exists(e.path() / "sweep_case.json"))
+    if (e.path().filename().string().front() != '.' && fs::exists(e.path() / "sweep_case.json"))
       records[e.path().filename().string()] = read_file(e.path() / "sweep_case.json");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // children die with it
