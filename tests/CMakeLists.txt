@@ -59,6 +59,7 @@ pg_test_suite(pg_verification_tests verification
   verification/periodic_orbit_test.cpp
   verification/pump_periodic_test.cpp
   verification/pump_simulation_test.cpp
+  verification/revolution_rollback_test.cpp
 )
 target_link_libraries(pg_verification_tests PRIVATE pg_fem pg_film pg_dynamics pg_sim)
 

@@ -45,8 +45,9 @@ struct StiffIntegrator::Impl {
   bool non_finite = false;
   std::string recoverable_message;  // the last recoverable failure of a callback
   int max_restarts = 0;
-  long max_steps = 0;    // per CVode call
-  long creep_steps = 0;  // per CVode call while restarts remain; 0: no creep limit
+  double max_step = 0.0;  // the options' [s]; 0: unbounded
+  long max_steps = 0;     // per CVode call
+  long creep_steps = 0;   // per CVode call while restarts remain; 0: no creep limit
   int creep_restarts = 0;
   int failure_restarts = 0;
   // Counters up to the last reinitialisation (CVodeReInit zeroes CVODE's), and the restarts.
@@ -273,6 +274,7 @@ StiffIntegrator::StiffIntegrator(int size, Rhs rhs, Jacobian jacobian,
   if (options.min_step > 0) check(CVodeSetMinStep(m.cvode, options.min_step), "CVodeSetMinStep");
   if (options.max_step > 0) check(CVodeSetMaxStep(m.cvode, options.max_step), "CVodeSetMaxStep");
   m.max_restarts = options.max_restarts;
+  m.max_step = options.max_step;
   m.relative_tolerance = options.relative_tolerance;
   m.sensitivity_error_control = options.sensitivity_error_control;
 }
@@ -287,6 +289,24 @@ void StiffIntegrator::reset(double t0, const double* y0) {
   if (m.sens_on) check(CVodeSensToggleOff(m.cvode), "CVodeSensToggleOff");
   m.sens_on = false;
   t_ = t0;
+}
+
+void StiffIntegrator::roll_back(double t0, const double* y0, double max_step,
+                                const std::string& reason) {
+  Impl& m = *impl_;
+  if (m.sens_on) throw std::logic_error("StiffIntegrator::roll_back: not with the sensitivities");
+  if (!(max_step > 0.0)) throw std::logic_error("StiffIntegrator::roll_back: max_step <= 0");
+  reset(t0, y0);
+  check(CVodeSetMaxStep(m.cvode, max_step), "CVodeSetMaxStep");
+  m.accumulated.restarts.push_back({t0, reason});
+  m.last_message.clear();
+  m.non_finite = false;
+  m.recoverable_message.clear();
+}
+
+void StiffIntegrator::release_step_limit() {
+  // CVODE's "unbounded" is a maximum step of 0.
+  check(CVodeSetMaxStep(impl_->cvode, impl_->max_step), "CVodeSetMaxStep");
 }
 
 void StiffIntegrator::reset_with_sensitivities(double t0, const double* y0, const double* scales) {

@@ -1210,6 +1210,19 @@ void FilmWorkspace::clear_deformation_clock() {
   clock_.pinned = false;
 }
 
+void FilmWorkspace::restore_deformation_clock(const DeformationClock& in, double time) {
+  clock_ = in;
+  constexpr int kn = DeformationClock::kSize;
+  while (clock_.newest >= 0) {
+    DeformationReference& r = clock_.refs[static_cast<std::size_t>(clock_.newest)];
+    if (r.valid && r.time <= time) break;
+    r.valid = false;
+    const int older = (clock_.newest - 1 + kn) % kn;
+    const DeformationReference& o = clock_.refs[static_cast<std::size_t>(older)];
+    clock_.newest = o.valid && o.time < r.time ? older : -1;
+  }
+}
+
 bool FilmWorkspace::last_reference(DeformationReference& out) const {
   out.valid = false;
   if (!model_->transient_deformation() || inv_dt_ <= 0.0 || !geometry_valid_) return false;

@@ -81,6 +81,11 @@ class FilmWorkspace {
   void pin_deformation_reference(const DeformationReference& r);
   /// A reference sized for this workspace (invalid), for last_reference().
   DeformationReference make_deformation_reference() const;
+  /// The clock as it is (a run's rollback to an output sample, sim::RevolutionMap), and put
+  /// back without its entries later than `time` (the step that passed the sample). Between
+  /// clocks of this workspace (the first copy sizes `out`): no allocation.
+  void save_deformation_clock(DeformationClock& out) const { out = clock_; }
+  void restore_deformation_clock(const DeformationClock& in, double time);
   /// 1/(t − t_ref) of the last coupled solve's backward-Euler step [1/s]; 0: instant.
   double deformation_rate_weight() const { return inv_dt_; }
 

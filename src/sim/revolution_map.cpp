@@ -6,10 +6,15 @@
 
 #include <fmt/format.h>
 
+#include "core/error.hpp"
+
 namespace pg::sim {
 
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// A rollback's steps are at most this fraction of the sample interval (docs/theory.md,
+// rollback to a sample): the BDF's trial states then lie closer to the films just solved.
+constexpr int kRollbackSubsteps = 8;
 
 dynamics::IntegratorOptions integrator_options(const io::Case& c,
                                                const dynamics::MicroMotionModel& model) {
@@ -54,7 +59,8 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
           integrator_options(c, model)),
       states_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(samples_)),
       interval_steps_(static_cast<std::size_t>(samples_), 0),
-      scales_(static_cast<std::size_t>(n_)) {
+      scales_(static_cast<std::size_t>(n_)),
+      max_step_(c.dynamics.max_step / model.omega()) {
   model.state_scales(scales_.data());
   if (model.film().transient_deformation()) {
     // The deformation's clock advances at every accepted step (docs/theory.md).
@@ -64,6 +70,7 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
     sample_refs_.assign(static_cast<std::size_t>(samples_),
                         workspace.film.make_deformation_reference());
     sample_snapshots_.resize(static_cast<std::size_t>(samples_));
+    workspace.film.save_deformation_clock(clock_at_sample_);  // sizes it, once
   }
   const double omega = model.omega();
   integrator_.describe_time = [omega](double t) {
@@ -90,7 +97,8 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
   rate_max_ = {};
   for (int k = 0; k < samples_; ++k) {
     const double t = t0 + k * dt_;
-    if (k > 0) integrator_.advance_to(t, y.data());
+    if (k > 0) advance_from_sample(t0 + (k - 1) * dt_, k - 1, t, y);
+    if (!sample_refs_.empty()) workspace_.film.save_deformation_clock(clock_at_sample_);
     const long steps_now = integrator_.steps();
     interval_steps_[static_cast<std::size_t>(k)] = steps_now - steps_so_far_;
     steps_so_far_ = steps_now;
@@ -108,7 +116,42 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
     }
     if (on_sample) on_sample(k);
   }
-  integrator_.advance_to(rev * period_, y.data());
+  advance_from_sample(t0 + (samples_ - 1) * dt_, samples_ - 1, rev * period_, y);
+}
+
+// docs/theory.md, rollback to a sample: a failed interval is integrated once more from its
+// first sample (its state, and the deformation's clock as it was there) in steps of at most
+// 1/kRollbackSubsteps of the interval; a second failure is final and names both.
+void RevolutionMap::advance_from_sample(double t_sample, int k, double t, std::vector<double>& y) {
+  std::string first;
+  try {
+    integrator_.advance_to(t, y.data());
+    return;
+  } catch (const SolverError& e) {
+    if (integrator_.sensitivities_on()) throw;  // the sensitivities at the sample are not kept
+    first = e.what();
+  }
+  std::copy_n(states_.begin() + static_cast<std::ptrdiff_t>(k) * n_, n_, y.begin());
+  if (!sample_refs_.empty()) {
+    workspace_.film.restore_deformation_clock(clock_at_sample_, t_sample);
+  }
+  const double h =
+      max_step_ > 0.0 ? std::min(max_step_, dt_ / kRollbackSubsteps) : dt_ / kRollbackSubsteps;
+  const std::string where = integrator_.describe_time ? integrator_.describe_time(t_sample)
+                                                      : fmt::format("t = {:.6e} s", t_sample);
+  ++rollbacks_;
+  integrator_.roll_back(t_sample, y.data(), h,
+                        fmt::format("rolled back to the sample at {}: {}", where, first));
+  try {
+    integrator_.advance_to(t, y.data());
+  } catch (const SolverError& e) {
+    integrator_.release_step_limit();
+    throw SolverError(fmt::format(
+        "{}; this was the second attempt, after a rollback to the sample at {} with steps of "
+        "at most 1/{} of the sample interval (the first: {})",
+        e.what(), where, kRollbackSubsteps, first));
+  }
+  integrator_.release_step_limit();
 }
 
 void RevolutionMap::evaluate_samples(int rev, std::vector<dynamics::PistonSnapshot>& out) const {

@@ -181,7 +181,9 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
     };
     auto& ws = solver.workspace();
     pg::film::DeformationReference kept = ws.make_deformation_reference();
-    solver.solve(state(0));  // first use of the bands
+    pg::film::DeformationClock at_sample;
+    ws.save_deformation_clock(at_sample);  // sized here, as sim::RevolutionMap does
+    solver.solve(state(0));                // first use of the bands
     ws.accept_deformation(0.0);
     int stepped = 0;
     const long n = allocations_during([&] {
@@ -191,8 +193,10 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
         if (!g) solver.velocity_derivatives();
         if (transient) {
           if (ws.deformation_rate_weight() > 0.0) ++stepped;
+          ws.save_deformation_clock(at_sample);  // a rollback's copy at every sample
           ws.accept_deformation(state(k).time);
           if (k == kAngles / 2) ws.last_reference(kept);
+          if (k == kAngles - 1) ws.restore_deformation_clock(at_sample, state(k - 1).time);
         }
       }
       if (transient) {

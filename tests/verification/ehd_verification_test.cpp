@@ -337,6 +337,60 @@ TEST(EhdVerification, TransientWinklerBoreRelaxesAtTheDiffusionTimeWithFirstOrde
   EXPECT_LT(run(1e3 * tau1, 1), 1e-3);
 }
 
+// The clock's rollback (docs/theory.md, rollback to a sample): the clock saved at a sample
+// at 1.2 L (with the entry at 1.5 L of the step that passed it), then the failed path's entry
+// at 2 L, then restored for the sample: it holds the entries at 0, L/2 and L only, so that a
+// solve at 1.7 L steps from 0.7 L as in a workspace that never went past L (the same loads to
+// 1e−7 of F_ref, as the hand-over test below), and the next accepted step after 1.25 L joins.
+TEST(EhdVerification, ARestoredClockForgetsTheEntriesAfterTheSample) {
+  const io::Case cs = io::load_case(pg::testing::baseline_case(),
+                                    {"elastic.model=\"local\"", "elastic.tolerance=1e-9",
+                                     "elastic.deformation_rate=\"transient\"",
+                                     "film.elements_circumferential=20", "film.elements_axial=20"})
+                          .value;
+  film::FilmSolver a(cs);
+  film::FilmSolver b(std::make_shared<const film::FilmModel>(cs));
+  const film::FilmModel& m = a.model();
+  const double lag = m.transient_lag();
+  const auto state_at = [&](double t) {
+    film::FilmState s = example_state(m);
+    s.time = t;
+    s.ecc_y += 2e-6 * t / lag;
+    s.ecc_y_rate = 2e-6 / lag;
+    return s;
+  };
+  film::DeformationClock at_sample;
+  for (int k = 0; k <= 4; ++k) {
+    const double t = 0.5 * k * lag;
+    a.solve(state_at(t));
+    a.workspace().accept_deformation(t);
+    if (k <= 2) {
+      b.solve(state_at(t));
+      b.workspace().accept_deformation(t);
+    }
+    if (k == 3) a.workspace().save_deformation_clock(at_sample);
+  }
+  EXPECT_FALSE(a.workspace().wants_deformation(1.3 * lag));  // the entry at 2 L
+  a.workspace().restore_deformation_clock(at_sample, 1.2 * lag);
+  EXPECT_TRUE(a.workspace().wants_deformation(1.3 * lag));  // newest: L
+  EXPECT_FALSE(a.workspace().wants_deformation(1.2 * lag));
+  const film::FilmState s = state_at(1.7 * lag);
+  const film::FilmLoads la = a.solve(s);
+  const film::FilmLoads lb = b.solve(s);
+  EXPECT_NEAR(a.workspace().deformation_rate_weight(), 1.0 / lag, 1e-6 / lag);
+  film::DeformationReference ref = a.workspace().make_deformation_reference();
+  ASSERT_TRUE(a.workspace().last_reference(ref));
+  EXPECT_NEAR(ref.time, 0.7 * lag, 1e-9 * lag);
+  const double f_ref = std::max(std::abs(lb.force_x), std::abs(lb.force_y));
+  ASSERT_GT(f_ref, 1.0);
+  EXPECT_NEAR(la.force_x, lb.force_x, 1e-7 * f_ref);
+  EXPECT_NEAR(la.force_y, lb.force_y, 1e-7 * f_ref);
+  // Restored before every entry: the clock is empty, the deformation instant.
+  a.workspace().restore_deformation_clock(at_sample, -1.0);
+  a.solve(s);
+  EXPECT_EQ(a.workspace().deformation_rate_weight(), 0.0);
+}
+
 // The transient deformation's history and its hand-over (docs/theory.md): a local bed at
 // the example pose moving in ζ and e_y, solved at accepted times 0, L/2, …, 2L (L the lag,
 // elastic.deformation_step, 0.5 deg by default) and then at 2.3 L, which steps from the history at
