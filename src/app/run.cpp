@@ -24,6 +24,7 @@
 #include "io/schema.hpp"
 #include "pistongap/version.hpp"
 #include "sim/recorder.hpp"
+#include "sim/revolution_map.hpp"
 #include "sim/simulation.hpp"
 
 namespace pg::app {
@@ -130,6 +131,12 @@ void warn_if_viscosity_capped(const sim::RunResult& r) {
 }  // namespace
 
 // The periodic-orbit method, its work and what it found, on one line.
+// ", N of them rollbacks to a sample" where the run rolled back (docs/theory.md).
+std::string rollbacks_note(const sim::RunResult& r) {
+  const int n = sim::count_rollbacks(r.integrator.restarts);
+  return n == 0 ? std::string() : fmt::format(", {} of them rollbacks to a sample", n);
+}
+
 std::string periodic_line(const io::Case& c, const sim::RunResult& r) {
   const sim::PeriodicOutcome& p = r.periodic;
   std::string line = fmt::format(
@@ -224,8 +231,8 @@ int run_simulation(const RunOptions& options) {
           r.integrator.steps, r.film_solves,
           r.integrator.restarts.empty()
               ? std::string()
-              : fmt::format(", {} integrator restart(s) (summary.json: solver.restarts)",
-                            r.integrator.restarts.size()));
+              : fmt::format(", {} integrator restart(s){} (summary.json: solver.restarts)",
+                            r.integrator.restarts.size(), rollbacks_note(r)));
       oprint("  {}\n", periodic_line(c, r));
       if (!r.samples.empty()) {
         oprint("  MOFT min {:.3f} um, mean leakage {:.4g} m^3/s, mean friction power {:.4g} W\n",
@@ -295,7 +302,7 @@ BenchFigures bench_once(const io::Case& c, const std::string& case_path,
   oprint("  Jacobians per revolution   {:.1f}\n",
          static_cast<double>(r.integrator.jacobian_evaluations) / revs);
   oprint("  film solves per revolution {:.0f}\n", static_cast<double>(r.film_solves) / revs);
-  oprint("  integrator restarts        {}\n", r.integrator.restarts.size());
+  oprint("  integrator restarts        {}{}\n", r.integrator.restarts.size(), rollbacks_note(r));
   oprint("  factorisations per solve   {:.2f} (numeric LDLT of the Reynolds matrix)\n",
          r.film_solves > 0
              ? static_cast<double>(r.film_factorizations) / static_cast<double>(r.film_solves)

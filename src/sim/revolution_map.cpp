@@ -141,7 +141,7 @@ void RevolutionMap::advance_from_sample(double t_sample, int k, double t, std::v
                                                       : fmt::format("t = {:.6e} s", t_sample);
   ++rollbacks_;
   integrator_.roll_back(t_sample, y.data(), h,
-                        fmt::format("rolled back to the sample at {}: {}", where, first));
+                        fmt::format("{}{}: {}", kRollbackReason, where, first));
   try {
     integrator_.advance_to(t, y.data());
   } catch (const SolverError& e) {
@@ -167,6 +167,12 @@ void RevolutionMap::evaluate_samples(int rev, std::vector<dynamics::PistonSnapsh
     out.back().shaft_angle = k * case_.output.sample_interval;
     out.back().integrator_steps = interval_steps_[static_cast<std::size_t>(k)];
   }
+}
+
+int count_rollbacks(const std::vector<dynamics::IntegratorRestart>& restarts) {
+  return static_cast<int>(std::count_if(restarts.begin(), restarts.end(), [](const auto& r) {
+    return r.reason.starts_with(kRollbackReason);
+  }));
 }
 
 double periodic_change(const io::Case& c, const dynamics::MicroMotionModel& model, double t0,

@@ -8,6 +8,7 @@
 #include <array>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "dynamics/micro_motion.hpp"
@@ -94,6 +95,11 @@ class RevolutionMap {
   // tried once more on a failure.
   void advance_from_sample(double t_sample, int k, double t, std::vector<double>& y);
 };
+
+/// How a rollback's restart record begins (docs/theory.md, rollback to a sample), and how
+/// many of `restarts` are rollbacks.
+inline constexpr std::string_view kRollbackReason = "rolled back to the sample at ";
+int count_rollbacks(const std::vector<dynamics::IntegratorRestart>& restarts);
 
 /// The periodic-convergence measure of a revolution (docs/model.md §8): the largest change
 /// of the micro-motion between its start and end, eccentricities relative to c, tilts

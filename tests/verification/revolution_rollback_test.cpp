@@ -157,7 +157,8 @@ TEST(RevolutionRollback, AFailedIntervalIsIntegratedAgainFromItsSampleAndGivesTh
   EXPECT_EQ(map.rollbacks(), 1);
   bool recorded = false;
   for (const auto& r : map.integrator().stats().restarts) {
-    if (r.reason.find("rolled back to the sample at revolution 1, shaft angle ") != 0) continue;
+    if (!r.reason.starts_with(pg::sim::kRollbackReason)) continue;
+    EXPECT_EQ(r.reason.find("rolled back to the sample at revolution 1, shaft angle "), 0u);
     recorded = true;
     // To the sample before the failure: at most two before the interval the failure is in
     // (the step that failed may have started before sample kSample).
@@ -168,6 +169,7 @@ TEST(RevolutionRollback, AFailedIntervalIsIntegratedAgainFromItsSampleAndGivesTh
     EXPECT_NE(r.reason.find("the test's film solve stalled"), std::string::npos) << r.reason;
   }
   EXPECT_TRUE(recorded);
+  EXPECT_EQ(pg::sim::count_rollbacks(map.integrator().stats().restarts), 1);
   // The rolled-back revolution is as near the solution as the undisturbed one: both are
   // within the case's integrator tolerances (rtol 1e-5, positions 1e-4 and rates 1e-3 of
   // their scales) of it, the rolled-back one on another path of steps. A rollback that lost
