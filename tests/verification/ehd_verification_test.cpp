@@ -337,28 +337,38 @@ TEST(EhdVerification, TransientWinklerBoreRelaxesAtTheDiffusionTimeWithFirstOrde
   EXPECT_LT(run(1e3 * tau1, 1), 1e-3);
 }
 
+namespace {
+// The transient-deformation tests' case: a local bed, coupled tolerance 1e−9, 20 × 20.
+io::Case transient_local_case() {
+  return io::load_case(pg::testing::baseline_case(),
+                       {"elastic.model=\"local\"", "elastic.tolerance=1e-9",
+                        "elastic.deformation_rate=\"transient\"",
+                        "film.elements_circumferential=20", "film.elements_axial=20"})
+      .value;
+}
+// The example pose at time t, moving in e_y by 2 µm per lag L: a squeeze of about 0.04 m/s.
+film::FilmState drifting_state(const film::FilmModel& m, double t) {
+  const double lag = m.transient_lag();
+  film::FilmState s = example_state(m);
+  s.time = t;
+  s.ecc_y += 2e-6 * t / lag;
+  s.ecc_y_rate = 2e-6 / lag;
+  return s;
+}
+}  // namespace
+
 // The clock's rollback (docs/theory.md, rollback to a sample): the clock saved at a sample
 // at 1.2 L (with the entry at 1.5 L of the step that passed it), then the failed path's entry
 // at 2 L, then restored for the sample: it holds the entries at 0, L/2 and L only, so that a
 // solve at 1.7 L steps from 0.7 L as in a workspace that never went past L (the same loads to
 // 1e−7 of F_ref, as the hand-over test below), and the next accepted step after 1.25 L joins.
 TEST(EhdVerification, ARestoredClockForgetsTheEntriesAfterTheSample) {
-  const io::Case cs = io::load_case(pg::testing::baseline_case(),
-                                    {"elastic.model=\"local\"", "elastic.tolerance=1e-9",
-                                     "elastic.deformation_rate=\"transient\"",
-                                     "film.elements_circumferential=20", "film.elements_axial=20"})
-                          .value;
+  const io::Case cs = transient_local_case();
   film::FilmSolver a(cs);
   film::FilmSolver b(std::make_shared<const film::FilmModel>(cs));
   const film::FilmModel& m = a.model();
   const double lag = m.transient_lag();
-  const auto state_at = [&](double t) {
-    film::FilmState s = example_state(m);
-    s.time = t;
-    s.ecc_y += 2e-6 * t / lag;
-    s.ecc_y_rate = 2e-6 / lag;
-    return s;
-  };
+  const auto state_at = [&](double t) { return drifting_state(m, t); };
   film::DeformationClock at_sample;
   for (int k = 0; k <= 4; ++k) {
     const double t = 0.5 * k * lag;
@@ -399,23 +409,13 @@ TEST(EhdVerification, ARestoredClockForgetsTheEntriesAfterTheSample) {
 // (an output sample, a snapshot) gives the same loads: to 1e−7 of F_ref, the coupled
 // tolerance 1e−9 times the contact's amplification (docs/theory.md, coupled solver).
 TEST(EhdVerification, TransientHistoryIsHandedOnToProbesAndPinnedResolves) {
-  const io::Case cs = io::load_case(pg::testing::baseline_case(),
-                                    {"elastic.model=\"local\"", "elastic.tolerance=1e-9",
-                                     "elastic.deformation_rate=\"transient\"",
-                                     "film.elements_circumferential=20", "film.elements_axial=20"})
-                          .value;
+  const io::Case cs = transient_local_case();
   film::FilmSolver a(cs);
   const film::FilmModel& m = a.model();
   const double lag = m.transient_lag();
   EXPECT_NEAR(lag, cs.elastic.deformation_step / cs.pump.shaft_speed, 1e-18);
   EXPECT_NEAR(cs.elastic.deformation_step, 0.5 * kPi / 180.0, 1e-15);  // the documented default
-  const auto state_at = [&](double t) {
-    film::FilmState s = example_state(m);
-    s.time = t;
-    s.ecc_y += 2e-6 * t / lag;  // 2 µm per lag: a squeeze of about 0.04 m/s
-    s.ecc_y_rate = 2e-6 / lag;
-    return s;
-  };
+  const auto state_at = [&](double t) { return drifting_state(m, t); };
   for (int k = 0; k <= 4; ++k) {
     const double t = 0.5 * k * lag;
     a.solve(state_at(t));
