@@ -128,15 +128,15 @@ void warn_if_viscosity_capped(const sim::RunResult& r) {
       film::FilmModel::kMaxViscosityRatio, capped, r.samples.size(), 100 * largest);
 }
 
-}  // namespace
-
-// The periodic-orbit method, its work and what it found, on one line.
 // ", N of them rollbacks to a sample" where the run rolled back (docs/theory.md).
 std::string rollbacks_note(const sim::RunResult& r) {
   const int n = sim::count_rollbacks(r.integrator.restarts);
   return n == 0 ? std::string() : fmt::format(", {} of them rollbacks to a sample", n);
 }
 
+}  // namespace
+
+// The periodic-orbit method, its work and what it found, on one line.
 std::string periodic_line(const io::Case& c, const sim::RunResult& r) {
   const sim::PeriodicOutcome& p = r.periodic;
   std::string line = fmt::format(
