@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -297,7 +298,8 @@ void StiffIntegrator::roll_back(double t0, const double* y0, double max_step,
   if (m.sens_on) throw std::logic_error("StiffIntegrator::roll_back: not with the sensitivities");
   if (!(max_step > 0.0)) throw std::logic_error("StiffIntegrator::roll_back: max_step <= 0");
   reset(t0, y0);
-  check(CVodeSetMaxStep(m.cvode, max_step), "CVodeSetMaxStep");
+  const double cap = m.max_step > 0.0 ? std::min(m.max_step, max_step) : max_step;
+  check(CVodeSetMaxStep(m.cvode, cap), "CVodeSetMaxStep");
   m.accumulated.restarts.push_back({t0, reason});
   m.last_message.clear();
   m.non_finite = false;

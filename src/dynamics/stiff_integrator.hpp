@@ -70,7 +70,8 @@ class StiffIntegrator {
   /// Sets the state at t0 and restarts the method (order 1, new step size).
   void reset(double t0, const double* y0);
   /// A rollback after a failed advance_to(): as reset() at an earlier state (t0, y0), with
-  /// the step at most max_step (> 0) until release_step_limit(), and a restart record at t0
+  /// the step at most max_step (> 0; and the options' max_step) until release_step_limit(),
+  /// and a restart record at t0
   /// with `reason` (stats().restarts). The caller restores whatever else the right-hand
   /// side keeps (sim::RevolutionMap: the deformation's clock). Not with the sensitivities on.
   void roll_back(double t0, const double* y0, double max_step, const std::string& reason);

@@ -59,8 +59,7 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
           integrator_options(c, model)),
       states_(static_cast<std::size_t>(n_) * static_cast<std::size_t>(samples_)),
       interval_steps_(static_cast<std::size_t>(samples_), 0),
-      scales_(static_cast<std::size_t>(n_)),
-      max_step_(c.dynamics.max_step / model.omega()) {
+      scales_(static_cast<std::size_t>(n_)) {
   model.state_scales(scales_.data());
   if (model.film().transient_deformation()) {
     // The deformation's clock advances at every accepted step (docs/theory.md).
@@ -97,7 +96,7 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
   rate_max_ = {};
   for (int k = 0; k < samples_; ++k) {
     const double t = t0 + k * dt_;
-    if (k > 0) advance_from_sample(t0 + (k - 1) * dt_, k - 1, t, y);
+    if (k > 0) advance_from_sample(t0, k - 1, t, y);
     if (!sample_refs_.empty()) workspace_.film.save_deformation_clock(clock_at_sample_);
     const long steps_now = integrator_.steps();
     interval_steps_[static_cast<std::size_t>(k)] = steps_now - steps_so_far_;
@@ -116,13 +115,13 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
     }
     if (on_sample) on_sample(k);
   }
-  advance_from_sample(t0 + (samples_ - 1) * dt_, samples_ - 1, rev * period_, y);
+  advance_from_sample(t0, samples_ - 1, rev * period_, y);
 }
 
 // docs/theory.md, rollback to a sample: a failed interval is integrated once more from its
 // first sample (its state, and the deformation's clock as it was there) in steps of at most
 // 1/kRollbackSubsteps of the interval; a second failure is final and names both.
-void RevolutionMap::advance_from_sample(double t_sample, int k, double t, std::vector<double>& y) {
+void RevolutionMap::advance_from_sample(double t0, int k, double t, std::vector<double>& y) {
   std::string first;
   try {
     integrator_.advance_to(t, y.data());
@@ -131,16 +130,13 @@ void RevolutionMap::advance_from_sample(double t_sample, int k, double t, std::v
     if (integrator_.sensitivities_on()) throw;  // the sensitivities at the sample are not kept
     first = e.what();
   }
+  const double t_sample = t0 + k * dt_;
   std::copy_n(states_.begin() + static_cast<std::ptrdiff_t>(k) * n_, n_, y.begin());
   if (!sample_refs_.empty()) {
     workspace_.film.restore_deformation_clock(clock_at_sample_, t_sample);
   }
-  const double h =
-      max_step_ > 0.0 ? std::min(max_step_, dt_ / kRollbackSubsteps) : dt_ / kRollbackSubsteps;
-  const std::string where = integrator_.describe_time ? integrator_.describe_time(t_sample)
-                                                      : fmt::format("t = {:.6e} s", t_sample);
-  ++rollbacks_;
-  integrator_.roll_back(t_sample, y.data(), h,
+  const std::string where = integrator_.describe_time(t_sample);
+  integrator_.roll_back(t_sample, y.data(), dt_ / kRollbackSubsteps,
                         fmt::format("{}{}: {}", kRollbackReason, where, first));
   try {
     integrator_.advance_to(t, y.data());

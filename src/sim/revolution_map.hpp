@@ -17,6 +17,11 @@
 
 namespace pg::sim {
 
+/// How a rollback's restart record begins (docs/theory.md, rollback to a sample), and how
+/// many of `restarts` are rollbacks.
+inline constexpr std::string_view kRollbackReason = "rolled back to the sample at ";
+int count_rollbacks(const std::vector<dynamics::IntegratorRestart>& restarts);
+
 class RevolutionMap {
  public:
   /// The integrator is set up from the case's dynamics options; `model` and `workspace`
@@ -61,7 +66,7 @@ class RevolutionMap {
   const dynamics::StiffIntegrator& integrator() const { return integrator_; }
   /// Sample intervals integrated a second time after a failure (docs/theory.md, rollback to
   /// a sample), since construction.
-  int rollbacks() const { return rollbacks_; }
+  int rollbacks() const { return count_rollbacks(integrator_.stats().restarts); }
   /// Transient deformation: the reference each stored sample's film stepped from (the film
   /// at sample k is re-solved from it by pinning it, film::FilmWorkspace); empty otherwise.
   const std::vector<film::DeformationReference>& sample_references() const { return sample_refs_; }
@@ -78,7 +83,6 @@ class RevolutionMap {
   std::vector<double> states_;        // [samples × n] of the last revolution
   std::vector<long> interval_steps_;  // BDF steps in the interval ending at each sample
   std::vector<double> scales_;        // the model's state scales
-  double max_step_;                   // the integrator's [s]; 0: unbounded
   // Transient deformation (docs/theory.md): each sample of the last revolution evaluated as
   // the run passed it (its film depends on the run's history there) and the reference
   // deformation it stepped from (the snapshots re-solve from it). Preallocated.
@@ -87,19 +91,13 @@ class RevolutionMap {
   // The clock as it was at the last sample (a rollback restores it). Preallocated.
   film::DeformationClock clock_at_sample_;
   long steps_so_far_ = 0;
-  int rollbacks_ = 0;
   int stored_ = 0;
   std::array<double, 4> rate_max_{};
 
-  // integrator_.advance_to(t, y) from the stored sample k at t_sample, rolled back to it and
-  // tried once more on a failure.
-  void advance_from_sample(double t_sample, int k, double t, std::vector<double>& y);
+  // integrator_.advance_to(t, y) from the stored sample k of the revolution that began at
+  // t0, rolled back to it and tried once more on a failure.
+  void advance_from_sample(double t0, int k, double t, std::vector<double>& y);
 };
-
-/// How a rollback's restart record begins (docs/theory.md, rollback to a sample), and how
-/// many of `restarts` are rollbacks.
-inline constexpr std::string_view kRollbackReason = "rolled back to the sample at ";
-int count_rollbacks(const std::vector<dynamics::IntegratorRestart>& restarts);
 
 /// The periodic-convergence measure of a revolution (docs/model.md §8): the largest change
 /// of the micro-motion between its start and end, eccentricities relative to c, tilts
