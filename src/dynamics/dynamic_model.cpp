@@ -60,6 +60,16 @@ void DynamicModel::state_from_micro(const std::array<double, 4>& position,
   }
 }
 
+void DynamicModel::film_pose(double t, const double* y, film::FilmState& s) const {
+  const pump::NominalMotion n = pump().nominal_motion(t);
+  Vec6 q, qdot;
+  for (std::size_t i = 0; i < 6; ++i) {
+    q[i] = n.q[i] + y[i];
+    qdot[i] = n.qdot[i] + y[6 + i];
+  }
+  film_state(t, q.data(), qdot.data(), s);
+}
+
 void DynamicModel::film_state(double t, const double* q, const double* qdot,
                               film::FilmState& s) const {
   const double phi = q[5];

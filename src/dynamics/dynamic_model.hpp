@@ -45,6 +45,7 @@ class DynamicModel final : public MicroMotionModel {
   void jacobian(double t, const double* y, double* jac, MotionWorkspace& ws) const override;
   const PistonSnapshot& evaluate(double t, const double* y, MotionWorkspace& ws) const override;
   void state_scales(double* scale) const override;
+  void film_pose(double t, const double* y, film::FilmState& s) const override;
   std::array<double, 4> micro_position(double t, const double* y) const override;
   std::optional<std::array<double, 4>> micro_velocity(double t, const double* y) const override;
 

@@ -27,6 +27,13 @@ void MicroMotionModel::accept_step(double t, const double* y, MotionWorkspace& w
   ws.film.accept_deformation(t);
 }
 
+bool MicroMotionModel::sample_reference(double t, const double* y, MotionWorkspace& ws,
+                                        film::DeformationReference& out) const {
+  film::FilmState s;
+  film_pose(t, y, s);
+  return ws.film.reference_at(film(), s, out);
+}
+
 void MicroMotionModel::start_clock(double t, const double* y, MotionWorkspace& ws) const {
   if (!film().transient_deformation()) return;
   ws.film.clear_deformation_clock();

@@ -93,6 +93,14 @@ class MicroMotionModel {
   /// (film::FilmWorkspace::wants_deformation) the model is evaluated at (t, y) and its
   /// film's deformation joins the clock. Nothing without a transient deformation.
   void accept_step(double t, const double* y, MotionWorkspace& ws) const;
+  /// The film state's geometry at (t, y) without a film solve: the pose and the gap's edges
+  /// (what places the mesh); the rates as far as y holds them.
+  virtual void film_pose(double t, const double* y, film::FilmState& s) const = 0;
+  /// The reference an evaluation at (t, y) would step from, without a film solve
+  /// (film::FilmWorkspace::reference_at): an output sample's, for the samples' evaluation
+  /// after the run (sim::RevolutionMap). false, out.valid = false: none (instant).
+  bool sample_reference(double t, const double* y, MotionWorkspace& ws,
+                        film::DeformationReference& out) const;
   /// Starts the clock at (t, y), a state without a past (a run's start, a restart of the
   /// periodic method): forgets it, evaluates with the deformation instant, accepts that.
   void start_clock(double t, const double* y, MotionWorkspace& ws) const;

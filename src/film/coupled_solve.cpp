@@ -224,14 +224,14 @@ void FilmWorkspace::compliance(const FilmModel& m, const Eigen::VectorXd& node_l
                             std::span<double>(piston.data() + n0, static_cast<std::size_t>(nb)));
 }
 
-void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
-                                    const Eigen::VectorXd& z, Eigen::VectorXd& out) {
+void FilmWorkspace::newton_operator(const FilmModel& m, const Eigen::VectorXd& z,
+                                    Eigen::VectorXd& out) {
   const double c = m.clearance_;
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
   nk_v_.setZero();
   nk_v_.segment(n0, nb) = c * z.segment(n0, nb);
-  residual_derivative(m, s, nk_v_, nk_dr_);
+  apply_residual_derivative(nk_v_, nk_dr_);  // the blocks of this Newton step
   nk_dr_ = -nk_dr_;
   fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dp = −K⁻¹ ∂R/∂δ v at the fixed active set
   nk_load_.setZero();
@@ -256,8 +256,8 @@ void FilmWorkspace::newton_operator(const FilmModel& m, const FilmState& s,
 // one of the workspace's nk_ buffers: the products use nk_u_ and nk_w_, the cycles nk_r_,
 // nk_dz_ and nk_t_ (until 2026-12-17 z aliased the product buffer, which doubled the step and
 // lost the iterate at a restart). Allocation-free.
-int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b,
-                         Eigen::VectorXd& z, double relative_tolerance) {
+int FilmWorkspace::gmres(const FilmModel& m, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+                         double relative_tolerance) {
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
   z.setZero();
@@ -267,7 +267,7 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
                          Eigen::Ref<Eigen::VectorXd> out) {
     nk_u_.setZero();
     nk_u_.segment(n0, nb) = v;
-    newton_operator(m, s, nk_u_, nk_w_);
+    newton_operator(m, nk_u_, nk_w_);
     out = nk_w_.segment(n0, nb);
   };
   const auto identity = [](const Eigen::Ref<const Eigen::VectorXd>& v,
@@ -275,7 +275,7 @@ int FilmWorkspace::gmres(const FilmModel& m, const FilmState& s, const Eigen::Ve
   int total = 0;
   while (total < kGmresMaxIterations) {
     // r = b − J z, and a cycle for J dz = r.
-    newton_operator(m, s, z, nk_w_);
+    newton_operator(m, z, nk_w_);
     nk_r_.segment(n0, nb) = b.segment(n0, nb) - nk_w_.segment(n0, nb);
     const double beta = nk_r_.segment(n0, nb).norm();
     if (beta <= relative_tolerance * b_norm) break;
@@ -436,7 +436,8 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
       nk_b_.setZero();
       nk_b_.segment(n0, nb) = f;
       // Inexact Newton: the linear tolerance tightens with the residual (superlinear).
-      gmres(m, s, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
+      prepare_residual_derivative(m, s);
+      gmres(m, nk_b_, nk_step_, std::clamp(0.1 * norm, 1e-10, 1e-2));
       step = nk_step_.segment(n0, nb);
       const double largest = step.cwiseAbs().maxCoeff();
       double scale = largest > kMaxCoupledStep ? kMaxCoupledStep / largest : 1.0;
@@ -1212,6 +1213,24 @@ void FilmWorkspace::clear_deformation_clock() {
 
 void FilmWorkspace::restore_deformation_clock(const DeformationClock& in, double time) {
   clock_ = in;
+  drop_deformation_after(time);
+}
+
+bool FilmWorkspace::continue_deformation_clock(double time) {
+  if (!model_->transient_deformation()) return false;
+  if (clock_.pinned) {
+    clear_deformation_clock();
+    return false;
+  }
+  drop_deformation_after(time);
+  if (clock_.newest < 0) return false;
+  const DeformationReference& n = clock_.refs[static_cast<std::size_t>(clock_.newest)];
+  if (n.valid && time - n.time <= 2.0 * model_->transient_lag()) return true;
+  clear_deformation_clock();
+  return false;
+}
+
+void FilmWorkspace::drop_deformation_after(double time) {
   constexpr int kn = DeformationClock::kSize;
   while (clock_.newest >= 0) {
     DeformationReference& r = clock_.refs[static_cast<std::size_t>(clock_.newest)];
@@ -1227,6 +1246,20 @@ bool FilmWorkspace::last_reference(DeformationReference& out) const {
   out.valid = false;
   if (!model_->transient_deformation() || inv_dt_ <= 0.0 || !geometry_valid_) return false;
   record_reference(last_state_.time - 1.0 / inv_dt_, delta_ref_, out);
+  return true;
+}
+
+bool FilmWorkspace::reference_at(const FilmModel& m, const FilmState& s,
+                                 DeformationReference& out) {
+  check_model(m);
+  out.valid = false;
+  if (!m.transient_deformation()) return false;
+  geometry_valid_ = false;  // the mesh is moved: the next solve places its own
+  if (m.graded_columns_) place_columns(m, s);
+  place_rows(m, s);
+  transient_reference(m, s);
+  if (inv_dt_ <= 0.0) return false;
+  record_reference(s.time - 1.0 / inv_dt_, delta_ref_, out);
   return true;
 }
 

@@ -84,6 +84,8 @@ FilmWorkspace::FilmWorkspace(const FilmModel& m)
     rows_bore_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
     rows_piston_.assign(static_cast<std::size_t>(fem_.n_rows()), 0.0);
     for (auto* v : {&dax_q_, &day_q_, &dpsi_h_q_, &dpsi_g_q_}) v->assign(n_points, 0.0);
+    dr_nodes_.assign(n_points / 3, {});
+    dr_block_.assign(n_points / 3, {});
     for (Eigen::VectorXd* v :
          {&contact_slope_, &nk_v_, &nk_dr_, &nk_dp_, &nk_load_, &nk_bore_, &nk_piston_, &nk_step_,
           &nk_w_, &nk_b_, &nk_u_, &nk_r_, &nk_dz_, &nk_t_, &nk_q_}) {
@@ -391,9 +393,10 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
           double couette = 1.0;  // (Φf − φfs)
           double fp = 1.0;       // Φfp
           double h_couette = hf;
+          tribology::Factors dfac{};  // d/dH of the factors (the coupled Newton step's)
           if (!m.smooth_) {
             const double H = hf / m.sigma_;
-            const tribology::Factors fac = m.factors_.at(H);
+            const tribology::Factors fac = deformed ? m.factors_.at(H, dfac) : m.factors_.at(H);
             phi_x = fac.phi_x;
             phi_y = fac.phi_y;
             phi_c = fac.phi_c;
@@ -407,20 +410,16 @@ void FilmWorkspace::assemble_inputs(const FilmModel& m, const FilmState& s, bool
           }
           if (deformed) {
             // ∂/∂h of the Poiseuille coefficients and of φc, σ∂φs/∂H (the Newton step of the
-            // coupled solve): the tables by central differences in H, 0 on the floor.
+            // coupled solve): the tables' own cubics' slopes in H, 0 on the floor.
             double dax = 0, day = 0, dphic = 0, ddphis = 0;
             if (h > m.h_floor_) {
               double dphix = 0, dphiy = 0;
               if (!m.smooth_) {
-                const double H = hf / m.sigma_;
-                constexpr double kDh = 1e-5;
-                const tribology::Factors up = m.factors_.at(H + kDh);
-                const tribology::Factors dn = m.factors_.at(H - kDh);
-                const double inv = 1.0 / (2.0 * kDh * m.sigma_);
-                dphix = (up.phi_x - dn.phi_x) * inv;
-                dphiy = (up.phi_y - dn.phi_y) * inv;
-                dphic = (up.phi_c - dn.phi_c) * inv;
-                ddphis = m.variance_diff_ * (up.dphi_s - dn.dphi_s) * inv;
+                const double inv = 1.0 / m.sigma_;  // dH/dh
+                dphix = dfac.phi_x * inv;
+                dphiy = dfac.phi_y * inv;
+                dphic = dfac.phi_c * inv;
+                ddphis = m.variance_diff_ * dfac.dphi_s * inv;
               }
               dax = (dphix * hf + 3.0 * phi_x) * hf * hf * inv12mu;
               day = (dphiy * hf + 3.0 * phi_y) * hf * hf * inv12mu;
@@ -494,6 +493,80 @@ void FilmWorkspace::residual_derivative(const FilmModel& m, const FilmState& s,
       });
 }
 
+// residual_derivative() as element blocks: per triangle B[a][b] = ∂x_a·K_x[b] ∂_x p +
+// ∂y_a·K_y[b] ∂_y p + Σ_q w N_a (c_h N_b + c_g (½u ∂x_b − ½v_p ∂y_b)), K_x[b] = Σ_q w
+// ∂a_x/∂h N_b (and K_y), so that out_a += Σ_b B[a][b] v_b is residual_derivative()'s sum
+// regrouped.
+void FilmWorkspace::prepare_residual_derivative(const FilmModel& m, const FilmState& s) {
+  const auto& p = fem_.pressure();
+  const double u = s.sliding_velocity;
+  const double vp = s.axial_velocity;
+  TriangleField pf;
+  std::array<double, 3> kx{};
+  std::array<double, 3> ky{};
+  std::array<double, 9> src{};
+  dr_count_ = 0;
+  for_each_point(
+      m,
+      [&](const TriangleView& tri) {
+        pf.gather(p, tri);
+        kx = {};
+        ky = {};
+        src = {};
+      },
+      [&](const TriangleView& tri, const PointView& pt) {
+        const auto& bary = m.bary_[static_cast<std::size_t>(pt.q)];
+        const double ax = tri.w * dax_q_[pt.qi];
+        const double ay = tri.w * day_q_[pt.qi];
+        const double ch = dpsi_h_q_[pt.qi];
+        const double cg = dpsi_g_q_[pt.qi];
+        for (std::size_t b = 0; b < 3; ++b) {
+          kx[b] += ax * bary[b];
+          ky[b] += ay * bary[b];
+          const double col =
+              ch * bary[b] + cg * (0.5 * u * tri.grad[0][b] - 0.5 * vp * tri.grad[1][b]);
+          for (std::size_t a = 0; a < 3; ++a) src[3 * a + b] += tri.w * bary[a] * col;
+        }
+        if (pt.q == 2) {
+          const auto i = static_cast<std::size_t>(dr_count_++);
+          dr_nodes_[i] = tri.nodes;
+          auto& blk = dr_block_[i];
+          for (std::size_t a = 0; a < 3; ++a) {
+            for (std::size_t b = 0; b < 3; ++b) {
+              blk[3 * a + b] =
+                  tri.grad[0][a] * pf.dx * kx[b] + tri.grad[1][a] * pf.dy * ky[b] + src[3 * a + b];
+            }
+          }
+        }
+      });
+}
+
+void FilmWorkspace::apply_residual_derivative(const Eigen::VectorXd& v,
+                                              Eigen::VectorXd& out) const {
+  out.setZero();
+  for (std::size_t i = 0; i < static_cast<std::size_t>(dr_count_); ++i) {
+    const auto& nd = dr_nodes_[i];
+    const auto& blk = dr_block_[i];
+    const double v0 = v[nd[0]];
+    const double v1 = v[nd[1]];
+    const double v2 = v[nd[2]];
+    for (std::size_t a = 0; a < 3; ++a) {
+      out[nd[a]] += blk[3 * a] * v0 + blk[3 * a + 1] * v1 + blk[3 * a + 2] * v2;
+    }
+  }
+}
+
+double FilmWorkspace::residual_derivative_block_error(const FilmModel& m, const FilmState& s,
+                                                      const Eigen::VectorXd& v) {
+  prepare_residual_derivative(m, s);
+  Eigen::VectorXd by_blocks(v.size());
+  Eigen::VectorXd by_quadrature(v.size());
+  apply_residual_derivative(v, by_blocks);
+  residual_derivative(m, s, v, by_quadrature);
+  return (by_blocks - by_quadrature).cwiseAbs().maxCoeff() /
+         std::max(by_quadrature.cwiseAbs().maxCoeff(), 1e-300);
+}
+
 // The FEM's unknown is the reduced pressure q (the pressure itself for a constant μ): the
 // cavitation condition p ≥ p_cav is q ≥ Q(p_cav) (Q increasing), and p = P(q) node by node
 // afterwards (docs/theory.md, reduced pressure).
@@ -521,7 +594,7 @@ void FilmWorkspace::solve_reynolds(const FilmModel& m) {
   const auto& q = fem_.pressure();
   for (int n = 0; n < fem_.num_nodes(); ++n) {
     p_[n] = m.reduced_.pressure(q[n]);
-    q_slope_[n] = m.reduced_.slope(q[n]);
+    q_slope_[n] = m.reduced_.slope_at(q[n], p_[n]);
   }
 }
 

@@ -44,6 +44,11 @@ class FilmWorkspace {
   /// Verification: every full-system attempt of a coupled solve with the Fischer–Burmeister
   /// rows (by default the active-set rows first, docs/theory.md, coupled solver).
   void set_fischer_burmeister_everywhere(bool on) { fischer_everywhere_ = on; }
+  /// Verification: the largest difference between the Newton step's ∂(K q − F)/∂δ · v by its
+  /// per-triangle blocks and by the quadrature, relative to the largest entry of the latter,
+  /// at the last coupled solve's assembly (v nodal [m]).
+  double residual_derivative_block_error(const FilmModel& m, const FilmState& s,
+                                         const Eigen::VectorXd& v);
   /// Verification: warm coupled solves start from the secant predictor (the default) or
   /// from the last converged deformation (docs/theory.md, coupled solver).
   void set_secant_predictor(bool on) { secant_predictor_ = on; }
@@ -76,6 +81,11 @@ class FilmWorkspace {
   /// The reference the last solve stepped from, on its mesh (false, out.valid = false: it
   /// took the deformation as instant). `out` must come from make_deformation_reference().
   bool last_reference(DeformationReference& out) const;
+  /// The reference a solve at s would step from, on the mesh placed for s, without solving
+  /// (false, out.valid = false: it would take the deformation as instant): an output
+  /// sample's, which the run evaluates only for the revolution it keeps (docs/theory.md,
+  /// transient deformation). Places the mesh for s; the next solve places its own.
+  bool reference_at(const FilmModel& m, const FilmState& s, DeformationReference& out);
   /// The clock with `r` as its only entry, used as it is by the following solves (none if
   /// r is not valid): the film at an output sample, re-solved as the run solved it.
   void pin_deformation_reference(const DeformationReference& r);
@@ -86,6 +96,10 @@ class FilmWorkspace {
   /// clocks of this workspace (the first copy sizes `out`): no allocation.
   void save_deformation_clock(DeformationClock& out) const { out = clock_; }
   void restore_deformation_clock(const DeformationClock& in, double time);
+  /// A restart of the run at `time` from a new state (the periodic method's next start):
+  /// the clock without its entries later than `time` goes on if its newest entry is at most
+  /// two lags older (true); otherwise it is cleared (false: the caller starts it afresh).
+  bool continue_deformation_clock(double time);
   /// 1/(t − t_ref) of the last coupled solve's backward-Euler step [1/s]; 0: instant.
   double deformation_rate_weight() const { return inv_dt_; }
 
@@ -121,6 +135,8 @@ class FilmWorkspace {
   void for_each_point(const FilmModel& m, OnTriangle&& on_triangle, OnPoint&& on_point) const;
 
   void check_model(const FilmModel& m) const;
+  // The clock without its entries later than `time`.
+  void drop_deformation_after(double time);
   // The nodal pressure of the last solve: P(q) with a pressure-dependent viscosity, the
   // FEM's solution itself otherwise.
   const Eigen::VectorXd& pressure() const {
@@ -176,6 +192,11 @@ class FilmWorkspace {
   void remove_rigid_motion(std::span<double> patch_delta) const;
   void save_converged(const FilmState& s);
   void restore_converged();
+  // ∂(K p − F)/∂δ at the last assembly and solve as one 3 × 3 block per triangle of the band
+  // (the terms of residual_derivative()), and its product with v (nodal [m]): the many
+  // products of one GMRES solve. Allocation-free.
+  void prepare_residual_derivative(const FilmModel& m, const FilmState& s);
+  void apply_residual_derivative(const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
   // ∂(K p − F)/∂δ · v (v nodal [m]) at the last assembly.
   void residual_derivative(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& v,
                            Eigen::VectorXd& out) const;
@@ -186,11 +207,11 @@ class FilmWorkspace {
   void compliance(const FilmModel& m, const Eigen::VectorXd& load, double p_before, double p_after,
                   double p_dc, Eigen::VectorXd& bore, Eigen::VectorXd& piston,
                   bool scratch = false);
-  // J z for the Newton step in clearance units (docs/theory.md): z − C(dp + p_c′ c z) / c.
-  void newton_operator(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& z,
-                       Eigen::VectorXd& out);
+  // J z for the Newton step in clearance units (docs/theory.md): z − C(dp + p_c′ c z) / c,
+  // ∂R/∂δ from the blocks of prepare_residual_derivative().
+  void newton_operator(const FilmModel& m, const Eigen::VectorXd& z, Eigen::VectorXd& out);
   // GMRES(restart) for J z = b; returns its iterations.
-  int gmres(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+  int gmres(const FilmModel& m, const Eigen::VectorXd& b, Eigen::VectorXd& z,
             double relative_tolerance);
   void place_rows(const FilmModel& m, const FilmState& s);
   // Columns graded towards the thin-film axis (film.circumferential_grading), and the
@@ -259,6 +280,10 @@ class FilmWorkspace {
   // Newton–Krylov: per-point derivatives (∂a_x/∂h, ∂a_y/∂h, ψ's c_h and c_g), the nodal
   // contact slope ∂p_c/∂h (≤ 0), and GMRES work.
   std::vector<double> dax_q_, day_q_, dpsi_h_q_, dpsi_g_q_;
+  // prepare_residual_derivative(): per triangle of the band its nodes and its block
+  // (row-major, rows the triangle's test functions), dr_count_ of them.
+  std::vector<std::array<int, 3>> dr_nodes_;
+  std::vector<std::array<double, 9>> dr_block_;
   Eigen::VectorXd contact_slope_;
   Eigen::VectorXd nk_v_, nk_dr_, nk_dp_, nk_load_, nk_bore_, nk_piston_, nk_step_, nk_w_, nk_b_,
       nk_u_, nk_r_, nk_dz_, nk_t_, nk_q_;
@@ -322,6 +347,7 @@ class FilmWorkspace {
   Eigen::MatrixXd fs_c_, fs_y_, fs_schur_, fs_w_, fs_ws_, fs_u_, fs_krylov_, fs_hessenberg_;
   std::vector<double> fs_c_rows_, fs_c_theta_;
   int fs_c_lo_ = -1, fs_c_hi_ = -1;
+  int dr_count_ = 0;                 // triangles in dr_nodes_ and dr_block_ (here for the padding)
   bool fischer_everywhere_ = false;  // set_fischer_burmeister_everywhere()
   Eigen::SparseMatrix<double, Eigen::RowMajor> fs_jpp_, fs_jpx_;
   std::vector<Eigen::Triplet<double>> fs_triplets_;

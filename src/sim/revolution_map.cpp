@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <fmt/format.h>
@@ -68,7 +69,6 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
     };
     sample_refs_.assign(static_cast<std::size_t>(samples_),
                         workspace.film.make_deformation_reference());
-    sample_snapshots_.resize(static_cast<std::size_t>(samples_));
     workspace.film.save_deformation_clock(clock_at_sample_);  // sizes it, once
   }
   const double omega = model.omega();
@@ -79,13 +79,17 @@ RevolutionMap::RevolutionMap(const io::Case& c, const dynamics::MicroMotionModel
   };
 }
 
+// A transient deformation's clock goes on across a restart at the time the last revolution
+// ended (the periodic method's next start, docs/theory.md): the deformation is not a state
+// of the periodic method, and the history up to that time is the nearest one it has; a
+// clock that does not reach the time (a run's start) starts afresh, instant.
 void RevolutionMap::restart(double t, const double* y) {
-  model_.start_clock(t, y, workspace_);
+  if (!workspace_.film.continue_deformation_clock(t)) model_.start_clock(t, y, workspace_);
   integrator_.reset(t, y);
 }
 
 void RevolutionMap::restart_with_sensitivities(double t, const double* y) {
-  model_.start_clock(t, y, workspace_);
+  if (!workspace_.film.continue_deformation_clock(t)) model_.start_clock(t, y, workspace_);
   integrator_.reset_with_sensitivities(t, y, scales_.data());
 }
 
@@ -104,10 +108,9 @@ void RevolutionMap::advance(int rev, std::vector<double>& y,
     std::copy(y.begin(), y.end(), states_.begin() + static_cast<std::ptrdiff_t>(k) * n_);
     if (!sample_refs_.empty()) {
       // A transient deformation: the film at a sample depends on the run's history there,
-      // so the sample is evaluated now (one film evaluation each) and kept, with the
-      // reference it stepped from for the snapshots' re-solves (docs/theory.md).
-      sample_snapshots_[static_cast<std::size_t>(k)] = model_.evaluate(t, y.data(), workspace_);
-      workspace_.film.last_reference(sample_refs_[static_cast<std::size_t>(k)]);
+      // so the reference it steps from is kept now (no film solve) and the film solved from
+      // it if this revolution is the one kept (evaluate_samples, docs/theory.md).
+      model_.sample_reference(t, y.data(), workspace_, sample_refs_[static_cast<std::size_t>(k)]);
     }
     stored_ = k + 1;
     if (const auto v = model_.micro_velocity(t, y.data())) {
@@ -155,11 +158,24 @@ void RevolutionMap::evaluate_samples(int rev, std::vector<dynamics::PistonSnapsh
   out.reserve(static_cast<std::size_t>(stored_));
   const double t0 = (rev - 1) * period_;
   const bool transient = !sample_refs_.empty();
+  // A transient deformation: each sample's film from its reference (pinned), the clock put
+  // back afterwards, also when an evaluation throws.
+  film::DeformationClock clock;
+  if (transient) workspace_.film.save_deformation_clock(clock);
+  struct PutBack {
+    film::FilmWorkspace& film;
+    const film::DeformationClock& clock;
+    bool on;
+    ~PutBack() {
+      if (on) film.restore_deformation_clock(clock, std::numeric_limits<double>::infinity());
+    }
+  } put_back{workspace_.film, clock, transient};
   for (int k = 0; k < stored_; ++k) {
-    out.push_back(transient ? sample_snapshots_[static_cast<std::size_t>(k)]
-                            : model_.evaluate(t0 + k * dt_,
-                                              states_.data() + static_cast<std::size_t>(k * n_),
-                                              workspace_));
+    if (transient) {
+      workspace_.film.pin_deformation_reference(sample_refs_[static_cast<std::size_t>(k)]);
+    }
+    out.push_back(model_.evaluate(t0 + k * dt_, states_.data() + static_cast<std::size_t>(k * n_),
+                                  workspace_));
     out.back().shaft_angle = k * case_.output.sample_interval;
     out.back().integrator_steps = interval_steps_[static_cast<std::size_t>(k)];
   }

@@ -55,9 +55,9 @@ class RevolutionMap {
 
   /// The model evaluated at the samples of revolution `rev` stored by the last advance() (all
   /// of them unless it failed midway): one film solve or force balance each, in the map's
-  /// workspace; on a failing evaluation, those before it. With a transient deformation the
-  /// samples were evaluated during advance() (their film depends on the run's history) and
-  /// are returned as they were.
+  /// workspace; on a failing evaluation, those before it. With a transient deformation each
+  /// sample's film is solved from the reference advance() recorded for it (pinned, as the
+  /// run would have solved it there), and the deformation's clock is put back afterwards.
   void evaluate_samples(int rev, std::vector<dynamics::PistonSnapshot>& out) const;
 
   /// Largest |rate| of each micro-velocity over the last revolution (dynamic model).
@@ -83,10 +83,9 @@ class RevolutionMap {
   std::vector<double> states_;        // [samples × n] of the last revolution
   std::vector<long> interval_steps_;  // BDF steps in the interval ending at each sample
   std::vector<double> scales_;        // the model's state scales
-  // Transient deformation (docs/theory.md): each sample of the last revolution evaluated as
-  // the run passed it (its film depends on the run's history there) and the reference
-  // deformation it stepped from (the snapshots re-solve from it). Preallocated.
-  std::vector<dynamics::PistonSnapshot> sample_snapshots_;
+  // Transient deformation (docs/theory.md): the reference deformation the film at each
+  // sample of the last revolution steps from (recorded as the run passes it, without a film
+  // solve; evaluate_samples and the snapshots solve from it). Preallocated.
   std::vector<film::DeformationReference> sample_refs_;
   // The clock as it was at the last sample (a rollback restores it). Preallocated.
   film::DeformationClock clock_at_sample_;

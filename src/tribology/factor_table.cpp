@@ -66,4 +66,31 @@ Factors FactorTable::at(double H) const {
   return {ev(c[0]), ev(c[1]), ev(c[2]), ev(c[3]), ev(c[4]), ev(c[5]), ev(c[6])};
 }
 
+Factors FactorTable::at(double H, Factors& slope) const {
+  if (!(H < kMaxH)) {
+    constexpr double kDh = 1e-5;
+    const Factors up = exact(H + kDh);
+    const Factors dn = exact(H - kDh);
+    const auto d = [](double a, double b) { return (a - b) / (2.0 * kDh); };
+    slope = {d(up.phi_x, dn.phi_x),   d(up.phi_y, dn.phi_y), d(up.phi_c, dn.phi_c),
+             d(up.dphi_s, dn.dphi_s), d(up.phi_f, dn.phi_f), d(up.phi_fs, dn.phi_fs),
+             d(up.phi_fp, dn.phi_fp)};
+    return exact(H);
+  }
+  const bool clamped = !(H > 0.0);
+  const double x = clamped ? 0.0 : H * kPerUnit;
+  const int k = static_cast<int>(x);
+  const double t = x - k;
+  const auto& c = cubic_[static_cast<std::size_t>(k)];
+  const auto ev = [t](const std::array<double, 4>& a) {
+    return a[0] + t * (a[1] + t * (a[2] + t * a[3]));
+  };
+  const double per_h = clamped ? 0.0 : kPerUnit;  // dt/dH
+  const auto dev = [t, per_h](const std::array<double, 4>& a) {
+    return per_h * (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3]));
+  };
+  slope = {dev(c[0]), dev(c[1]), dev(c[2]), dev(c[3]), dev(c[4]), dev(c[5]), dev(c[6])};
+  return {ev(c[0]), ev(c[1]), ev(c[2]), ev(c[3]), ev(c[4]), ev(c[5]), ev(c[6])};
+}
+
 }  // namespace pg::tribology

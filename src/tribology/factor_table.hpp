@@ -29,6 +29,10 @@ class FactorTable {
 
   /// All factors at H (H < 0 behaves as the clamped formulas do).
   Factors at(double H) const;
+  /// The same, and their derivatives d/dH into `slope` from the same cubics (0 below H = 0,
+  /// where the factors are clamped; central differences of the formulas beyond the table):
+  /// the coupled film's Newton step (docs/theory.md, coupled solver).
+  Factors at(double H, Factors& slope) const;
 
   /// The same from the exact formulas (reference for tests, and beyond the table).
   Factors exact(double H) const;

@@ -135,10 +135,13 @@ double ReducedPressure::pressure(double q) const {
 }
 
 double ReducedPressure::slope(double q) const {
+  return slope_at(q, kind_ == Kind::kTable && q > 0 && q < q_cap_ ? pressure(q) : q);
+}
+
+double ReducedPressure::slope_at(double q, double p) const {
   if (kind_ == Kind::kIdentity || q <= 0) return 1.0;
   if (q >= q_cap_) return cap_;
   if (kind_ == Kind::kBarus) return 1.0 / (1.0 - alpha_ * q);
-  const double p = pressure(q);
   const int n = static_cast<int>(q_knot_.size()) - 1;
   const int k = std::min(static_cast<int>(p / step_), n - 1);
   return 1.0 / table_derivative(k, p / step_ - k);

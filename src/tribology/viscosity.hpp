@@ -53,6 +53,9 @@ class ReducedPressure {
   double pressure(double q) const;
   /// dP/dq = μ̂(P(q))/μ0 [1].
   double slope(double q) const;
+  /// slope(q) given p = pressure(q) already (the film's nodes need both): the same value
+  /// bit for bit, without inverting the table a second time.
+  double slope_at(double q, double p) const;
   /// The pressure above which μ̂ is at its cap, and q there [Pa] (+∞ for the identity). The
   /// law's own q(∞) is finite (Barus 1/α, Roelands 58.47 MPa for the baseline's oil) and
   /// barely above cap_reduced(): a film whose q exceeds it has no finite pressure but for

@@ -133,7 +133,8 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
   // FFTs allocate nothing once the workspace is built.
   // The transient deformation's history (docs/theory.md) too: solves a third of the lag
   // apart, each accepted, so that both of its branches (one step from the newest entry, and
-  // interpolation between two) run, and a sample's reference kept and pinned.
+  // interpolation between two) run, and a sample's reference kept (also without a solve) and
+  // pinned.
   struct Variant {
     const char* model;
     bool transient;
@@ -181,6 +182,7 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
     };
     auto& ws = solver.workspace();
     pg::film::DeformationReference kept = ws.make_deformation_reference();
+    pg::film::DeformationReference sampled = ws.make_deformation_reference();
     pg::film::DeformationClock at_sample;
     ws.save_deformation_clock(at_sample);  // sized here, as sim::RevolutionMap does
     solver.solve(state(0));                // first use of the bands
@@ -196,6 +198,7 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
           ws.save_deformation_clock(at_sample);  // a rollback's copy at every sample
           ws.accept_deformation(state(k).time);
           if (k == kAngles / 2) ws.last_reference(kept);
+          if (k == kAngles / 2 + 1) ws.reference_at(solver.model(), state(k + 1), sampled);
           if (k == kAngles - 1) ws.restore_deformation_clock(at_sample, state(k - 1).time);
         }
       }
@@ -207,6 +210,7 @@ TEST(NoAllocation, CoupledFilmSolvesOverARevolution) {
     EXPECT_EQ(n, 0) << model << (transient ? " (transient)" : "");
     if (transient) {
       EXPECT_TRUE(kept.valid);
+      EXPECT_TRUE(sampled.valid);  // an output sample's reference, recorded without a solve
       EXPECT_GE(stepped, kAngles - 4) << model;  // all but the first lag's
     }
   }

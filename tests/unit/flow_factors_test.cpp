@@ -184,3 +184,48 @@ TEST(FactorTable, MatchesTheFormulasAndKeepsTheirJumps) {
     EXPECT_EQ(table.at(3.0 + 1e-9).phi_c, 1.0);
   }
 }
+
+// The slopes d/dH that the coupled film's Newton step uses (FactorTable::at(H, slope)): the
+// values bit for bit at(H)'s, the slopes those of the formulas by central differences
+// (step 1e−4, error ~1e−8 of the curvature), away from the switch points where the formulas
+// jump (H = 3, 5, 7 and the fits' clamp at 0.5, ±0.01). 1e−4 relative: the cubic's
+// derivative error is that of an interpolant of spacing 1/32, ~(1/32)³ f⁗/24 against f′,
+// measured 4.1e−5 at worst (H = 0.56, the steep φ near the fits' clamp; 1.2e−6 for γ = 1); 0
+// below H = 0, where the factors are clamped.
+TEST(FactorTable, SlopesAreTheFormulasDerivatives) {
+  constexpr double kSlopeRelTol = 1e-4;
+  constexpr double kDh = 1e-4;
+  const auto near_switch = [](double H) {
+    for (const double s : {0.5, 3.0, 5.0, 7.0}) {
+      if (std::abs(H - s) < 0.01) return true;
+    }
+    return false;
+  };
+  for (double g : t::kPeklenikNumbers) {
+    const t::FactorTable table(t::coefficients(g));
+    for (double H = 0.2; H < 39.9; H += 0.0173) {
+      if (near_switch(H)) continue;
+      t::Factors slope{};
+      const t::Factors a = table.at(H, slope);
+      const t::Factors plain = table.at(H);
+      ASSERT_EQ(a.phi_x, plain.phi_x);
+      ASSERT_EQ(a.phi_c, plain.phi_c);
+      ASSERT_EQ(a.phi_fp, plain.phi_fp);
+      const t::Factors up = table.exact(H + kDh);
+      const t::Factors dn = table.exact(H - kDh);
+      const auto expect = [&](double got, double u, double d, const char* what) {
+        const double want = (u - d) / (2.0 * kDh);
+        ASSERT_NEAR(got, want, kSlopeRelTol * std::max(1.0, std::abs(want)))
+            << what << " " << g << " " << H;
+      };
+      expect(slope.phi_x, up.phi_x, dn.phi_x, "phi_x");
+      expect(slope.phi_y, up.phi_y, dn.phi_y, "phi_y");
+      expect(slope.phi_c, up.phi_c, dn.phi_c, "phi_c");
+      expect(slope.dphi_s, up.dphi_s, dn.dphi_s, "dphi_s");
+    }
+    t::Factors clamped{};
+    table.at(-0.3, clamped);
+    EXPECT_EQ(clamped.phi_x, 0.0);
+    EXPECT_EQ(clamped.phi_c, 0.0);
+  }
+}

@@ -153,6 +153,18 @@ TEST(ReducedPressure, RoelandsTableMatchesTheQuadratureOfTheLaw) {
   EXPECT_NEAR(r.slope(r.reduced(1.2e9)), 1e4, 1e-6 * 1e4);
 }
 
+// slope_at(q, P(q)), the film's per-node call, is slope(q) bit for bit for every law, below,
+// inside and above the table (the film's path must not change with it).
+TEST(ReducedPressure, SlopeGivenThePressureIsTheSlopeBitForBit) {
+  for (const ViscosityLaw l :
+       {ViscosityLaw::kConstant, ViscosityLaw::kBarus, ViscosityLaw::kRoelands}) {
+    const pg::tribology::ReducedPressure r(law(l), 1e4);
+    for (double q = -1e6; q < 1.2 * std::min(r.cap_reduced(), 1e9); q += 0.37e6) {
+      EXPECT_EQ(r.slope_at(q, r.pressure(q)), r.slope(q)) << static_cast<int>(l) << " " << q;
+    }
+  }
+}
+
 // The piezoviscous limit (docs/theory.md): the cap's pressure and reduced pressure. Barus in
 // closed form: p_cap = ln(cap)/α, q_cap = (1 − 1/cap)/α, just below the law's q(∞) = 1/α.
 // Roelands: μ(p_cap) = cap μ0 and q_cap = Q(p_cap); the law's q(∞) (Simpson to 20 GPa, whose

@@ -401,6 +401,43 @@ TEST(EhdVerification, ARestoredClockForgetsTheEntriesAfterTheSample) {
   EXPECT_EQ(a.workspace().deformation_rate_weight(), 0.0);
 }
 
+// A restart of the periodic method at the time the last revolution ended (docs/theory.md,
+// transient deformation): the clock goes on without the entries after that time (a step
+// that passed it), as a clock restored there; a restart more than two lags after the newest
+// entry clears it, and the next solve takes the deformation as instant.
+TEST(EhdVerification, ARestartGoesOnWithTheClockUpToItsTime) {
+  const io::Case cs = transient_local_case();
+  film::FilmSolver a(cs);
+  film::FilmSolver b(std::make_shared<const film::FilmModel>(cs));
+  const film::FilmModel& m = a.model();
+  const double lag = m.transient_lag();
+  for (int k = 0; k <= 4; ++k) {
+    const double t = 0.5 * k * lag;
+    for (film::FilmSolver* f : {&a, &b}) {
+      if (k <= 2 || f == &a) {
+        f->solve(drifting_state(m, t));
+        f->workspace().accept_deformation(t);
+      }
+    }
+  }
+  // a: entries at 0 … 2 L, restarted at 1.2 L; b: entries at 0 … L, as a's that remain.
+  ASSERT_TRUE(a.workspace().continue_deformation_clock(1.2 * lag));
+  EXPECT_TRUE(a.workspace().wants_deformation(1.3 * lag));  // newest: L
+  const film::FilmState s = drifting_state(m, 1.7 * lag);
+  const film::FilmLoads la = a.solve(s);
+  const film::FilmLoads lb = b.solve(s);
+  EXPECT_NEAR(a.workspace().deformation_rate_weight(), 1.0 / lag, 1e-6 / lag);
+  const double f_ref = std::max(std::abs(lb.force_x), std::abs(lb.force_y));
+  ASSERT_GT(f_ref, 1.0);
+  EXPECT_NEAR(la.force_x, lb.force_x, 1e-7 * f_ref);  // the coupled tolerance's, as above
+  EXPECT_NEAR(la.force_y, lb.force_y, 1e-7 * f_ref);
+  // Three lags after the newest entry: cleared, instant.
+  EXPECT_FALSE(b.workspace().continue_deformation_clock(4.0 * lag));
+  b.solve(drifting_state(m, 4.0 * lag));
+  EXPECT_EQ(b.workspace().deformation_rate_weight(), 0.0);
+  EXPECT_TRUE(b.workspace().wants_deformation(4.0 * lag));
+}
+
 // The transient deformation's history and its hand-over (docs/theory.md): a local bed at
 // the example pose moving in ζ and e_y, solved at accepted times 0, L/2, …, 2L (L the lag,
 // elastic.deformation_step, 0.5 deg by default) and then at 2.3 L, which steps from the history at
@@ -429,10 +466,25 @@ TEST(EhdVerification, TransientHistoryIsHandedOnToProbesAndPinnedResolves) {
     a.workspace().accept_deformation(t);
   }
   const film::FilmState s = state_at(2.3 * lag);
+  // An output sample's reference, recorded without a solve (sim::RevolutionMap), is the
+  // one the solve there steps from: the same time and, on the same mesh, the same field
+  // (bit for bit: the same interpolation of the same entries).
+  film::DeformationReference sampled = a.workspace().make_deformation_reference();
+  ASSERT_TRUE(a.workspace().reference_at(m, s, sampled));
   const film::FilmLoads la = a.solve(s);
   EXPECT_NEAR(a.workspace().deformation_rate_weight(), 1.0 / lag, 1e-6 / lag);
   const double f_ref = std::max(std::abs(la.force_x), std::abs(la.force_y));
   ASSERT_GT(f_ref, 1.0);
+  {
+    film::DeformationReference solved = a.workspace().make_deformation_reference();
+    ASSERT_TRUE(a.workspace().last_reference(solved));
+    EXPECT_EQ(sampled.time, solved.time);
+    EXPECT_EQ(sampled.row_lo, solved.row_lo);
+    EXPECT_EQ(sampled.row_hi, solved.row_hi);
+    EXPECT_EQ(sampled.theta, solved.theta);
+    EXPECT_EQ(sampled.zeta, solved.zeta);
+    EXPECT_EQ(sampled.delta, solved.delta);
+  }
 
   film::FilmWorkspace probe(m);
   probe.warm_start_from(a.workspace());
@@ -525,6 +577,46 @@ TEST(EhdVerification, FiniteElementPathConvergesToItsFixedPoint) {
   const film::FilmLoads second = s.solve(state);
   EXPECT_LT(second.coupled_iterations, first.coupled_iterations);
   EXPECT_NEAR(second.force_y, first.force_y, 1e-6 * std::abs(first.force_y));
+}
+
+// The Newton step's ∂(K q − F)/∂δ by its per-triangle blocks (docs/theory.md, coupled
+// solver) is the quadrature's product regrouped: equal to 1e−12 of its largest entry
+// (round-off of sums of ~10 terms) for a smooth and a rough nodal field, at a solved loaded
+// pose with the synthetic compliant bodies (rough surfaces, cavitation), and with the
+// transient deformation's term on the local bed.
+TEST(EhdVerification, NewtonStepDerivativeByBlocksIsTheQuadratures) {
+  constexpr double kRoundOff = 1e-12;
+  const auto check = [&](film::FilmSolver& solver, const film::FilmState& state) {
+    const Eigen::Index n = solver.workspace().fem().num_nodes();
+    Eigen::VectorXd smooth(n);
+    Eigen::VectorXd rough(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      smooth[i] = 1e-7 * std::sin(0.05 * static_cast<double>(i));
+      rough[i] = 1e-7 * std::sin(1.7 * static_cast<double>(i) * static_cast<double>(i));
+    }
+    const film::FilmModel& m = solver.model();
+    EXPECT_LT(solver.workspace().residual_derivative_block_error(m, state, smooth), kRoundOff);
+    EXPECT_LT(solver.workspace().residual_derivative_block_error(m, state, rough), kRoundOff);
+  };
+  {
+    const auto model = synthetic_fe_model();
+    film::FilmSolver s(model);
+    const film::FilmState state = example_state(*model);
+    s.solve(state);
+    check(s, state);
+  }
+  {
+    film::FilmSolver a(transient_local_case());
+    const double lag = a.model().transient_lag();
+    for (int k = 0; k <= 2; ++k) {
+      a.solve(drifting_state(a.model(), 0.5 * k * lag));
+      a.workspace().accept_deformation(0.5 * k * lag);
+    }
+    const film::FilmState state = drifting_state(a.model(), 1.3 * lag);
+    a.solve(state);
+    ASSERT_GT(a.workspace().deformation_rate_weight(), 0.0);
+    check(a, state);
+  }
 }
 
 // docs/theory.md (coupled solver, secant predictor): along a smooth path of poses the warm

@@ -151,7 +151,8 @@ TEST(PumpSimulation, CoarseStartIsSkippedOnACoarseMesh) {
 }
 
 // A transient deformation (docs/theory.md) through the whole run: the integrator's steps one
-// by one, the history accepted at its steps, each sample evaluated as the run passes it. With
+// by one, the history accepted at its steps, each sample's reference recorded as the run
+// passes it and its film solved from it afterwards. With
 // bodies 1e6 times stiffer than steel (a local bed of 1e−6 nm/MPa: δ ~ 1e−14 m) it must
 // reproduce the same bodies with the deformation instant: the same revolutions and the
 // means to 1e−3 (both runs stop at the periodic tolerance 0.01, which leaves the means

@@ -62,6 +62,9 @@ class FailingModel final : public dyn::MicroMotionModel {
     return inner_->evaluate(t, y, ws);
   }
   void state_scales(double* scale) const override { inner_->state_scales(scale); }
+  void film_pose(double t, const double* y, pg::film::FilmState& s) const override {
+    inner_->film_pose(t, y, s);
+  }
   std::array<double, 4> micro_position(double t, const double* y) const override {
     return inner_->micro_position(t, y);
   }
