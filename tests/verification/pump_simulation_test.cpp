@@ -159,8 +159,8 @@ TEST(PumpSimulation, CoarseStartIsSkippedOnACoarseMesh) {
 // uncertain at that level, cf. HalvingTheIntegratorTolerancesChangesTheMeansLittle;
 // measured 3.7e−4, 1.2e−4 and 1.7e−5). (Against the rigid run the min MOFT differs by 2.6 %,
 // at 100° instead of 83°, for either: two near-equal minima and the same periodic
-// tolerance, not the transient term.) The samples after the first lag step from a history
-// (their references are valid), and the reference at 90° is a lag back.
+// tolerance, not the transient term.) The kept revolution's samples step from a history
+// (their references are valid), the one at 90° and the first a lag back.
 TEST(PumpSimulation, TransientDeformationOfStiffBodiesReproducesTheInstantOne) {
   const std::vector<std::string> stiff = {"elastic.model=\"local\"",
                                           "elastic.bore_compliance=1e-6 nm/MPa",
@@ -179,12 +179,16 @@ TEST(PumpSimulation, TransientDeformationOfStiffBodiesReproducesTheInstantOne) {
   ASSERT_EQ(t.result.samples.size(), 720u);
   ASSERT_EQ(t.result.sample_references.size(), 720u);
   EXPECT_TRUE(r.result.sample_references.empty());
-  EXPECT_FALSE(t.result.sample_references[0].valid);  // the run's start: no history yet
   const auto& ref90 = t.result.sample_references[180];
   ASSERT_TRUE(ref90.valid);
   // elastic.deformation_step's default, 0.5°, at 1500 rpm.
   const double lag = 0.5 * std::numbers::pi / 180.0 / (1500.0 * 2 * std::numbers::pi / 60.0);
   EXPECT_NEAR(t.result.samples[180].time - ref90.time, lag, 1e-9);
+  // The kept revolution is not the first, and its start (a restart of the periodic method or
+  // the last revolution's end) steps from the history too, a lag back (docs/theory.md).
+  ASSERT_GT(t.result.revolutions, 1);
+  ASSERT_TRUE(t.result.sample_references[0].valid);
+  EXPECT_NEAR(t.result.samples[0].time - t.result.sample_references[0].time, lag, 1e-9);
   std::printf(
       "transient against instant, stiff bodies: friction power %.3e, leakage %.3e, min "
       "MOFT %.3e\n",
