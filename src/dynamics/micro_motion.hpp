@@ -101,8 +101,9 @@ class MicroMotionModel {
   /// after the run (sim::RevolutionMap). false, out.valid = false: none (instant).
   bool sample_reference(double t, const double* y, MotionWorkspace& ws,
                         film::DeformationReference& out) const;
-  /// Starts the clock at (t, y), a state without a past (a run's start, a restart of the
-  /// periodic method): forgets it, evaluates with the deformation instant, accepts that.
+  /// Starts the clock at (t, y), a state without a past (a run's start; a restart whose
+  /// clock does not reach t, film::FilmWorkspace::continue_deformation_clock): forgets it,
+  /// evaluates with the deformation instant, accepts that.
   void start_clock(double t, const double* y, MotionWorkspace& ws) const;
 
   /// Absolute-tolerance scales per state (c for eccentricities, c/L_p for tilts, c/R_pitch
