@@ -740,8 +740,9 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
     }
     fs_jpp_.resize(ni, ni);
     fs_jpp_.setFromTriplets(fs_triplets_.begin(), fs_triplets_.end());
-    // J_px by colours.
+    // J_px by colours, each a product with this iterate's blocks of ∂R/∂δ.
     fs_triplets_.clear();
+    prepare_residual_derivative(m, s);
     for (int ci = 0; ci < kc; ++ci) {
       for (int cj = 0; cj < 3; ++cj) {
         nk_v_.setZero();
@@ -749,7 +750,7 @@ bool FilmWorkspace::coupled_full_newton(const FilmModel& m, const FilmState& s, 
           if ((j - lo) % 3 != cj) continue;
           for (int i = ci; i < nt; i += kc) nk_v_[fem_.node(i, j)] = c;
         }
-        residual_derivative(m, s, nk_v_, nk_dr_);
+        apply_residual_derivative(nk_v_, nk_dr_);
         for (int j = lo + 1; j < hi; ++j) {
           for (int i = 0; i < nt; ++i) {
             const int n = fem_.node(i, j);

@@ -197,7 +197,8 @@ class FilmWorkspace {
   // products of one GMRES solve. Allocation-free.
   void prepare_residual_derivative(const FilmModel& m, const FilmState& s);
   void apply_residual_derivative(const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
-  // ∂(K p − F)/∂δ · v (v nodal [m]) at the last assembly.
+  // ∂(K p − F)/∂δ · v (v nodal [m]) at the last assembly, by the quadrature itself: the
+  // reference the blocks are verified against (residual_derivative_block_error).
   void residual_derivative(const FilmModel& m, const FilmState& s, const Eigen::VectorXd& v,
                            Eigen::VectorXd& out) const;
   // The bodies' displacement under a nodal load over the gap (load: all nodes), with

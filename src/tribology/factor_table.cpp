@@ -54,16 +54,21 @@ Factors FactorTable::exact(double H) const {
   return f;
 }
 
-Factors FactorTable::at(double H) const {
-  if (!(H < kMaxH)) return exact(H);
+// The interval of H (clamped to 0 below H = 0) and t ∈ [0, 1) in it.
+FactorTable::Cell FactorTable::cell(double H) const {
   const double x = H > 0.0 ? H * kPerUnit : 0.0;  // every factor is clamped below H = 0
   const int k = static_cast<int>(x);
-  const double t = x - k;
-  const auto& c = cubic_[static_cast<std::size_t>(k)];
-  auto ev = [t](const std::array<double, 4>& a) {
+  return {&cubic_[static_cast<std::size_t>(k)], x - k};
+}
+
+Factors FactorTable::at(double H) const {
+  if (!(H < kMaxH)) return exact(H);
+  const Cell c = cell(H);
+  const auto ev = [t = c.t](const std::array<double, 4>& a) {
     return a[0] + t * (a[1] + t * (a[2] + t * a[3]));
   };
-  return {ev(c[0]), ev(c[1]), ev(c[2]), ev(c[3]), ev(c[4]), ev(c[5]), ev(c[6])};
+  const auto& f = *c.cubics;
+  return {ev(f[0]), ev(f[1]), ev(f[2]), ev(f[3]), ev(f[4]), ev(f[5]), ev(f[6])};
 }
 
 Factors FactorTable::at(double H, Factors& slope) const {
@@ -77,20 +82,14 @@ Factors FactorTable::at(double H, Factors& slope) const {
              d(up.phi_fp, dn.phi_fp)};
     return exact(H);
   }
-  const bool clamped = !(H > 0.0);
-  const double x = clamped ? 0.0 : H * kPerUnit;
-  const int k = static_cast<int>(x);
-  const double t = x - k;
-  const auto& c = cubic_[static_cast<std::size_t>(k)];
-  const auto ev = [t](const std::array<double, 4>& a) {
-    return a[0] + t * (a[1] + t * (a[2] + t * a[3]));
-  };
-  const double per_h = clamped ? 0.0 : kPerUnit;  // dt/dH
-  const auto dev = [t, per_h](const std::array<double, 4>& a) {
+  const Cell c = cell(H);
+  const double per_h = H > 0.0 ? kPerUnit : 0.0;  // dt/dH (0 where clamped)
+  const auto dev = [t = c.t, per_h](const std::array<double, 4>& a) {
     return per_h * (a[1] + t * (2.0 * a[2] + 3.0 * t * a[3]));
   };
-  slope = {dev(c[0]), dev(c[1]), dev(c[2]), dev(c[3]), dev(c[4]), dev(c[5]), dev(c[6])};
-  return {ev(c[0]), ev(c[1]), ev(c[2]), ev(c[3]), ev(c[4]), ev(c[5]), ev(c[6])};
+  const auto& f = *c.cubics;
+  slope = {dev(f[0]), dev(f[1]), dev(f[2]), dev(f[3]), dev(f[4]), dev(f[5]), dev(f[6])};
+  return at(H);
 }
 
 }  // namespace pg::tribology

@@ -47,6 +47,11 @@ class FactorTable {
   const FactorCoefficients* coeffs_y_;
   // Per interval, per function: cubic coefficients in t ∈ [0, 1].
   std::vector<std::array<std::array<double, 4>, kFunctions>> cubic_;
+  struct Cell {
+    const std::array<std::array<double, 4>, kFunctions>* cubics;
+    double t;
+  };
+  Cell cell(double H) const;
 };
 
 }  // namespace pg::tribology
