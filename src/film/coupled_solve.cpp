@@ -25,6 +25,16 @@ constexpr double kMaxCoupledStep = 0.25;
 // as at least kMinFilm σ).
 constexpr double kMaxClosing = 0.5;
 constexpr double kMinFilm = 0.25;
+// The piezoviscous step limit (docs/theory.md, coupled solver): along a Newton step the
+// pressure P(q + s dq) may rise at a node by at most max(kPiezoviscousGrowth times its
+// linearisation s P'(q) dq, kPiezoviscousRise times p) plus kPiezoviscousSlack p_ref (a
+// node may cross the cap's knee, where P' jumps to μ_cap/μ0, as far as doubling its
+// pressure); the step is shortened to the largest such s (ReducedPressure::step_fraction),
+// at least kPiezoviscousMinFraction of it.
+constexpr double kPiezoviscousGrowth = 2.0;
+constexpr double kPiezoviscousRise = 1.0;
+constexpr double kPiezoviscousSlack = 1e-3;
+constexpr double kPiezoviscousMinFraction = 1.0 / 4096;
 // Consecutive stalled Newton steps (no descent at 1/64 of the step) that end a warm-started
 // coupled attempt early (docs/theory.md, coupled solver).
 constexpr int kMaxStalls = 3;
@@ -333,6 +343,38 @@ bool FilmWorkspace::reynolds_at_iterate(const FilmModel& m, const FilmState& s,
   return true;
 }
 
+// The largest fraction s ∈ (0, 1] of the Newton step (in clearances, over the gap's nodes)
+// along which the linearised reduced pressure q + s dq keeps the pressure's rise within the
+// piezoviscous bound above at every free node (docs/theory.md, coupled solver: the
+// piezoviscous step limit). dq is the step's change of q at the fixed active set
+// (one product with the Newton step's blocks and one back-substitution). Near the viscosity
+// cap P(q) is strongly convex (its slope rises from 1 to μ_cap/μ0 over a few MPa of q): a
+// full step there took a Hertzian film's peak from 0.1 GPa to 10 TPa, its evaluation was
+// wasted and the line search then crept back at 1/64 of the step. Allocation-free.
+double FilmWorkspace::piezoviscous_step_limit(const FilmModel& m, const FilmState& s,
+                                              const Eigen::Ref<const Eigen::VectorXd>& step) {
+  const int n0 = fem_.node(0, fem_.row_lo());
+  const auto nb = step.size();
+  const double slack = kPiezoviscousSlack * std::max({s.chamber_pressure, s.case_pressure, 1e6});
+  nk_v_.setZero();
+  nk_v_.segment(n0, nb) = m.clearance_ * step;
+  apply_residual_derivative(nk_v_, nk_dr_);
+  nk_dr_ = -nk_dr_;
+  fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dq
+  const auto& q = fem_.pressure();
+  const auto& p = pressure();
+  // Each node is checked at the fraction the nodes before it allow, and bisected below it
+  // where it does not allow that: the nodes near the cap are a few.
+  double fraction = 1.0;
+  for (Eigen::Index i = 0; i < nb; ++i) {
+    const auto n = static_cast<int>(n0 + i);
+    if (!(nk_dp_[n] > 0.0) || fem_.status(n) != fem::NodeStatus::kFree) continue;
+    fraction = m.reduced_.step_fraction(q[n], p[n], q_slope_[n], nk_dp_[n], fraction,
+                                        kPiezoviscousGrowth, kPiezoviscousRise, slack);
+  }
+  return std::max(fraction, kPiezoviscousMinFraction);
+}
+
 // The coupled film problem (docs/theory.md, coupled solver). Unknown: the deformation δ at
 // the gap's nodes (in clearances). One evaluation: Reynolds with cavitation at the iterate
 // (in the reduced pressure q with μ(p), docs/theory.md) → p; δ̃ = C (p + p_c(h)) makes G(x),
@@ -452,6 +494,7 @@ bool FilmWorkspace::coupled_newton(const FilmModel& m, const FilmState& s, int b
         if (closing * scale > room) scale = room / closing;
       }
       step *= scale;
+      if (m.variable_viscosity_) step *= piezoviscous_step_limit(m, s, step);
       x += lambda * step;
     }
     delta_.segment(n0, nb) = c * x;

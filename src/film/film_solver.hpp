@@ -161,6 +161,10 @@ class FilmWorkspace {
   // node_load_ = p + p_c(h) and contact_slope_ = ∂p_c/∂h at gap node n; returns the load.
   double nodal_contact(const FilmModel& m, int n, double p);
   bool reynolds_at_iterate(const FilmModel& m, const FilmState& s, CoupledProgress& progress);
+  // The fraction of a Newton step on the deformation that the pressure's convexity near
+  // the viscosity cap allows (coupled_solve.cpp).
+  double piezoviscous_step_limit(const FilmModel& m, const FilmState& s,
+                                 const Eigen::Ref<const Eigen::VectorXd>& step);
   // One damped Newton–Krylov attempt at s from delta_, the geometry placed for s.
   bool coupled_newton(const FilmModel& m, const FilmState& s, int budget, bool stall_exit,
                       CoupledProgress& progress);

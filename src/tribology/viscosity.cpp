@@ -147,6 +147,21 @@ double ReducedPressure::slope_at(double q, double p) const {
   return 1.0 / table_derivative(k, p / step_ - k);
 }
 
+double ReducedPressure::step_fraction(double q, double p, double slope, double dq, double upper,
+                                      double growth, double rise, double slack) const {
+  const auto allows = [&](double f) {
+    return pressure(q + f * dq) - p <= std::max(growth * slope * f * dq, rise * p) + slack;
+  };
+  if (allows(upper)) return upper;
+  double lo = 0.0;
+  double hi = upper;
+  for (int k = 0; k < 12; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (allows(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 double barus_concentric_leakage(double radius, double clearance, double length, double mu0,
                                 double alpha, double p_dc) {
   const double c3 = clearance * clearance * clearance;

@@ -56,6 +56,14 @@ class ReducedPressure {
   /// slope(q) given p = pressure(q) already (the film's nodes need both): the same value
   /// bit for bit, without inverting the table a second time.
   double slope_at(double q, double p) const;
+  /// The largest fraction f of a change dq > 0 of q at a node (q, p = P(q), slope = P'(q)),
+  /// at most `upper`, along which the pressure rises by no more than
+  /// max(growth f slope dq, rise p) + slack [Pa]: `upper` when it rises no more there, else
+  /// the bisection's lower end after 12 halvings of [0, upper] (so the bound holds at the
+  /// result, within upper/4096 of the largest such f where the rise is monotone in f). The
+  /// coupled solver's piezoviscous step limit (docs/theory.md).
+  double step_fraction(double q, double p, double slope, double dq, double upper, double growth,
+                       double rise, double slack) const;
   /// The pressure above which μ̂ is at its cap, and q there [Pa] (+∞ for the identity). The
   /// law's own q(∞) is finite (Barus 1/α, Roelands 58.47 MPa for the baseline's oil) and
   /// barely above cap_reduced(): a film whose q exceeds it has no finite pressure but for

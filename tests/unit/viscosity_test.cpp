@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace {
 
@@ -221,4 +223,44 @@ TEST(ShearLimit, LimitsTheMagnitudeAndKeepsTheDirection) {
   const double hp = 1e-4 * p;
   EXPECT_NEAR(r.d_dp[0], (at(tx, ty, p + hp).tau_x - at(tx, ty, p - hp).tau_x) / (2 * hp), 1e-9);
   EXPECT_NEAR(r.d_dp[1], (at(tx, ty, p + hp).tau_y - at(tx, ty, p - hp).tau_y) / (2 * hp), 1e-9);
+}
+
+// The coupled solver's piezoviscous step limit (docs/theory.md): the largest fraction f of
+// dq along which P(q + f dq) − p ≤ max(2 f P'(q) dq, p). Barus in closed form: with u = α q,
+// d = α dq and r = f d/(1 − u), α(P(q + f dq) − p) = −ln(1 − r) and α f P' dq = r, so the
+// bound holds for r ≤ max(r₂, u), r₂ = 0.796812 the root of −ln(1 − r) = 2r; f* = max(r₂,
+// u)(1 − u)/d. The bisection's 12 halvings of [0, 1] leave f within 2⁻¹² below f* (the
+// bound must hold at the result). A change within the bound returns the upper end itself,
+// and Roelands' table (no closed form) meets its bound at the result and fails it 2⁻¹¹ above.
+TEST(ReducedPressure, StepFractionIsTheLargestWithinThePiezoviscousBound) {
+  const Viscosity b = law(ViscosityLaw::kBarus);
+  const pg::tribology::ReducedPressure rb(b, 1e4);
+  double r2 = 0.8;  // −ln(1 − r) = 2r by Newton
+  for (int k = 0; k < 50; ++k) {
+    r2 -= (-std::log1p(-r2) - 2.0 * r2) / (1.0 / (1.0 - r2) - 2.0);
+  }
+  EXPECT_NEAR(r2, 0.796812, 1e-6);
+  for (const auto& [u, d] : {std::pair{0.5, 0.45}, std::pair{0.9, 0.099}, std::pair{0.2, 0.75}}) {
+    const double q = u / b.alpha;
+    const double dq = d / b.alpha;
+    const double p = rb.pressure(q);
+    const double f = rb.step_fraction(q, p, rb.slope(q), dq, 1.0, 2.0, 1.0, 0.0);
+    const double expected = std::max(r2, u) * (1.0 - u) / d;
+    ASSERT_LT(expected, 1.0);
+    EXPECT_LE(f, expected) << u;
+    EXPECT_GT(f, expected - std::ldexp(1.0, -12)) << u;
+  }
+  EXPECT_EQ(rb.step_fraction(0.5 / b.alpha, rb.pressure(0.5 / b.alpha), rb.slope(0.5 / b.alpha),
+                             0.1 / b.alpha, 0.7, 2.0, 1.0, 0.0),
+            0.7);
+  const pg::tribology::ReducedPressure r(law(ViscosityLaw::kRoelands), 1e4);
+  const double q = 0.97 * r.cap_reduced();
+  const double p = r.pressure(q);
+  const double dq = 0.1 * r.cap_reduced();
+  const double f = r.step_fraction(q, p, r.slope(q), dq, 1.0, 2.0, 1.0, 0.0);
+  const auto rise = [&](double g) { return r.pressure(q + g * dq) - p; };
+  EXPECT_LT(f, 1.0);
+  EXPECT_LE(rise(f), std::max(2.0 * r.slope(q) * f * dq, p));
+  const double g = f + std::ldexp(1.0, -11);
+  EXPECT_GT(rise(g), std::max(2.0 * r.slope(q) * g * dq, p));
 }
