@@ -95,12 +95,15 @@ std::optional<std::array<double, 4>> QuasistaticModel::micro_velocity(double, co
 //   θ_y: Q_θy = 0, λ_1 = Q_z − m z̈_nom, and z_O, ż_O follow the swash-plate constraint.
 // The residual is affine in v at a fixed active set, so Newton with the film's velocity
 // Jacobian converges in one or two steps.
+// z_O on the swash plate for the head's y_O and the tilt θ_x (docs/model.md §1, swash plate).
+double QuasistaticModel::head_axial(double y_o, double tilt_x) const {
+  const double l_hc = pump().head_to_com();
+  return l_hc - (y_o + l_hc * tilt_x) * pump().tan_tilt();
+}
+
 void QuasistaticModel::film_pose(double t, const double* e, film::FilmState& s) const {
   const pump::NominalMotion n = pump().nominal_motion(t);
-  const double l_hc = pump().head_to_com();
-  const double y_o = n.q[1] + e[1];
-  const double z_o = l_hc - (y_o + l_hc * e[2]) * pump().tan_tilt();
-  s = film().state_at(pump().omega() * t, z_o);
+  s = film().state_at(pump().omega() * t, head_axial(n.q[1] + e[1], e[2]));
   s.time = t;
   s.ecc_x = e[0];
   s.ecc_y = e[1];
@@ -115,7 +118,7 @@ void QuasistaticModel::solve_balance(double t, const double* e, QuasistaticWorks
   const double l_hc = pump().head_to_com();
   const double phi = omega * t;
   const double y_o = n.q[1] + e[1];
-  const double z_o = l_hc - (y_o + l_hc * e[2]) * tan_tilt;  // as film_pose() places it
+  const double z_o = head_axial(y_o, e[2]);
   film::FilmState s;
   film_pose(t, e, s);
   Eigen::Vector4d v(ws.velocity[0], ws.velocity[1], ws.velocity[2], ws.velocity[3]);

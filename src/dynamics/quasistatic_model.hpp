@@ -55,6 +55,8 @@ class QuasistaticModel final : public MicroMotionModel {
 
  private:
   int position_count() const override { return 4; }
+  // z_O of the head on the swash plate for its y_O and the tilt θ_x.
+  double head_axial(double y_o, double tilt_x) const;
   // Solves the force balance at (t, e) into ws (its velocities and snapshot).
   void solve_balance(double t, const double* e, QuasistaticWorkspace& ws) const;
 };

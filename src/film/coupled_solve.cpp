@@ -234,16 +234,22 @@ void FilmWorkspace::compliance(const FilmModel& m, const Eigen::VectorXd& node_l
                             std::span<double>(piston.data() + n0, static_cast<std::size_t>(nb)));
 }
 
+void FilmWorkspace::step_reduced_pressure(const FilmModel& m,
+                                          const Eigen::Ref<const Eigen::VectorXd>& z) {
+  const int n0 = fem_.node(0, fem_.row_lo());
+  nk_v_.setZero();
+  nk_v_.segment(n0, z.size()) = m.clearance_ * z;
+  apply_residual_derivative(nk_v_, nk_dr_);  // the blocks of this Newton step
+  nk_dr_ = -nk_dr_;
+  fem_.solve_sensitivity(nk_dr_, nk_dp_);
+}
+
 void FilmWorkspace::newton_operator(const FilmModel& m, const Eigen::VectorXd& z,
                                     Eigen::VectorXd& out) {
   const double c = m.clearance_;
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = static_cast<Eigen::Index>(fem_.row_hi() - fem_.row_lo() + 1) * fem_.n_theta();
-  nk_v_.setZero();
-  nk_v_.segment(n0, nb) = c * z.segment(n0, nb);
-  apply_residual_derivative(nk_v_, nk_dr_);  // the blocks of this Newton step
-  nk_dr_ = -nk_dr_;
-  fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dp = −K⁻¹ ∂R/∂δ v at the fixed active set
+  step_reduced_pressure(m, z.segment(n0, nb));  // dp = −K⁻¹ ∂R/∂δ v at the fixed active set
   nk_load_.setZero();
   // dp = P'(q) dq with μ(p) (the FEM's unknown is q).
   if (m.variable_viscosity_) {
@@ -356,11 +362,7 @@ double FilmWorkspace::piezoviscous_step_limit(const FilmModel& m, const FilmStat
   const int n0 = fem_.node(0, fem_.row_lo());
   const auto nb = step.size();
   const double slack = kPiezoviscousSlack * std::max({s.chamber_pressure, s.case_pressure, 1e6});
-  nk_v_.setZero();
-  nk_v_.segment(n0, nb) = m.clearance_ * step;
-  apply_residual_derivative(nk_v_, nk_dr_);
-  nk_dr_ = -nk_dr_;
-  fem_.solve_sensitivity(nk_dr_, nk_dp_);  // dq
+  step_reduced_pressure(m, step);  // dq
   const auto& q = fem_.pressure();
   const auto& p = pressure();
   // Each node is checked at the fraction the nodes before it allow, and bisected below it

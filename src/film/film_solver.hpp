@@ -212,6 +212,10 @@ class FilmWorkspace {
   void compliance(const FilmModel& m, const Eigen::VectorXd& load, double p_before, double p_after,
                   double p_dc, Eigen::VectorXd& bore, Eigen::VectorXd& piston,
                   bool scratch = false);
+  // The change of the FEM's unknown q at the fixed active set under a deformation step z
+  // over the gap's nodes [clearances]: nk_v_ = c z (nodal [m]) and nk_dp_ = −K⁻¹ ∂R/∂δ
+  // nk_v_, ∂R/∂δ from the blocks of prepare_residual_derivative().
+  void step_reduced_pressure(const FilmModel& m, const Eigen::Ref<const Eigen::VectorXd>& z);
   // J z for the Newton step in clearance units (docs/theory.md): z − C(dp + p_c′ c z) / c,
   // ∂R/∂δ from the blocks of prepare_residual_derivative().
   void newton_operator(const FilmModel& m, const Eigen::VectorXd& z, Eigen::VectorXd& out);

@@ -61,14 +61,17 @@ FactorTable::Cell FactorTable::cell(double H) const {
   return {&cubic_[static_cast<std::size_t>(k)], x - k};
 }
 
-Factors FactorTable::at(double H) const {
-  if (!(H < kMaxH)) return exact(H);
-  const Cell c = cell(H);
+Factors FactorTable::values(const Cell& c) {
   const auto ev = [t = c.t](const std::array<double, 4>& a) {
     return a[0] + t * (a[1] + t * (a[2] + t * a[3]));
   };
   const auto& f = *c.cubics;
   return {ev(f[0]), ev(f[1]), ev(f[2]), ev(f[3]), ev(f[4]), ev(f[5]), ev(f[6])};
+}
+
+Factors FactorTable::at(double H) const {
+  if (!(H < kMaxH)) return exact(H);
+  return values(cell(H));
 }
 
 Factors FactorTable::at(double H, Factors& slope) const {
@@ -89,7 +92,7 @@ Factors FactorTable::at(double H, Factors& slope) const {
   };
   const auto& f = *c.cubics;
   slope = {dev(f[0]), dev(f[1]), dev(f[2]), dev(f[3]), dev(f[4]), dev(f[5]), dev(f[6])};
-  return at(H);
+  return values(c);
 }
 
 }  // namespace pg::tribology

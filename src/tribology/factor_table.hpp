@@ -52,6 +52,7 @@ class FactorTable {
     double t;
   };
   Cell cell(double H) const;
+  static Factors values(const Cell& c);  // the factors from the cell's cubics
 };
 
 }  // namespace pg::tribology
